@@ -119,7 +119,12 @@ def _settle(scene: Scene, data: mujoco.MjData) -> None:
 
 
 def robot_start_state(scene: Scene) -> mujoco.MjData:
-    """The robot-acting start: the acting hand holds the source just above the table."""
+    """The robot-acting start: the acting hand holds the source just above the table.
+
+    From env version 1 on (``scene.dynamics.canonical_wrist``) the arm's wrist is put on
+    the branch of the neutral pose (:func:`baxter_imitate.robot.canonical_wrist`), so that
+    every episode starts in the same kind of posture.
+    """
     model, config, baxter = scene.model, scene.config, scene.robot
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
@@ -131,6 +136,8 @@ def robot_start_state(scene: Scene) -> mujoco.MjData:
             f"{config.source_xy} (IK error {result.pos_error * 100:.1f} cm, "
             f"{np.rad2deg(result.rot_error):.1f} deg); the configuration is out of reach"
         )
+    if scene.dynamics.canonical_wrist:  # one wrist branch for every episode (env v1)
+        result.qpos[:] = robot.canonical_wrist(result.qpos)
     result.apply(model, data)
     mujoco.mj_kinematics(model, data)
     hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(config.arm))

@@ -48,7 +48,7 @@ _VELOCITY_ONE_ARM = (1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0)
 
 ARM_JOINT_LIMITS = np.array(_LIMITS_ONE_ARM * 2)  # (14, 2) lower, upper: baxter.md table
 EFFORT_LIMITS = np.array(_EFFORT_ONE_ARM * 2)  # (14,) N m: baxter.md table
-VELOCITY_LIMITS = np.array(_VELOCITY_ONE_ARM * 2)  # (14,) rad/s: baxter.md table (not enforced)
+VELOCITY_LIMITS = np.array(_VELOCITY_ONE_ARM * 2)  # (14,) rad/s: baxter.md table (env v1 enforces)
 HEAD_PAN_LIMITS = (-1.57080, 1.57080)  # rad: baxter.md table
 
 # Rethink's neutral pose (``move_to_neutral``) of one arm, s0..w2; the ``home`` keyframe.
@@ -113,6 +113,35 @@ def width_to_opening(width: float | np.ndarray) -> float | np.ndarray:
     """Convert a jaw opening in metres to the normalised gripper opening, clipped to [0, 1]."""
     lo, hi = GRIPPER_OPEN_RANGE
     return np.clip((np.asarray(width, dtype=float) - lo) / (hi - lo), 0.0, 1.0)
+
+
+def canonical_wrist(arm_q: np.ndarray) -> np.ndarray:
+    """The same hand pose with the wrist on the branch of the neutral pose (``w1 >= 0``).
+
+    Baxter's wrist (w0 roll, w1 pitch, w2 roll) reaches every orientation twice:
+    ``(w0, w1, w2)`` and ``(w0 -+ pi, -w1, w2 -+ pi)`` put the hand in the same pose. The
+    two look alike in a camera image, so a learned policy cannot tell which one it is on;
+    a person, and Baxter's demonstrators, keep one. This returns the branch with
+    ``w1 >= 0`` (the neutral pose has w1 = 1.26), or ``arm_q`` unchanged when it is on it
+    already or when the other branch would leave the joint limits.
+
+    Args:
+        arm_q: the 7 joint angles of one arm, s0..w2 (radians).
+
+    """
+    q = np.array(arm_q, dtype=float)
+    if q.shape != (7,):
+        raise ValueError(f"expected the 7 joint angles of one arm, got shape {q.shape}")
+    if q[5] >= 0.0:
+        return q
+    lo, hi = ARM_JOINT_LIMITS[:7, 0], ARM_JOINT_LIMITS[:7, 1]
+    flipped = q.copy()
+    flipped[4] = q[4] - np.pi if q[4] > 0 else q[4] + np.pi
+    flipped[5] = -q[5]
+    flipped[6] = q[6] - np.pi if q[6] > 0 else q[6] + np.pi
+    if np.any(flipped < lo) or np.any(flipped > hi):
+        return q
+    return flipped
 
 
 def _require(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str) -> int:

@@ -25,6 +25,7 @@ import numpy as np
 
 from baxter_imitate import collision, human, props, workspace
 from baxter_imitate.config import TaskConfig
+from baxter_imitate.dynamics import Dynamics, dynamics
 from baxter_imitate.kinematics import look_at_quat, quat_from_yaw
 from baxter_imitate.paths import asset_path
 from baxter_imitate.robot import Baxter
@@ -58,6 +59,7 @@ class Scene:
         driver_mocap: mocap index of the body that carries the source for the human
             (``None`` when the robot acts).
         source_weld: equality id of the weld from the source to its driver (or ``None``).
+        dynamics: the environment version's simulation settings the model was built with.
 
     """
 
@@ -71,6 +73,7 @@ class Scene:
     bead_qpos_adr: np.ndarray
     driver_mocap: int | None
     source_weld: int | None
+    dynamics: Dynamics
 
     @property
     def human_side(self) -> str:
@@ -83,12 +86,8 @@ def human_hand_for_arm(arm: str) -> str:
     return {"left": "right", "right": "left"}[arm]
 
 
-def _add_world(spec: mujoco.MjSpec) -> None:
-    opt = spec.option
-    opt.timestep = 0.002
-    opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    opt.impratio = 10
+def _add_world(spec: mujoco.MjSpec, dyn: Dynamics) -> None:
+    dyn.apply(spec.option)
     vis = spec.visual
     vis.global_.offwidth = 1280
     vis.global_.offheight = 960
@@ -187,13 +186,13 @@ def _target_pos(config: TaskConfig) -> np.ndarray:
     return np.array([x, y, workspace.TABLE_TOP_Z])
 
 
-def build_spec(config: TaskConfig) -> mujoco.MjSpec:
+def build_spec(config: TaskConfig, version: int | Dynamics | None = None) -> mujoco.MjSpec:
     """The uncompiled :class:`mujoco.MjSpec` of a configuration (see :func:`compose_scene`)."""
     # The scene grows from Baxter's own file, so the robot keeps its names, defaults,
     # actuators and keyframe exactly as shipped; the world and the props are added to it.
     spec = _load_asset_spec("baxter", "baxter.xml")
     spec.modelname = f"baxter_imitate_{config.task}"
-    _add_world(spec)
+    _add_world(spec, dynamics(version))
     head = spec.body("head")
     head_pos = np.array(spec.body("base").pos) + np.array(head.pos)
     head.add_camera(
@@ -250,18 +249,25 @@ def build_spec(config: TaskConfig) -> mujoco.MjSpec:
     return spec
 
 
-def compose_scene(config: TaskConfig) -> Scene:
+def compose_scene(config: TaskConfig, version: int | Dynamics | None = None) -> Scene:
     """Compile the scene of a task configuration.
 
     The source object starts on the table at ``config.source_xy`` (with its beads inside);
-    :func:`baxter_imitate.start.initial_state` (robot acting) or the human expert then
+    :func:`baxter_imitate.grasping.initial_state` (robot acting) or the human expert then
     puts it in the acting hand.
+
+    Args:
+        config: the task configuration.
+        version: the environment version whose simulation settings the model gets
+            (:mod:`baxter_imitate.dynamics`; default the newest).
+
     """
-    model = build_spec(config).compile()
-    return _resolve(model, config)
+    dyn = dynamics(version)
+    model = build_spec(config, dyn).compile()
+    return _resolve(model, config, dyn)
 
 
-def _resolve(model: mujoco.MjModel, config: TaskConfig) -> Scene:
+def _resolve(model: mujoco.MjModel, config: TaskConfig, dyn: Dynamics) -> Scene:
     def body(name: str) -> int:
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
 
@@ -282,4 +288,5 @@ def _resolve(model: mujoco.MjModel, config: TaskConfig) -> Scene:
         bead_qpos_adr=np.array([model.jnt_qposadr[model.body_jntadr[b]] for b in beads], dtype=int),
         driver_mocap=None if driver_body < 0 else int(model.body_mocapid[driver_body]),
         source_weld=None if weld < 0 else weld,
+        dynamics=dyn,
     )

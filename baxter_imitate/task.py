@@ -9,7 +9,14 @@ actions at :data:`CONTROL_HZ` and keeps the latched success flags of
 Actions: 14 absolute joint-position targets (radians, the order of
 :data:`baxter_imitate.robot.ARM_JOINTS`) clipped to the published joint limits, then the
 left and right gripper commands in [0, 1] (0 closed, 1 open), clipped to that range.
-Physics: ``timestep`` 2 ms, :data:`SUBSTEPS` = 50 substeps a control step (10 Hz).
+
+What the simulation does with them depends on the environment version
+(:mod:`baxter_imitate.dynamics`): the physics timestep and substeps per 10 Hz control step
+(:attr:`TaskSim.substeps`; v0: 50 of 2 ms), the solver, and, from v1 on, Baxter's joint speed
+limits: at every substep each servo's set-point moves toward the action's target by at most
+``VELOCITY_LIMITS * timestep``, so a far target is approached at the published speed (a
+target within reach of one control step still arrives within it), and the joints move no
+faster than the limits.
 """
 
 from __future__ import annotations
@@ -19,14 +26,17 @@ import numpy as np
 
 from baxter_imitate import robot
 from baxter_imitate.config import TaskConfig
+from baxter_imitate.dynamics import DYNAMICS, dynamics
 from baxter_imitate.grasping import initial_state
 from baxter_imitate.judge import SuccessJudge
 from baxter_imitate.scene import Scene, compose_scene
 
-CONTROL_HZ = 10
-PHYSICS_TIMESTEP = 0.002
-SUBSTEPS = int(round(1.0 / (CONTROL_HZ * PHYSICS_TIMESTEP)))
+# Version 0's figures, kept for the code that predates versions; use ``TaskSim.substeps``.
+PHYSICS_TIMESTEP = DYNAMICS[0].timestep
+SUBSTEPS = DYNAMICS[0].substeps
 ACTION_DIM = 16
+SPEED_LIMIT_MARGIN = 0.93  # env v1 slews the servo set-points at this fraction of the limits
+SPEED_LIMIT_RAMP = 0.04  # s: env v1's set-points reach full speed (and brake) in this time
 EPISODE_STEPS = 200  # control steps of an episode: 20 s, like the paper's 200-step demos
 DEMO_STEPS = 200  # the paper subsamples every demonstration (human and robot) to 200 steps
 
@@ -69,8 +79,12 @@ class TaskSim:
 
     Args:
         config: the episode's world (its ``actor`` is forced to ``"robot"``).
+        version: the environment version whose simulation settings apply
+            (:mod:`baxter_imitate.dynamics`; default the newest).
 
     Attributes:
+        dynamics: those settings.
+        substeps: physics steps per control step.
         scene: the composed scene (model and ids).
         data: the simulation state.
         judge: the :class:`~baxter_imitate.judge.SuccessJudge` that keeps the flags.
@@ -78,13 +92,19 @@ class TaskSim:
 
     """
 
-    def __init__(self, config: TaskConfig) -> None:
+    def __init__(self, config: TaskConfig, version: int | None = None) -> None:
         self.config = config.with_actor("robot")
-        self.scene: Scene = compose_scene(self.config)
+        self.dynamics = dynamics(version)
+        self.substeps = self.dynamics.substeps
+        self.scene: Scene = compose_scene(self.config, self.dynamics)
         self.model = self.scene.model
         self._start = initial_state(self.scene)
         self.data = mujoco.MjData(self.model)
         self._resolve_fingers()
+        ids = self.scene.robot.actuator_ids
+        # position servo: force = kp (ctrl - q) - kv qdot, so kv / kp is the lead time
+        self._lead = -self.model.actuator_biasprm[ids, 2] / self.model.actuator_gainprm[ids, 0]
+        self._max_speed = robot.VELOCITY_LIMITS * SPEED_LIMIT_MARGIN
         self.judge = SuccessJudge(self.scene, self._start, self.source_released)
         self.reset()
 
@@ -102,30 +122,61 @@ class TaskSim:
     def reset(self) -> None:
         """Return to the start state (bit-identical every time) and clear the flags."""
         mujoco.mj_copyData(self.data, self.model, self._start)
+        self._setpoint = self.data.ctrl[self.scene.robot.actuator_ids].copy()
+        self._velocity = np.zeros(14)
         self.judge.reset()
         self.steps = 0
         self.judge.update(self.data)
 
-    def step(self, action, observer=None, observe_every: int = SUBSTEPS) -> None:
+    def step(self, action, observer=None, observe_every: int | None = None) -> None:
         """Apply one 16-value action for one control period (see the module docstring).
 
         Args:
             action: the 14 joint targets and 2 gripper commands.
             observer: called (without arguments) after every ``observe_every`` physics
                 substeps, e.g. to record frames faster than the control rate.
-            observe_every: substeps between observer calls; must divide :data:`SUBSTEPS`.
+            observe_every: substeps between observer calls (default :attr:`substeps`, once
+                a control step); must divide :attr:`substeps`.
 
         """
-        if SUBSTEPS % observe_every:
-            raise ValueError(f"observe_every must divide {SUBSTEPS}, got {observe_every}")
+        every = self.substeps if observe_every is None else int(observe_every)
+        if every < 1 or self.substeps % every:
+            raise ValueError(f"observe_every must divide {self.substeps}, got {observe_every}")
         act = clip_action(validate_action(action))
-        self.scene.robot.set_ctrl(self.data, act[:14], act[14:])
-        for substep in range(1, SUBSTEPS + 1):
-            mujoco.mj_step(self.model, self.data)
-            if observer is not None and substep % observe_every == 0:
+        baxter, data = self.scene.robot, self.data
+        limited = self.dynamics.speed_limited
+        baxter.set_ctrl(data, self._setpoint if limited else act[:14], act[14:])
+        dt = self.model.opt.timestep
+        for substep in range(1, self.substeps + 1):
+            if limited:
+                self._slew(act[:14], dt)
+            mujoco.mj_step(self.model, data)
+            if observer is not None and substep % every == 0:
                 observer()
         self.steps += 1
-        self.judge.update(self.data)
+        self.judge.update(data)
+
+    def _slew(self, target: np.ndarray, dt: float) -> None:
+        """Move the set-point toward ``target`` at no more than the joint speed limits.
+
+        The set-point follows a trapezoidal velocity profile (accelerating at
+        :data:`SPEED_LIMIT_RAMP` seconds to full speed, and braking to stop on the target),
+        and the servo is sent the set-point plus a velocity lead of ``kv / kp`` times its
+        rate, so that its damping pulls toward the set-point's velocity rather than toward
+        rest: the joint follows the set-point closely, and no faster than it moves.
+        """
+        error = target - self._setpoint
+        accel = self._max_speed / SPEED_LIMIT_RAMP
+        wanted = np.sign(error) * np.minimum(self._max_speed, np.sqrt(2.0 * accel * np.abs(error)))
+        velocity = np.clip(wanted, self._velocity - accel * dt, self._velocity + accel * dt)
+        step = velocity * dt
+        arrived = np.abs(step) >= np.abs(error)
+        step = np.where(arrived, error, step)
+        self._velocity = np.where(arrived, 0.0, velocity)
+        self._setpoint = self._setpoint + step
+        ctrl = self._setpoint + self._lead * self._velocity
+        lo, hi = robot.ARM_JOINT_LIMITS.T
+        self.data.ctrl[self.scene.robot.actuator_ids] = np.clip(ctrl, lo, hi)
 
     def agent_pos(self) -> np.ndarray:
         """The proprioceptive state: 14 joint angles, then left/right opening in [0, 1].

@@ -10,16 +10,31 @@ from __future__ import annotations
 import gymnasium as gym
 from baxter_imitate.envs.base import BaxterImitateEnv
 from baxter_imitate.envs.place_v0 import PlaceEnv
+from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
+from baxter_imitate.envs.pour_v1 import PourEnvV1
 
 from baxter_imitate.task import EPISODE_STEPS as MAX_EPISODE_STEPS  # 20 s at 10 Hz
 
 ENVS = {
     "BaxterImitate/Pour-v0": "baxter_imitate.envs.pour_v0:PourEnv",
     "BaxterImitate/Place-v0": "baxter_imitate.envs.place_v0:PlaceEnv",
+    "BaxterImitate/Pour-v1": "baxter_imitate.envs.pour_v1:PourEnvV1",
+    "BaxterImitate/Place-v1": "baxter_imitate.envs.place_v1:PlaceEnvV1",
 }
+LATEST_IDS = {"pour": "BaxterImitate/Pour-v1", "place": "BaxterImitate/Place-v1"}
 
-__all__ = ["ENVS", "MAX_EPISODE_STEPS", "BaxterImitateEnv", "PlaceEnv", "PourEnv", "register_envs"]
+__all__ = [
+    "ENVS",
+    "LATEST_IDS",
+    "MAX_EPISODE_STEPS",
+    "BaxterImitateEnv",
+    "PlaceEnv",
+    "PlaceEnvV1",
+    "PourEnv",
+    "PourEnvV1",
+    "register_envs",
+]
 
 
 def register_envs() -> None:

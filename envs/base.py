@@ -19,6 +19,7 @@ from gymnasium import spaces
 
 from baxter_imitate import robot
 from baxter_imitate.config import TaskConfig, sample_task_config
+from baxter_imitate.dynamics import LATEST_VERSION, dynamics
 from baxter_imitate.props import object_set_names
 from baxter_imitate.rendering import Renderer
 from baxter_imitate.scene import CAMERAS
@@ -30,19 +31,28 @@ DEMO_CACHE_SIZE = 8  # human demos kept per process (about 10 MB each at 128x128
 _demo_cache: collections.OrderedDict = collections.OrderedDict()
 
 
-def _human_demo(config: TaskConfig, demo_seed: int, image_size: int, renderer: Renderer):
+def _human_demo(
+    config: TaskConfig, demo_seed: int, image_size: int, renderer: Renderer, version: int
+):
     """Record (or fetch from the process cache) the human demonstration of a configuration."""
     from baxter_imitate.experts.human import seeded_human_demo
 
-    key = (config.to_json(), int(demo_seed), int(image_size))
+    key = (config.to_json(), int(demo_seed), int(image_size), int(version))
     if key in _demo_cache:
         _demo_cache.move_to_end(key)
         return _demo_cache[key]
-    demo = seeded_human_demo(config, demo_seed, image_size, renderer)
+    demo = seeded_human_demo(config, demo_seed, image_size, renderer, version)
     _demo_cache[key] = demo
     while len(_demo_cache) > DEMO_CACHE_SIZE:
         _demo_cache.popitem(last=False)
     return demo
+
+
+class GivenDemo:
+    """A human demonstration passed to ``reset`` (``options["human_demo"]``), not recorded."""
+
+    def __init__(self, video: np.ndarray) -> None:
+        self.video = video
 
 
 def _as_config(value: Any, task: str) -> TaskConfig:
@@ -76,6 +86,7 @@ class BaxterImitateEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": CONTROL_HZ}
     task: str = ""
+    version: int = LATEST_VERSION  # the -v<N> of the id: the simulation settings it runs
 
     def __init__(
         self,
@@ -99,6 +110,7 @@ class BaxterImitateEnv(gym.Env):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.task = task
+        self.dynamics = dynamics(self.version)
         self.image_size = int(image_size)
         self.cameras = cameras
         self.object_set = object_set
@@ -130,15 +142,22 @@ class BaxterImitateEnv(gym.Env):
         included, is the same whether the configuration was sampled or given.
         ``options={"demo_seed": s}`` fixes the human demonstrator's pace instead: a dataset
         demo's ``config`` and ``demo_seed`` attributes replay its human video exactly.
+        ``options={"human_demo": video}`` uses a given video (a ``(200, S, S, 3)`` uint8
+        array, ``S`` the env's ``image_size``) rather than recording one: a dataset demo's
+        ``human/images`` with its ``config`` replays that episode without re-rendering
+        (:func:`baxter_imitate.dataset.replay_options` gathers all three).
         """
         super().reset(seed=seed)
         options = dict(options or {})
-        unknown = set(options) - {"task_config", "demo_seed"}
+        unknown = set(options) - {"task_config", "demo_seed", "human_demo"}
         if unknown:
             raise ValueError(
-                f"unknown reset options {sorted(unknown)}; the options are 'task_config' "
-                "and 'demo_seed'"
+                f"unknown reset options {sorted(unknown)}; the options are 'task_config', "
+                "'demo_seed' and 'human_demo'"
             )
+        given_video = None
+        if "human_demo" in options:
+            given_video = self._check_video(options["human_demo"])
         config_seed, demo_seed = (int(s) for s in self.np_random.integers(0, 2**63 - 1, size=2))
         if "demo_seed" in options:
             demo_seed = int(options["demo_seed"])
@@ -149,12 +168,15 @@ class BaxterImitateEnv(gym.Env):
                 self.task, np.random.default_rng(config_seed), self.object_set
             )
         self.task_config = config.with_actor("robot")
-        self.sim = TaskSim(self.task_config)
-        if self._demo_renderer is None:
-            self._demo_renderer = Renderer(self.sim.model, self.image_size, self.image_size)
-        self.human_demo = _human_demo(
-            self.task_config, demo_seed, self.image_size, self._demo_renderer
-        )
+        self.sim = TaskSim(self.task_config, self.version)
+        if given_video is not None:
+            self.human_demo = GivenDemo(given_video)
+        else:
+            if self._demo_renderer is None:
+                self._demo_renderer = Renderer(self.sim.model, self.image_size, self.image_size)
+            self.human_demo = _human_demo(
+                self.task_config, demo_seed, self.image_size, self._demo_renderer, self.version
+            )
         if self._renderer is None:
             self._renderer = Renderer(self.sim.model, self.image_size, self.image_size)
         else:
@@ -199,6 +221,18 @@ class BaxterImitateEnv(gym.Env):
         self._renderer = self._demo_renderer = self._view_renderer = None
 
     # ------------------------------------------------------------------ helpers
+    def _check_video(self, video) -> np.ndarray:
+        from baxter_imitate.task import DEMO_STEPS
+
+        arr = np.asarray(video)
+        want = (DEMO_STEPS, self.image_size, self.image_size, 3)
+        if arr.dtype != np.uint8 or arr.shape != want:
+            raise ValueError(
+                f"options['human_demo'] must be a uint8 array of shape {want} (this env's "
+                f"image_size is {self.image_size}), got {arr.dtype} {arr.shape}"
+            )
+        return arr
+
     def _observation(self) -> dict:
         pixels = {cam: self._renderer.render(self.sim.data, cam) for cam in self.cameras}
         return {"pixels": pixels, "agent_pos": self.sim.agent_pos()}

@@ -45,3 +45,4 @@ class PlaceEnv(BaxterImitateEnv):
     """
 
     task = "place"
+    version = 0

@@ -45,3 +45,4 @@ class PourEnv(BaxterImitateEnv):
     """
 
     task = "pour"
+    version = 0

@@ -34,7 +34,8 @@ def test_every_env_is_registered_with_a_step_limit():
     for env_id in ENV_IDS:
         spec = gym.spec(env_id)
         assert spec.max_episode_steps == 200
-    assert set(ENV_IDS) == set(ENVS) == {"BaxterImitate/Pour-v0", "BaxterImitate/Place-v0"}
+    assert set(ENV_IDS) == set(ENVS)
+    assert set(ENVS) == {f"BaxterImitate/{t}-v{v}" for t in ("Pour", "Place") for v in (0, 1)}
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -2,16 +2,17 @@ import numpy as np
 import pytest
 
 from baxter_imitate.config import sample_task_config
-from baxter_imitate.task import SUBSTEPS, TaskSim
+from baxter_imitate.task import TaskSim
 
 
 def test_observer_sees_the_state_between_control_steps():
     sim = TaskSim(sample_task_config("place", np.random.default_rng(0)))
     hold = sim.agent_pos()
     times = []
-    sim.step(hold, observer=lambda: times.append(sim.data.time), observe_every=SUBSTEPS // 2)
+    half = sim.substeps // 2
+    sim.step(hold, observer=lambda: times.append(sim.data.time), observe_every=half)
     assert len(times) == 2
-    np.testing.assert_allclose(np.diff(times), SUBSTEPS // 2 * sim.model.opt.timestep)
+    np.testing.assert_allclose(np.diff(times), half * sim.model.opt.timestep)
     with pytest.raises(ValueError, match="must divide"):
         sim.step(hold, observer=lambda: None, observe_every=7)
 

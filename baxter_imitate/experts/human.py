@@ -307,6 +307,7 @@ def record_human_demo(
     image_size: int = 128,
     n_frames: int = DEMO_STEPS,
     renderer: Renderer | None = None,
+    version: int | None = None,
 ) -> HumanDemo:
     """Record the person performing the configuration's task (see the module docstring).
 
@@ -317,6 +318,8 @@ def record_human_demo(
         n_frames: frames of the returned video (the paper's 200).
         renderer: a :class:`~baxter_imitate.rendering.Renderer` of ``image_size`` to reuse
             (its model is switched to this scene's); one is made and closed otherwise.
+        version: the environment version whose simulation settings the scene gets
+            (:mod:`baxter_imitate.dynamics`; default the newest).
 
     Returns:
         The :class:`HumanDemo`.
@@ -333,7 +336,7 @@ def record_human_demo(
             f"the renderer makes {renderer.width}x{renderer.height} images, "
             f"not {image_size}x{image_size}"
         )
-    scene = compose_scene(config.with_actor("human"))
+    scene = compose_scene(config.with_actor("human"), version)
     model = scene.model
     data, arm = grasping.human_start_state(scene)
     offset = grasping.grasp_offset(scene.config.source)
@@ -344,6 +347,8 @@ def record_human_demo(
     warp = sample_time_warp(rng, task_plans.duration(path.plan))
 
     steps_per_tick = int(round(1.0 / (CONTROL_HZ * model.opt.timestep)))
+    if abs(steps_per_tick * CONTROL_HZ * model.opt.timestep - 1.0) > 1e-9:
+        raise ValueError(f"the {model.opt.timestep} s timestep does not divide 1/{CONTROL_HZ} s")
     raw_length = int(math.floor(warp.total_duration * CONTROL_HZ)) + 1
     keep = np.round(np.linspace(0, raw_length - 1, n_frames)).astype(int)
     source_times = warp.source_time(np.arange(raw_length) / CONTROL_HZ)
@@ -418,12 +423,17 @@ def record_human_demo(
 
 
 def seeded_human_demo(
-    config: TaskConfig, demo_seed: int, image_size: int = 128, renderer: Renderer | None = None
+    config: TaskConfig,
+    demo_seed: int,
+    image_size: int = 128,
+    renderer: Renderer | None = None,
+    version: int | None = None,
 ) -> HumanDemo:
     """The human demonstration of an episode identified by its demo seed.
 
     The environments and the dataset generator both record demos through this one call, so
-    a dataset demo's ``config`` and ``demo_seed`` replay its video in the env exactly.
+    a dataset demo's ``config`` and ``demo_seed`` replay its video in the env (of the
+    dataset's version) exactly.
     """
     return record_human_demo(
         config.with_actor("human"),
@@ -431,4 +441,5 @@ def seeded_human_demo(
         image_size=image_size,
         n_frames=DEMO_STEPS,
         renderer=renderer,
+        version=version,
     )
