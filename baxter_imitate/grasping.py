@@ -118,6 +118,32 @@ def _settle(scene: Scene, data: mujoco.MjData) -> None:
         mujoco.mj_step(scene.model, data)
 
 
+def _on_canonical_wrist(scene, data, result, grip_pos, grip_quat) -> kinematics.IKResult:
+    """The start IK solution moved to the neutral wrist branch, re-solved to the exact pose.
+
+    The wrist flip of :func:`baxter_imitate.robot.canonical_wrist` is exact for an ideal
+    spherical wrist; Baxter's w1 sits 1 cm off the w0 axis, so the flipped posture puts
+    the hand up to 2 cm off the grasp, and a few IK iterations from it, pulled toward it,
+    put it back. The original solution is kept if that fails or leaves the branch.
+    """
+    flipped = robot.canonical_wrist(result.qpos)
+    if np.array_equal(flipped, result.qpos):
+        return result
+    arm = scene.config.arm
+    again = kinematics.solve_ik(
+        scene.model,
+        data,
+        robot.grip_site(arm),
+        grip_pos,
+        grip_quat,
+        joints=robot.arm_joints(arm),
+        q_init=flipped,
+        nullspace_target=flipped,
+        max_iters=400,
+    )
+    return again if again.success and again.qpos[5] >= 0.0 else result
+
+
 def robot_start_state(scene: Scene) -> mujoco.MjData:
     """The robot-acting start: the acting hand holds the source just above the table.
 
@@ -137,7 +163,7 @@ def robot_start_state(scene: Scene) -> mujoco.MjData:
             f"{np.rad2deg(result.rot_error):.1f} deg); the configuration is out of reach"
         )
     if scene.dynamics.canonical_wrist:  # one wrist branch for every episode (env v1)
-        result.qpos[:] = robot.canonical_wrist(result.qpos)
+        result = _on_canonical_wrist(scene, data, result, grip_pos, grip_quat)
     result.apply(model, data)
     mujoco.mj_kinematics(model, data)
     hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(config.arm))

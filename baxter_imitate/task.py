@@ -26,7 +26,7 @@ import numpy as np
 
 from baxter_imitate import robot
 from baxter_imitate.config import TaskConfig
-from baxter_imitate.dynamics import DYNAMICS, dynamics
+from baxter_imitate.dynamics import CONTROL_HZ, DYNAMICS, dynamics
 from baxter_imitate.grasping import initial_state
 from baxter_imitate.judge import SuccessJudge
 from baxter_imitate.scene import Scene, compose_scene
@@ -34,6 +34,7 @@ from baxter_imitate.scene import Scene, compose_scene
 # Version 0's figures, kept for the code that predates versions; use ``TaskSim.substeps``.
 PHYSICS_TIMESTEP = DYNAMICS[0].timestep
 SUBSTEPS = DYNAMICS[0].substeps
+__all__ = ["ACTION_DIM", "CONTROL_HZ", "DEMO_STEPS", "EPISODE_STEPS", "TaskSim", "clip_action"]
 ACTION_DIM = 16
 SPEED_LIMIT_MARGIN = 0.93  # env v1 slews the servo set-points at this fraction of the limits
 SPEED_LIMIT_RAMP = 0.04  # s: env v1's set-points reach full speed (and brake) in this time
