@@ -1,10 +1,10 @@
 """baxter-imitate: third-person visual imitation on a MuJoCo-simulated Baxter.
 
-Importing the package registers its Gymnasium environments (``BaxterImitate/Pour-v0``,
-``BaxterImitate/Place-v0``).
+Importing the package registers its Gymnasium environments (``BaxterImitate/Pour-v0``, ``Place-v0``,
+``Pour-v1`` and ``Place-v1``; v1 is the current version).
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from baxter_imitate.envs import register_envs as _register_envs  # noqa: E402
 

@@ -14,10 +14,16 @@ split whose targets exist (``t + k <= 199``):
 
 Every item is a dict of tensors. Images are float32, channels first, in **[-1, 1]**
 (``x / 127.5 - 1``, the generator's tanh range), several frames of one input stacked on the
-channel axis (frame-major: ``[f0 RGB, f1 RGB, ...]``). Joint vectors are float32 radians
-(14 arm joints, :data:`baxter_imitate.robot.ARM_JOINTS` order) followed, unless
-``with_gripper=False``, by the left and right gripper openings in [0, 1]. ``demo`` and ``t``
-(int64) say where a sample comes from.
+channel axis (frame-major: ``[f0 RGB, f1 RGB, ...]``). Two kinds of 16-value vectors, never
+mixed up (unless ``with_gripper=False``, which keeps the 14 arm joints of both):
+
+* ``target`` is an **action** (the file's ``robot/actions``): 14 arm joint angles (radians,
+  :data:`baxter_imitate.robot.ARM_JOINTS` order), then the left and right gripper
+  *commands* (0 closes, 1 opens): what a policy sends to ``env.step``;
+* ``agent_pos_t`` is an **observation** (``robot/agent_pos``, the env's ``agent_pos``): the
+  same 14 joints, then the gripper *openings* in [0, 1].
+
+``demo`` and ``t`` (int64) say where a sample comes from.
 
 Augmentation is on for the ``train`` split and off otherwise, unless ``augment`` says. Off,
 the goal generator gets the full frames and the cropping datasets the **centre** crop (the
@@ -93,14 +99,15 @@ def _frames(data: h5py.Dataset, idx) -> np.ndarray:
 
 
 class _Demo:
-    """A demo's open image datasets and its joints, held in memory (a few kB)."""
+    """A demo's open image datasets, observations and action labels (a few kB in memory)."""
 
-    __slots__ = ("human", "robot", "joints")
+    __slots__ = ("human", "robot", "agent_pos", "actions")
 
     def __init__(self, group: h5py.Group) -> None:
         self.human = group["human/images"]
         self.robot = group["robot/images"]
-        self.joints = group["robot/joints"][()]
+        self.agent_pos = group["robot/agent_pos"][()]
+        self.actions = group["robot/actions"][()]
 
 
 class _PairedDataset(Dataset):
@@ -172,9 +179,17 @@ class _PairedDataset(Dataset):
             self._file.close()
         self._file = None
 
-    def _joints(self, demo: _Demo, t: int) -> torch.Tensor:
-        row = demo.joints[t]
+    def _vector(self, rows: np.ndarray, t: int) -> torch.Tensor:
+        row = rows[t]
         return torch.from_numpy(np.array(row if self.with_gripper else row[:14]))
+
+    def _action(self, demo: _Demo, t: int) -> torch.Tensor:
+        """The action label of step ``t`` (joints, gripper commands)."""
+        return self._vector(demo.actions, t)
+
+    def _agent_pos(self, demo: _Demo, t: int) -> torch.Tensor:
+        """The observation of step ``t`` (joints, gripper openings)."""
+        return self._vector(demo.agent_pos, t)
 
     def _window(self, centre: int, context: int) -> np.ndarray:
         return np.clip(np.arange(centre - context, centre + context + 1), 0, self.n_steps - 1)
@@ -210,7 +225,7 @@ class GoalGeneratorDataset(_PairedDataset):
 
     Items: ``human_t`` ``(3(2c+1), S, S)``, ``human_tk`` (same), ``robot_t`` ``(3, S, S)``,
     ``input`` = ``cat(human_t, robot_t, human_tk)`` (9 channels for ``c = 0``, the paper's
-    generator input), ``target`` = ``robot_tk`` ``(3, S, S)``, ``joints_t``, ``demo``, ``t``.
+    generator input), ``target`` = ``robot_tk`` ``(3, S, S)``, ``agent_pos_t``, ``demo``, ``t``.
 
     Args:
         path: the dataset file.
@@ -220,7 +235,7 @@ class GoalGeneratorDataset(_PairedDataset):
             (0: one frame each; 2: five each), clipped at the demo's ends.
         augment: jitter (resize to 140/128 of the side, the same random crop back for every
             image of the sample); default on for ``train`` only.
-        with_gripper: include the gripper openings in the joint vectors.
+        with_gripper: 16-value vectors (with the gripper entries) rather than 14.
 
     """
 
@@ -264,7 +279,7 @@ class GoalGeneratorDataset(_PairedDataset):
                 input=np.concatenate([human_t, robot_t, human_tk]),
                 target=robot_tk,
             ),
-            "joints_t": self._joints(d, t),
+            "agent_pos_t": self._agent_pos(d, t),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),
         }
@@ -299,7 +314,7 @@ class InverseModelDataset(_CroppedDataset):
     """Samples for the inverse model: ``(s_t, s_{t+k}) -> r_{t+k}``.
 
     Items: ``robot_t``, ``robot_tk`` ``(3, C, C)``, ``input`` = ``cat(robot_t, robot_tk)``,
-    ``target`` = ``r_{t+k}``, ``joints_t`` = ``r_t``, ``demo``, ``t``.
+    ``target`` = the action label ``a_{t+k}``, ``agent_pos_t`` = ``r_t``, ``demo``, ``t``.
 
     Args:
         path: the dataset file.
@@ -329,8 +344,8 @@ class InverseModelDataset(_CroppedDataset):
         x = to_array(images)
         return {
             **_tensors(robot_t=x[:3], robot_tk=x[3:], input=x),
-            "target": self._joints(d, t + self.horizon),
-            "joints_t": self._joints(d, t),
+            "target": self._action(d, t + self.horizon),
+            "agent_pos_t": self._agent_pos(d, t),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),
         }
@@ -340,7 +355,8 @@ class EndToEndDataset(_CroppedDataset):
     """Samples for the end-to-end baseline: human frames around ``t`` and ``s_t`` -> ``r_{t+1}``.
 
     Items: ``human`` ``(3(2c+1), C, C)``, ``robot_t`` ``(3, C, C)``, ``input`` =
-    ``cat(human, robot_t)``, ``target`` = ``r_{t+1}``, ``joints_t`` = ``r_t``, ``demo``, ``t``.
+    ``cat(human, robot_t)``, ``target`` = the action label ``a_{t+1}``, ``agent_pos_t`` = ``r_t``,
+    ``demo``, ``t``.
 
     Args:
         path: the dataset file.
@@ -375,8 +391,8 @@ class EndToEndDataset(_CroppedDataset):
         x = to_array(images)
         return {
             **_tensors(human=x[:-3], robot_t=x[-3:], input=x),
-            "target": self._joints(d, t + 1),
-            "joints_t": self._joints(d, t),
+            "target": self._action(d, t + 1),
+            "agent_pos_t": self._agent_pos(d, t),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),
         }

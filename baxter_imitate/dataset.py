@@ -13,8 +13,11 @@ by the scripted human demonstrator
 (:func:`~baxter_imitate.experts.human.record_human_demo`, recorded from the
 ``third_person`` camera at the person's own, randomly varied pace). Both are brought to
 :data:`N_STEPS` = 200 steps, as in the paper, by subsampling:
-``robot/time_index[j] = round(j * (T_raw - 1) / 199)`` of the ``T_raw`` = 231-291 raw frames
-(115-145 control steps), so no robot frame repeats. Only demos whose robot *and* human
+``robot/time_index[j] = round(j * (T_raw - 1) / 199)`` of the ``T_raw`` = 2T + 1 raw frames
+of the expert's T control steps, so no robot frame repeats. T is the plan's length and
+hardly varies: the scripted robot keeps one pace (the person's varies, see
+:func:`~baxter_imitate.experts.human.sample_time_warp`), so ``T_raw`` clusters around
+about 291 frames for pouring and 231 for placing. Only demos whose robot *and* human
 performances succeed are kept; a failure is retried with the next ``attempt`` (new seeds)
 and counted in the file's ``failures`` attribute.
 
@@ -25,18 +28,20 @@ Seeds: demo ``i`` of split ``s`` at attempt ``a`` draws its configuration from
 not depend on the number of workers or the order they finish in. The same two seeds passed
 to the environments (``options={"task_config": ...}``) replay the scene.
 
-HDF5 layout (format version 1)
+HDF5 layout (format version 2)
 ------------------------------
 ::
 
     /                                 file attributes:
-        format_version   1
+        format_version   2
         complete         True (written last)
         package_version  baxter-imitate version that wrote the file
         mujoco_version   MuJoCo version
         versions         JSON: Python and package versions (baxter_imitate.doctor.versions)
         task             "pour" | "place"
-        env_id           "BaxterImitate/Pour-v0" | "BaxterImitate/Place-v0"
+        env_id           "BaxterImitate/Pour-v1" | "BaxterImitate/Place-v1" (the env
+                         version whose dynamics played the demos)
+        env_version      1
         env_kwargs       JSON: gym.make keyword arguments matching the data
         env_args         JSON, robomimic style: {"env_name", "type", "env_kwargs"}
         image_size       side of every (square) image
@@ -67,14 +72,25 @@ HDF5 layout (format version 1)
         human/images      uint8  (200, S, S, 3)  third_person camera, RGB, top-left origin
         human/time_warp   float64 (200,)         plan time (s) every human frame shows
         robot/images      uint8  (200, S, S, 3)  head camera s_t
-        robot/joints      float32 (200, 16)      r_t: 14 arm joints (rad, robot.ARM_JOINTS
-                                                 order) + left/right gripper opening [0, 1]
+        robot/agent_pos   float32 (200, 16)      observation r_t, the env's agent_pos: 14
+                                                 arm joints (rad, robot.ARM_JOINTS order)
+                                                 + left/right gripper *opening* in [0, 1]
+        robot/actions     float32 (200, 16)      action label a_t, in the env's action
+                                                 space: the 14 arm joints of r_t (rad; as
+                                                 targets they bring the arm to r_t) +
+                                                 left/right gripper *command* in force
+                                                 when frame t was recorded (0 closes,
+                                                 1 opens)
         robot/time_index  int32  (200,)          raw frame of every output step
         robot/time        float64 (200,)         its time (s) = time_index / 20 Hz
-        robot/raw_joints  float32 (T_raw, 16)    r at every raw frame (20 Hz)
+        robot/raw_agent_pos float32 (T_raw, 16)  r at every raw frame (20 Hz)
         robot/raw_actions float32 (T, 16)        the expert's joint targets and gripper
                                                  commands per 10 Hz control step
                                                  (the env's action space; T_raw = 2T + 1)
+
+Format 1 (baxter-imitate 0.1, env v0) stored ``robot/joints`` (the openings) where format 2
+has ``robot/agent_pos``, and no ``robot/actions``: a model trained on it learned gripper
+openings (about 0.62 for a held cup) that, sent as commands, open the hand.
 
 Images are chunked one frame per chunk and gzip-compressed (level 4).
 
@@ -106,7 +122,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 N_STEPS = 200  # = baxter_imitate.task.DEMO_STEPS; literal so reading a file loads no simulator
 # The robot's head video and state are recorded twice per 10 Hz control step, so that the
 # expert's 115-145 control steps give 231-291 raw frames and 200 is a true subsample.
@@ -115,7 +131,8 @@ SPLITS = ("train", "val", "test")
 SPLIT_KEYS = {"train": 0, "val": 1, "test": 2}
 DEFAULT_COUNTS = {"train": 230, "val": 29, "test": 30}
 SPLIT_OBJECT_SETS = {"train": "train", "val": "train", "test": "novel"}
-ENV_IDS = {"pour": "BaxterImitate/Pour-v0", "place": "BaxterImitate/Place-v0"}
+ENV_VERSION = 1  # the environment version the demos are played in
+ENV_IDS = {"pour": "BaxterImitate/Pour-v1", "place": "BaxterImitate/Place-v1"}
 MAX_ATTEMPTS = 20
 COMPRESSION = {"compression": "gzip", "compression_opts": 4}
 
@@ -159,6 +176,9 @@ class GenerateSettings:
         d = {k: int(v) if k != "task" else v for k, v in dataclasses.asdict(self).items()}
         d["n_steps"] = N_STEPS
         d["format_version"] = FORMAT_VERSION
+        # a resumed run must not mix demos of another env version or package release
+        d["env_version"] = ENV_VERSION
+        d["package_version"] = _package_version()
         return d
 
 
@@ -228,10 +248,10 @@ def _renderer(cache: dict, key: str, model, image_size: int):
 def _robot_demo(config, image_size: int, cache: dict) -> dict:
     """Play the scripted expert on ``config``; raw head frames, states and actions."""
     from baxter_imitate.experts.robot import plan_robot_trajectory
-    from baxter_imitate.task import CONTROL_HZ, SUBSTEPS, TaskSim
+    from baxter_imitate.task import CONTROL_HZ, TaskSim
 
     try:
-        sim = TaskSim(config)
+        sim = TaskSim(config, ENV_VERSION)
     except RuntimeError as err:
         raise _AttemptError(f"robot start: {_first_words(err)}") from err
     try:
@@ -246,7 +266,7 @@ def _robot_demo(config, image_size: int, cache: dict) -> dict:
         states.append(sim.agent_pos())
 
     record()
-    every = SUBSTEPS * CONTROL_HZ // ROBOT_RECORD_HZ
+    every = sim.substeps * CONTROL_HZ // ROBOT_RECORD_HZ
     for row in trajectory:
         sim.step(row, observer=record, observe_every=every)
     info = _flags(sim.success_info())
@@ -265,7 +285,7 @@ def _robot_demo(config, image_size: int, cache: dict) -> dict:
 def _human_demo(config, demo_seed: int, image_size: int, renderer):
     from baxter_imitate.experts.human import seeded_human_demo
 
-    demo = seeded_human_demo(config, demo_seed, image_size, renderer)
+    demo = seeded_human_demo(config, demo_seed, image_size, renderer, ENV_VERSION)
     flags = _flags(demo.success)
     if "is_success" in flags and not flags["is_success"]:
         raise _AttemptError("human demonstrator failed")
@@ -335,6 +355,27 @@ def make_demo(
     )
 
 
+def action_labels(raw_agent_pos: np.ndarray, raw_actions: np.ndarray) -> np.ndarray:
+    """The action label of every raw frame: its arm joints and the gripper command then.
+
+    Raw frame ``j`` (20 Hz) was recorded during control step ``(j - 1) // 2`` (frame 0 at
+    the start, under the first step's command), so its gripper command is that step's.
+
+    Args:
+        raw_agent_pos: (T_raw, 16) observations at 20 Hz, ``T_raw = 2 T + 1``.
+        raw_actions: (T, 16) actions at 10 Hz.
+
+    """
+    from baxter_imitate.dynamics import CONTROL_HZ
+
+    per_step = ROBOT_RECORD_HZ // CONTROL_HZ
+    frames = np.arange(len(raw_agent_pos))
+    step = np.clip((frames - 1) // per_step, 0, len(raw_actions) - 1)
+    labels = np.array(raw_agent_pos, dtype=np.float32, copy=True)
+    labels[:, 14:] = raw_actions[step, 14:]
+    return labels
+
+
 def _assemble(robot: dict, human, human_flags: dict, config, size: int, meta: dict) -> dict:
     """Bring both performances to :data:`N_STEPS` and lay them out as the file stores them."""
     raw_len = len(robot["frames"])
@@ -349,10 +390,11 @@ def _assemble(robot: dict, human, human_flags: dict, config, size: int, meta: di
         "human/images": video,
         "human/time_warp": np.asarray(human.time_warp, dtype=np.float64),
         "robot/images": robot["frames"][idx],
-        "robot/joints": robot["states"][idx],
+        "robot/agent_pos": robot["states"][idx],
+        "robot/actions": action_labels(robot["states"], robot["actions"])[idx],
         "robot/time_index": idx,
         "robot/time": idx.astype(np.float64) / ROBOT_RECORD_HZ,
-        "robot/raw_joints": robot["states"],
+        "robot/raw_agent_pos": robot["states"],
         "robot/raw_actions": robot["actions"],
     }
     attrs = {
@@ -492,6 +534,7 @@ def _consolidate(out: Path, parts: Path, settings: GenerateSettings) -> dict:
         a["versions"] = json.dumps(versions(), sort_keys=True)
         a["task"] = settings.task
         a["env_id"] = ENV_IDS[settings.task]
+        a["env_version"] = ENV_VERSION
         a["env_kwargs"] = json.dumps(env_kwargs, sort_keys=True)
         a["env_args"] = json.dumps(
             {"env_name": ENV_IDS[settings.task], "type": "gymnasium", "env_kwargs": env_kwargs}
@@ -556,18 +599,32 @@ def generate(
     Worker processes are started with ``spawn``: a script that calls this with
     ``workers > 1`` must do so under ``if __name__ == "__main__":``.
 
+    One run at a time writes ``out``: it holds the lock ``<out>.lock``
+    (:class:`~baxter_imitate.locking.WriterLock`) from before it looks at ``out`` until the
+    file is complete; the kernel drops the lock of a run that dies, even by ``kill -9``.
+
     Raises:
         DatasetError: if ``out`` (or its parts folder) holds data of other settings.
+        LockedError: (a ``RuntimeError``) if another live run is writing ``out``.
         RuntimeError: if a worker dies (finished demos are kept; rerun to resume).
 
     """
+    from baxter_imitate.locking import WriterLock
+
     settings = GenerateSettings(task, n_train, n_val, n_test, image_size, seed)
     out = Path(out)
     say = log or (lambda _msg: None)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with WriterLock(out, log=say):
+        return _generate_locked(settings, out, workers, progress, say)
+
+
+def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, say) -> dict:
+    """:func:`generate`'s work, done while holding the writer lock of ``out``."""
+    task, seed, image_size = settings.task, settings.seed, settings.image_size
     if out.exists() and _check_existing(out, settings):
         say(f"{out} is complete with these settings; nothing to do")
         return {"out": str(out), "status": "exists", "generated": 0, "bytes": out.stat().st_size}
-    out.parent.mkdir(parents=True, exist_ok=True)
     parts = _parts_dir(out)
     _prepare_parts(parts, settings, out)
     jobs = [
@@ -750,6 +807,28 @@ def read_demo(path: str | Path, split: str = "train", index: int = 0) -> dict:
         out["attrs"] = {k: _plain(v) for k, v in g.attrs.items()}
         out["config"] = TaskConfig.from_json(out["attrs"]["config"])
     return out
+
+
+def replay_options(path: str | Path, split: str = "test", index: int = 0) -> dict:
+    """Reset options that replay a stored demo's episode in the env of the file's version.
+
+    ``env.reset(options=replay_options(...))`` starts from the demo's configuration with its
+    stored human video (``options["human_demo"]``: nothing is re-rendered) and its demo seed.
+    The env must have the file's image size.
+    """
+    with open_dataset(path) as f:
+        group = split_group(f, split)
+        names = demo_names(group)
+        if not 0 <= index < len(names):
+            raise DatasetError(
+                f"the {split} split of {path} has {len(names)} demos; demo {index} is out of range"
+            )
+        g = group[names[index]]
+        return {
+            "task_config": str(g.attrs["config"]),
+            "demo_seed": int(g.attrs["demo_seed"]),
+            "human_demo": g["human/images"][()],
+        }
 
 
 def info(path: str | Path) -> str:

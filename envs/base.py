@@ -19,6 +19,7 @@ from gymnasium import spaces
 
 from baxter_imitate import robot
 from baxter_imitate.config import TaskConfig, sample_task_config
+from baxter_imitate.demo_cache import DemoCache
 from baxter_imitate.dynamics import LATEST_VERSION, dynamics
 from baxter_imitate.props import object_set_names
 from baxter_imitate.rendering import Renderer
@@ -32,16 +33,32 @@ _demo_cache: collections.OrderedDict = collections.OrderedDict()
 
 
 def _human_demo(
-    config: TaskConfig, demo_seed: int, image_size: int, renderer: Renderer, version: int
+    config: TaskConfig,
+    demo_seed: int,
+    image_size: int,
+    renderer: Renderer,
+    version: int,
+    disk: DemoCache | None = None,
 ):
-    """Record (or fetch from the process cache) the human demonstration of a configuration."""
+    """Record the human demonstration of a configuration, or fetch it from a cache.
+
+    The process keeps the last :data:`DEMO_CACHE_SIZE` demos; ``disk`` (opt-in) keeps
+    every video it has seen, across processes and runs.
+    """
     from baxter_imitate.experts.human import seeded_human_demo
 
     key = (config.to_json(), int(demo_seed), int(image_size), int(version))
     if key in _demo_cache:
         _demo_cache.move_to_end(key)
         return _demo_cache[key]
-    demo = seeded_human_demo(config, demo_seed, image_size, renderer, version)
+    disk_key = DemoCache.key(*key) if disk is not None else None
+    video = disk.get(disk_key) if disk is not None else None
+    if video is not None:
+        demo = GivenDemo(video)
+    else:
+        demo = seeded_human_demo(config, demo_seed, image_size, renderer, version)
+        if disk is not None:
+            disk.put(disk_key, demo.video)
     _demo_cache[key] = demo
     while len(_demo_cache) > DEMO_CACHE_SIZE:
         _demo_cache.popitem(last=False)
@@ -81,6 +98,10 @@ class BaxterImitateEnv(gym.Env):
         cameras: the robot cameras to observe, from ``("head", "third_person")``.
         object_set: ``"train"`` or ``"novel"``: where reset draws its objects from.
         render_mode: ``None`` or ``"rgb_array"`` (a 480x480 ``pretty`` head view).
+        demo_cache: a folder in which to keep the human demo videos across runs (opt-in,
+            :mod:`baxter_imitate.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``
+            environment variable, else none): a reset of an episode seen before then skips
+            recording the person, with byte-identical videos.
 
     """
 
@@ -95,6 +116,7 @@ class BaxterImitateEnv(gym.Env):
         cameras: Sequence[str] = ("head",),
         object_set: str = "train",
         render_mode: str | None = None,
+        demo_cache: str | None = None,
     ) -> None:
         task = task or self.task
         if task not in ("pour", "place"):
@@ -115,6 +137,7 @@ class BaxterImitateEnv(gym.Env):
         self.cameras = cameras
         self.object_set = object_set
         self.render_mode = render_mode
+        self.demo_cache = DemoCache.from_setting(demo_cache)
 
         image = spaces.Box(0, 255, (self.image_size, self.image_size, 3), np.uint8)
         lo = np.concatenate([robot.ARM_JOINT_LIMITS[:, 0], [0.0, 0.0]]).astype(np.float32)
@@ -175,7 +198,12 @@ class BaxterImitateEnv(gym.Env):
             if self._demo_renderer is None:
                 self._demo_renderer = Renderer(self.sim.model, self.image_size, self.image_size)
             self.human_demo = _human_demo(
-                self.task_config, demo_seed, self.image_size, self._demo_renderer, self.version
+                self.task_config,
+                demo_seed,
+                self.image_size,
+                self._demo_renderer,
+                self.version,
+                self.demo_cache,
             )
         if self._renderer is None:
             self._renderer = Renderer(self.sim.model, self.image_size, self.image_size)

@@ -25,17 +25,19 @@ N_DEMOS = {"train": 2, "val": 1, "test": 1}
 
 
 def _demo(rng, split: str, index: int) -> dict:
-    joints = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    agent_pos = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    actions = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
     idx = dataset.subsample_indices(241)  # 120 control steps recorded at 20 Hz
     return {
         "arrays": {
             "human/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
             "human/time_warp": np.linspace(0, 20, 200),
             "robot/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
-            "robot/joints": joints,
+            "robot/agent_pos": agent_pos,
+            "robot/actions": actions,
             "robot/time_index": idx,
             "robot/time": idx / dataset.ROBOT_RECORD_HZ,
-            "robot/raw_joints": rng.uniform(-1, 1, (241, 16)).astype(np.float32),
+            "robot/raw_agent_pos": rng.uniform(-1, 1, (241, 16)).astype(np.float32),
             "robot/raw_actions": rng.uniform(-1, 1, (120, 16)).astype(np.float32),
         },
         "attrs": {"index": index, "split": split, "attempt": 0, "failure_reasons": "[]",
@@ -61,7 +63,15 @@ def path(tmp_path_factory):
 def _stored(path, split="train", demo=0):
     with h5py.File(path, "r") as f:
         g = f["data"][split][f"demo_{demo}"]
-        return g["human/images"][()], g["robot/images"][()], g["robot/joints"][()]
+        return g["human/images"][()], g["robot/images"][()], Vectors(g)
+
+
+class Vectors:
+    """A stored demo's observations and action labels."""
+
+    def __init__(self, group):
+        self.agent_pos = group["robot/agent_pos"][()]
+        self.actions = group["robot/actions"][()]
 
 
 def _as_uint8(x: torch.Tensor) -> np.ndarray:
@@ -95,7 +105,7 @@ def test_conversion_round_trip():
 def test_goal_generator_items_without_jitter(path):
     d = GoalGeneratorDataset(path, "val")
     assert not d.augment and len(d) == 1 * (200 - 10)
-    human, robot, joints = _stored(path, "val")
+    human, robot, vec = _stored(path, "val")
     item = d[57]  # demo 0, t = 57
     assert int(item["t"]) == 57 and int(item["demo"]) == 0
     for key, shape in {"human_t": 3, "human_tk": 3, "robot_t": 3, "target": 3, "input": 9}.items():
@@ -108,7 +118,7 @@ def test_goal_generator_items_without_jitter(path):
     assert torch.equal(
         item["input"], torch.cat([item["human_t"], item["robot_t"], item["human_tk"]])
     )
-    np.testing.assert_array_equal(item["joints_t"].numpy(), joints[57])
+    np.testing.assert_array_equal(item["agent_pos_t"].numpy(), vec.agent_pos[57])
     assert d.in_channels == 9
 
 
@@ -157,7 +167,7 @@ def test_inverse_model_items_and_centre_crop(path):
     d = InverseModelDataset(path, "val")
     side = round(0.85 * SIZE)
     assert d.crop_size == side and len(d) == 199
-    _, robot, joints = _stored(path, "val")
+    _, robot, vec = _stored(path, "val")
     item = d[10]
     assert item["robot_t"].shape == (3, side, side) and item["input"].shape == (6, side, side)
     lo = (SIZE - side) // 2
@@ -167,8 +177,8 @@ def test_inverse_model_items_and_centre_crop(path):
     np.testing.assert_array_equal(
         _as_uint8(item["robot_tk"])[0], robot[11, lo : lo + side, lo : lo + side]
     )
-    np.testing.assert_array_equal(item["target"].numpy(), joints[11])
-    np.testing.assert_array_equal(item["joints_t"].numpy(), joints[10])
+    np.testing.assert_array_equal(item["target"].numpy(), vec.actions[11])
+    np.testing.assert_array_equal(item["agent_pos_t"].numpy(), vec.agent_pos[10])
     assert item["target"].dtype == torch.float32
 
 
@@ -176,7 +186,7 @@ def test_inverse_model_random_crop_is_shared_and_varies(path):
     torch.manual_seed(3)
     d = InverseModelDataset(path, "train", k=5, with_gripper=False)
     assert len(d) == 2 * 195
-    _, robot, joints = _stored(path, "train", 0)
+    _, robot, vec = _stored(path, "train", 0)
     offsets = set()
     for _ in range(6):
         item = d[30]
@@ -185,7 +195,7 @@ def test_inverse_model_random_crop_is_shared_and_varies(path):
         assert a == b
         offsets.add(a)
         assert item["target"].shape == (14,)
-        np.testing.assert_array_equal(item["target"].numpy(), joints[35, :14])
+        np.testing.assert_array_equal(item["target"].numpy(), vec.actions[35, :14])
     assert len(offsets) > 1
     full = InverseModelDataset(path, "train", crop=1.0)
     assert full[0]["robot_t"].shape == (3, SIZE, SIZE)
@@ -196,7 +206,7 @@ def test_end_to_end_items(path):
     torch.manual_seed(1)
     d = EndToEndDataset(path, "train")
     assert len(d) == 2 * 199
-    human, robot, joints = _stored(path, "train", 0)
+    human, robot, vec = _stored(path, "train", 0)
     item = d[100]
     side = round(0.85 * SIZE)
     assert item["human"].shape == (15, side, side) and item["robot_t"].shape == (3, side, side)
@@ -205,8 +215,8 @@ def test_end_to_end_items(path):
     offset = _find_crop(robot[100], _as_uint8(item["robot_t"])[0])
     for j, t in enumerate(range(98, 103)):
         assert _find_crop(human[t], crops[j]) == offset
-    np.testing.assert_array_equal(item["target"].numpy(), joints[101])
-    np.testing.assert_array_equal(item["joints_t"].numpy(), joints[100])
+    np.testing.assert_array_equal(item["target"].numpy(), vec.actions[101])
+    np.testing.assert_array_equal(item["agent_pos_t"].numpy(), vec.agent_pos[100])
 
 
 # ---------------------------------------------------------------------------- loading
@@ -226,7 +236,7 @@ def test_dataloader_with_workers(path, cls):
     d[0]
     assert d._file is not None
     clone = pickle.loads(pickle.dumps(d))  # the handle is not pickled; the copy reopens
-    assert clone._file is None and torch.equal(clone[3]["joints_t"], d[3]["joints_t"])
+    assert clone._file is None and torch.equal(clone[3]["agent_pos_t"], d[3]["agent_pos_t"])
     d.close()
 
 

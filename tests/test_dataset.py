@@ -88,9 +88,9 @@ def test_layout_and_file_attributes(small):
         assert a["format_version"] == dataset.FORMAT_VERSION and a["complete"]
         assert a["package_version"] == baxter_imitate.__version__
         assert a["mujoco_version"] == mujoco.__version__
-        assert a["env_id"] == "BaxterImitate/Pour-v0"
+        assert a["env_id"] == "BaxterImitate/Pour-v1"
         assert json.loads(a["env_kwargs"])["image_size"] == SIZE
-        assert json.loads(a["env_args"])["env_name"] == "BaxterImitate/Pour-v0"
+        assert json.loads(a["env_args"])["env_name"] == "BaxterImitate/Pour-v1"
         assert a["image_size"] == SIZE and a["n_steps"] == 200 and a["seed"] == 7
         assert json.loads(a["splits"]) == COUNTS and a["total"] == 4
         assert json.loads(a["object_sets"]) == {"train": "train", "val": "train", "test": "novel"}
@@ -110,11 +110,11 @@ def test_layout_and_file_attributes(small):
                     assert images.shape == (200, SIZE, SIZE, 3) and images.dtype == np.uint8
                     assert images.chunks == (1, SIZE, SIZE, 3)
                     assert images.compression == "gzip"
-                assert demo["robot/joints"].shape == (200, 16)
-                assert demo["robot/joints"].dtype == np.float32
+                for key in ("robot/agent_pos", "robot/actions"):
+                    assert demo[key].shape == (200, 16) and demo[key].dtype == np.float32
                 assert demo["human/time_warp"].shape == (200,)
                 raw = int(demo.attrs["robot_raw_length"])
-                assert demo["robot/raw_joints"].shape == (raw, 16)
+                assert demo["robot/raw_agent_pos"].shape == (raw, 16)
                 assert demo.attrs["robot_record_hz"] == 20  # two frames per control step
                 assert demo["robot/raw_actions"].shape == ((raw - 1) // 2, 16)
                 assert raw == 2 * len(demo["robot/raw_actions"]) + 1
@@ -132,7 +132,7 @@ def test_demos_are_successful_and_within_limits(small):
     with h5py.File(small, "r") as f:
         for split in COUNTS:
             for name, demo in f["data"][split].items():
-                joints = demo["robot/joints"][()]
+                joints = demo["robot/agent_pos"][()]
                 assert np.all(joints >= lo) and np.all(joints <= hi), name
                 assert np.all(np.isfinite(joints))
                 assert json.loads(demo.attrs["robot_success"])["is_success"]
@@ -140,7 +140,7 @@ def test_demos_are_successful_and_within_limits(small):
                 raw = int(demo.attrs["robot_raw_length"])
                 assert idx[0] == 0 and idx[-1] == raw - 1
                 assert raw > 200 and np.all(np.diff(idx) > 0)  # a true subsample: no repeats
-                assert np.array_equal(joints, demo["robot/raw_joints"][()][idx])
+                assert np.array_equal(joints, demo["robot/raw_agent_pos"][()][idx])
                 np.testing.assert_allclose(demo["robot/time"][()], idx / 20.0)
                 assert np.all(np.diff(demo["human/time_warp"][()]) >= 0)
                 assert demo.attrs["human_raw_length"] > 0
@@ -163,7 +163,7 @@ def test_human_and_robot_share_one_task_configuration(small):
         demo = f["data/train/demo_0"]
         config = TaskConfig.from_json(demo.attrs["config"])
         human_video = demo["human/images"][()]
-        joints0 = demo["robot/joints"][0]
+        joints0 = demo["robot/agent_pos"][0]
         seeds = int(demo.attrs["config_seed"]), int(demo.attrs["demo_seed"])
         attempt = int(demo.attrs["attempt"])
     assert dataset.demo_seeds(7, "train", 0, attempt) == seeds
@@ -174,11 +174,34 @@ def test_human_and_robot_share_one_task_configuration(small):
     )
     np.testing.assert_array_equal(np.asarray(replay.video), human_video)
     # and so does the environment, given the demo's configuration and demo seed
-    env = gym.make("BaxterImitate/Pour-v0", image_size=SIZE)
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
     obs, info = env.reset(options={"task_config": config, "demo_seed": seeds[1]})
-    env.close()
     np.testing.assert_array_equal(info["human_demo"], human_video)
     np.testing.assert_array_equal(obs["agent_pos"], joints0)
+    # replay_options gives the same episode with the stored video, nothing re-rendered
+    obs2, info2 = env.reset(options=dataset.replay_options(small, "train", 0))
+    env.close()
+    np.testing.assert_array_equal(info2["human_demo"], human_video)
+    np.testing.assert_array_equal(obs2["pixels"]["head"], obs["pixels"]["head"])
+    with pytest.raises(ValueError, match="image_size is 32"):
+        gym.make("BaxterImitate/Pour-v1", image_size=32).reset(
+            options=dataset.replay_options(small, "train", 0)
+        )
+
+
+def test_action_labels_carry_the_gripper_commands(small):
+    with h5py.File(small, "r") as f:
+        for demo in f["data/train"].values():
+            config = TaskConfig.from_json(demo.attrs["config"])
+            acting = 14 + robot.ARMS.index(config.arm)
+            actions, obs = demo["robot/actions"][()], demo["robot/agent_pos"][()]
+            raw = demo["robot/raw_actions"][()]
+            np.testing.assert_array_equal(actions[:, :14], obs[:, :14])
+            # pouring holds the cup throughout: the command is closed, the opening is not
+            assert np.all(actions[:, acting] == 0.0) and np.all(obs[:, acting] > 0.3)
+            assert set(np.unique(actions[:, 14:])) <= set(np.unique(raw[:, 14:]))
+            idle = 14 + 1 - robot.ARMS.index(config.arm)
+            assert np.all(actions[:, idle] == 1.0)
 
 
 def test_test_split_draws_fresh_seeds_and_novel_objects(small):
@@ -315,7 +338,7 @@ def test_parts_of_other_settings_are_refused(tmp_path):
 def test_cli_info(small, capsys):
     assert main(["dataset", "info", str(small)]) == 0
     text = capsys.readouterr().out
-    for word in ("pour", "BaxterImitate/Pour-v0", "train", "val", "test", "novel"):
+    for word in ("pour", "BaxterImitate/Pour-v1", "train", "val", "test", "novel"):
         assert word in text
     assert "(200, 64, 64, 3)" in text and "MuJoCo" in text and "MB per demo" in text
 
@@ -354,7 +377,7 @@ def test_error_wrong_format_version(small, tmp_path):
     shutil.copy(small, bad)
     with h5py.File(bad, "a") as f:
         f.attrs["format_version"] = 99
-    with pytest.raises(DatasetError, match="format version 99.*reads format version 1"):
+    with pytest.raises(DatasetError, match="format version 99.*reads format version 2"):
         dataset.open_dataset(bad)
 
 
