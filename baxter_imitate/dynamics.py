@@ -16,8 +16,9 @@ Version 1 (``Pour-v1``, ``Place-v1``): Baxter's published joint speed limits are
 (:attr:`Dynamics.speed_limited`): the servo set-point slews toward the action's target at
 no more than :data:`baxter_imitate.robot.VELOCITY_LIMITS` (the way Baxter's joint position
 mode moves at a speed ratio); the start posture takes one wrist branch
-(:attr:`Dynamics.canonical_wrist`); and the solver settings are cheaper (see
-:data:`DYNAMICS` for the figures each change bought).
+(:attr:`Dynamics.canonical_wrist`); and the physics is cheaper: a 5 ms step (20 substeps
+a control step) with MuJoCo's constraint islands and midphase off (see :data:`DYNAMICS`
+for what each change bought).
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ class Dynamics:
         iterations: constraint solver iterations.
         ls_iterations: line-search iterations of the solver.
         tolerance: solver tolerance (MuJoCo ``opt.tolerance``).
+        disabled: MuJoCo features switched off (names of ``mjtDisableBit`` without the
+            ``mjDSBL_`` prefix, lower case).
         speed_limited: whether the servo set-points slew toward the action at no more than
             Baxter's published joint velocity limits.
         canonical_wrist: whether the start posture is put on the wrist branch with
@@ -55,6 +58,7 @@ class Dynamics:
     iterations: int = 100
     ls_iterations: int = 50
     tolerance: float = 1e-8
+    disabled: tuple[str, ...] = ()
     speed_limited: bool = False
     canonical_wrist: bool = False
 
@@ -85,11 +89,27 @@ class Dynamics:
         option.iterations = self.iterations
         option.ls_iterations = self.ls_iterations
         option.tolerance = self.tolerance
+        for name in self.disabled:
+            option.disableflags |= int(getattr(mujoco.mjtDisableBit, f"mjDSBL_{name.upper()}"))
 
 
 DYNAMICS = {
     0: Dynamics(version=0),
-    1: Dynamics(version=1, speed_limited=True, canonical_wrist=True),
+    # v1's solver settings, measured on 24 pouring episodes (the expert, side by side with
+    # v0's, one core): a 5 ms step (20 substeps; 4 ms would not split a control step into
+    # the dataset's two 20 Hz frames) bought 2.51x the physics steps/s; turning off
+    # constraint islands and the midphase (no gain for one arm, a cup and ~20 beads)
+    # another 1.16x, 2.91x in all; the expert poured 24/24, every bead landing, as on v0
+    # (beads sink up to 6 mm into surfaces, against 1 mm). Pyramidal cones (0.93x, beads
+    # slipped out of the tilted cup), CG (0.81x) and 20 solver iterations (the grip
+    # slipped: 4/20 pours) were measured and rejected.
+    1: Dynamics(
+        version=1,
+        timestep=0.005,
+        disabled=("island", "midphase"),
+        speed_limited=True,
+        canonical_wrist=True,
+    ),
 }
 LATEST_VERSION = max(DYNAMICS)
 

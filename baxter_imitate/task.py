@@ -13,10 +13,11 @@ left and right gripper commands in [0, 1] (0 closed, 1 open), clipped to that ra
 What the simulation does with them depends on the environment version
 (:mod:`baxter_imitate.dynamics`): the physics timestep and substeps per 10 Hz control step
 (:attr:`TaskSim.substeps`; v0: 50 of 2 ms), the solver, and, from v1 on, Baxter's joint speed
-limits: at every substep each servo's set-point moves toward the action's target by at most
-``VELOCITY_LIMITS * timestep``, so a far target is approached at the published speed (a
-target within reach of one control step still arrives within it), and the joints move no
-faster than the limits.
+limits: over each control step each servo's set-point moves in a straight line toward the
+action's target, at no more than :data:`SPEED_LIMIT_MARGIN` of
+:data:`~baxter_imitate.robot.VELOCITY_LIMITS`, so a target within reach of one step
+arrives at its end and a far one is approached at the published speed, and the joints
+move no faster than the limits (within servo transients).
 """
 
 from __future__ import annotations
@@ -37,7 +38,6 @@ SUBSTEPS = DYNAMICS[0].substeps
 __all__ = ["ACTION_DIM", "CONTROL_HZ", "DEMO_STEPS", "EPISODE_STEPS", "TaskSim", "clip_action"]
 ACTION_DIM = 16
 SPEED_LIMIT_MARGIN = 0.93  # env v1 slews the servo set-points at this fraction of the limits
-SPEED_LIMIT_RAMP = 0.04  # s: env v1's set-points reach full speed (and brake) in this time
 EPISODE_STEPS = 200  # control steps of an episode: 20 s, like the paper's 200-step demos
 DEMO_STEPS = 200  # the paper subsamples every demonstration (human and robot) to 200 steps
 
@@ -124,7 +124,6 @@ class TaskSim:
         """Return to the start state (bit-identical every time) and clear the flags."""
         mujoco.mj_copyData(self.data, self.model, self._start)
         self._setpoint = self.data.ctrl[self.scene.robot.actuator_ids].copy()
-        self._velocity = np.zeros(14)
         self.judge.reset()
         self.steps = 0
         self.judge.update(self.data)
@@ -148,36 +147,40 @@ class TaskSim:
         limited = self.dynamics.speed_limited
         baxter.set_ctrl(data, self._setpoint if limited else act[:14], act[14:])
         dt = self.model.opt.timestep
+        if limited:
+            start, velocity = self._setpoint, self._slew_velocity(act[:14])
         for substep in range(1, self.substeps + 1):
             if limited:
-                self._slew(act[:14], dt)
+                self._slew(velocity, dt)
             mujoco.mj_step(self.model, data)
             if observer is not None and substep % every == 0:
                 observer()
+        if limited:  # exactly where the straight line ends, free of rounding
+            self._setpoint = start + velocity * (self.substeps * dt)
         self.steps += 1
         self.judge.update(data)
 
-    def _slew(self, target: np.ndarray, dt: float) -> None:
-        """Move the set-point toward ``target`` at no more than the joint speed limits.
+    def _slew_velocity(self, target: np.ndarray) -> np.ndarray:
+        """The set-points' velocity for this control step: toward ``target``, within limits.
 
-        The set-point follows a trapezoidal velocity profile (accelerating at
-        :data:`SPEED_LIMIT_RAMP` seconds to full speed, and braking to stop on the target),
-        and the servo is sent the set-point plus a velocity lead of ``kv / kp`` times its
-        rate, so that its damping pulls toward the set-point's velocity rather than toward
-        rest: the joint follows the set-point closely, and no faster than it moves.
+        Each set-point moves in a straight line over the step, reaching the target at its
+        end when the published speed allows it, else moving at that speed.
         """
-        error = target - self._setpoint
-        accel = self._max_speed / SPEED_LIMIT_RAMP
-        wanted = np.sign(error) * np.minimum(self._max_speed, np.sqrt(2.0 * accel * np.abs(error)))
-        velocity = np.clip(wanted, self._velocity - accel * dt, self._velocity + accel * dt)
-        step = velocity * dt
-        arrived = np.abs(step) >= np.abs(error)
-        step = np.where(arrived, error, step)
-        self._velocity = np.where(arrived, 0.0, velocity)
-        self._setpoint = self._setpoint + step
-        ctrl = self._setpoint + self._lead * self._velocity
+        period = self.substeps * self.model.opt.timestep
+        reach = self._max_speed * period
+        return np.clip(target - self._setpoint, -reach, reach) / period
+
+    def _slew(self, velocity: np.ndarray, dt: float) -> None:
+        """Advance the set-points one substep and command the servos.
+
+        The servo is sent the set-point plus a velocity lead of ``kv / kp`` times its
+        rate, so that its damping pulls toward the set-point's velocity rather than toward
+        rest: the joint follows the moving set-point without the servo's lag.
+        """
+        self._setpoint = self._setpoint + velocity * dt
         lo, hi = robot.ARM_JOINT_LIMITS.T
-        self.data.ctrl[self.scene.robot.actuator_ids] = np.clip(ctrl, lo, hi)
+        ctrl = np.clip(self._setpoint + self._lead * velocity, lo, hi)
+        self.data.ctrl[self.scene.robot.actuator_ids] = ctrl
 
     def agent_pos(self) -> np.ndarray:
         """The proprioceptive state: 14 joint angles, then left/right opening in [0, 1].

@@ -31,6 +31,7 @@ import numpy as np
 from baxter_imitate import props, success
 from baxter_imitate.config import TASKS, sample_task_config
 from baxter_imitate.doctor import versions
+from baxter_imitate.dynamics import DYNAMICS, LATEST_VERSION
 from baxter_imitate.experts.robot import ScriptedRobotExpert, planned_clearance
 from baxter_imitate.props import object_set_names
 from baxter_imitate.task import TaskSim
@@ -61,10 +62,10 @@ def _robot_bodies(model: mujoco.MjModel) -> set[int]:
     return out
 
 
-def run_episode(task: str, object_set: str, seed: int) -> dict:
+def run_episode(task: str, object_set: str, seed: int, version: int = LATEST_VERSION) -> dict:
     """Plan and simulate one episode; return its flags and diagnostics as a JSON-ready dict."""
     config = sample_task_config(task, np.random.default_rng(seed), object_set)
-    sim = TaskSim(config)
+    sim = TaskSim(config, version)
     model, data, scene = sim.model, sim.data, sim.scene
     expert = ScriptedRobotExpert(sim)
     start = time.perf_counter()
@@ -131,7 +132,7 @@ def run_episode(task: str, object_set: str, seed: int) -> dict:
     return out
 
 
-def _run(args: tuple[str, str, int]) -> dict:
+def _run(args: tuple[str, str, int, int]) -> dict:
     return run_episode(*args)
 
 
@@ -182,6 +183,13 @@ def main(argv=None) -> int:
     parser.add_argument("--episodes", type=int, default=100, help="seeds 0 .. N-1 per group")
     parser.add_argument("--jobs", type=int, default=1, help="worker processes")
     parser.add_argument("--json", help="write the summary and every episode to this file")
+    parser.add_argument(
+        "--env-version",
+        type=int,
+        default=LATEST_VERSION,
+        choices=sorted(DYNAMICS),
+        help="environment version whose dynamics the episodes run in (default the newest)",
+    )
     args = parser.parse_args(argv)
     for name in args.object_sets:
         if name not in object_set_names():
@@ -192,7 +200,13 @@ def main(argv=None) -> int:
         f"baxter-imitate {vers['baxter-imitate']}, mujoco {vers['mujoco']}, "
         f"numpy {vers['numpy']}, python {vers['python']}, {platform.machine()}"
     )
-    jobs = [(t, o, s) for t in args.tasks for o in args.object_sets for s in range(args.episodes)]
+    print(f"env version {args.env_version}")
+    jobs = [
+        (t, o, s, args.env_version)
+        for t in args.tasks
+        for o in args.object_sets
+        for s in range(args.episodes)
+    ]
     start = time.perf_counter()
     if args.jobs > 1:
         with multiprocessing.Pool(args.jobs) as pool:
@@ -238,7 +252,13 @@ def main(argv=None) -> int:
     if args.json:
         with open(args.json, "w") as f:
             json.dump(
-                {"versions": vers, "wall_s": wall, "summary": summaries, "episodes": episodes},
+                {
+                    "versions": vers,
+                    "env_version": args.env_version,
+                    "wall_s": wall,
+                    "summary": summaries,
+                    "episodes": episodes,
+                },
                 f,
                 indent=1,
             )

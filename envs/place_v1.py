@@ -30,14 +30,13 @@ class PlaceEnvV1(BaxterImitateEnv):
         and the left/right gripper commands in [0, 1] (0 closes, 1 opens). Targets outside
         the published joint limits (the space's bounds) are clipped to them; NaN/inf or a
         wrong shape raise ``ValueError``. Control runs at 10 Hz: each step holds the action
-        for 0.1 s of physics (``SUBSTEPS_TEXT``). Baxter's published joint speed limits
-        (1.5 rad/s for s0-e1, 4 rad/s for w0-w2) are enforced: every physics substep, each
-        servo's set-point moves toward the action's target at no more than 0.93 of the
-        limit (accelerating to that speed in 40 ms and braking onto the target), and the
-        servo is led by the set-point's velocity so the joint follows it closely. A
-        target within reach of one step arrives within that step; a far one is
-        approached at the published speed over several steps, as Baxter's joint position
-        mode does. 200 steps (``max_episode_steps``) are 20 s.
+        for 0.1 s of physics (20 substeps of 5 ms). Baxter's published joint speed limits
+        (1.5 rad/s for s0-e1, 4 rad/s for w0-w2) are enforced: over each step, each servo's
+        set-point moves in a straight line toward the action's target at no more than
+        0.93 of the limit, and the servo is led by the set-point's velocity so the joint
+        follows it closely. A target within reach of one step arrives at its end; a far
+        one is approached at the published speed over several steps, as Baxter's joint
+        position mode does. 200 steps (``max_episode_steps``) are 20 s.
 
     Success:
         ``info["reached"]`` latches once the held object's centre has been within 5 cm
@@ -50,7 +49,8 @@ class PlaceEnvV1(BaxterImitateEnv):
     Version History:
         * v1: Baxter's joint speed limits enforced (above); the acting arm starts with
           its wrist on the neutral pose's branch (w1 >= 0) in every episode; cheaper
-          physics (SOLVER_TEXT) (baxter-imitate 0.2.0).
+          physics (a 5 ms step, constraint islands and midphase off: 2.9x the
+          physics steps/s) (baxter-imitate 0.2.0).
         * v0: initial release (baxter-imitate 0.1.0, MuJoCo 4.0.x).
     """
 

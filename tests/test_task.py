@@ -77,7 +77,7 @@ def test_v1_a_target_within_one_step_arrives_within_it():
         np.testing.assert_allclose(sim._setpoint, action[:14], atol=1e-12)
         assert np.rad2deg(np.abs(sim.agent_pos() - action)[:14]).max() < 5.0
         sim.step(action)
-        assert np.rad2deg(np.abs(sim.agent_pos() - action)[:14]).max() < 1.5
+        assert np.rad2deg(np.abs(sim.agent_pos() - action)[:14]).max() < 2.0  # servo settling
 
 
 @pytest.mark.parametrize("task", ["pour", "place"])
