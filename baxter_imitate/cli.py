@@ -7,7 +7,8 @@ Subcommands:
 * ``demo``: run the scripted expert on one episode and write a side-by-side MP4 (the human
   demonstration | the robot's first-person view, with the success flags drawn).
 * ``doctor``: check headless rendering; print the backend, versions and a frame's checksum.
-* ``generate``: write the paired human/robot dataset of a task (see :mod:`baxter_imitate.dataset`).
+* ``generate``: write the paired human/robot dataset of a task
+  (see :mod:`baxter_imitate.data.dataset`).
 * ``dataset info`` / ``dataset show``: describe a dataset file; draw a demo's contact sheet.
 """
 
@@ -33,9 +34,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     import baxter_imitate
-    from baxter_imitate.experts.robot import ScriptedRobotExpert
-    from baxter_imitate.rollout import run_episode
-    from baxter_imitate.video import write_mp4
+    from baxter_imitate.evaluation.rollout import run_episode
+    from baxter_imitate.evaluation.video import write_mp4
+    from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
 
     gym.register_envs(baxter_imitate)
     env_id = {"pour": "BaxterImitate/Pour-v0", "place": "BaxterImitate/Place-v0"}[args.task]
@@ -94,7 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=int, default=128)
     p.set_defaults(func=_cmd_doctor)
 
-    from baxter_imitate import dataset
+    from baxter_imitate.data import dataset
 
     dataset.add_cli(sub)  # generate, dataset info, dataset show
     return parser

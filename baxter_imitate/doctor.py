@@ -32,10 +32,10 @@ def run(size: int = 128) -> int:
     """Print versions, the OpenGL backend and a rendered head frame's checksum; 0 if all works."""
     import numpy as np
 
-    from baxter_imitate.config import sample_task_config
-    from baxter_imitate.grasping import initial_state
-    from baxter_imitate.rendering import Renderer, RenderingError, select_backend
-    from baxter_imitate.scene import compose_scene
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.tasks.grasping import initial_state
+    from baxter_imitate.world.rendering import Renderer, RenderingError, select_backend
+    from baxter_imitate.world.scene import compose_scene
 
     for name, version in versions().items():
         print(f"{name:>24}: {version}")

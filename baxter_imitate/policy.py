@@ -3,7 +3,7 @@
 A policy imitates one third-person human video: :meth:`Policy.reset` hands it the video and
 the first observation of an episode, :meth:`Policy.act` maps each observation to an action
 (14 absolute joint targets in radians, then left/right gripper commands in [0, 1]; see
-:mod:`baxter_imitate.task`). Policies that read more than a real robot could (the task
+:mod:`baxter_imitate.tasks.sim`). Policies that read more than a real robot could (the task
 configuration, the simulator state) set ``privileged = True`` so benchmark tables can mark
 them as oracles.
 """

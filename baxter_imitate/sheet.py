@@ -64,10 +64,10 @@ def scene_sheet(
     task: str = "pour", seed: int = 0, object_set: str = "train", size: int = 256
 ) -> np.ndarray:
     """Render a sampled scene from both cameras, robot acting and human acting (2x2 sheet)."""
-    from baxter_imitate.config import sample_task_config
-    from baxter_imitate.grasping import initial_state
-    from baxter_imitate.rendering import Renderer
-    from baxter_imitate.scene import CAMERAS, compose_scene
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.tasks.grasping import initial_state
+    from baxter_imitate.world.rendering import Renderer
+    from baxter_imitate.world.scene import CAMERAS, compose_scene
 
     config = sample_task_config(task, np.random.default_rng(seed), object_set)
     views = []

@@ -192,7 +192,7 @@ class BaxterImitateEnvironment(dm_env.Environment):
         """Start an episode in a given task configuration, e.g. to replay a saved one.
 
         Args:
-            task_config: a :class:`~baxter_imitate.config.TaskConfig`, its ``to_dict()`` or
+            task_config: a :class:`~baxter_imitate.tasks.config.TaskConfig`, its ``to_dict()`` or
                 its ``to_json()`` (e.g. ``environment.task_config`` of an earlier episode, or
                 a dataset demo's ``config`` attribute).
             demo_seed: fixes the human demonstrator's pace: a dataset demo's ``demo_seed``
@@ -264,7 +264,7 @@ class BaxterImitateEnvironment(dm_env.Environment):
 
     @property
     def task_config(self):
-        """The current episode's :class:`~baxter_imitate.config.TaskConfig` (``None`` before)."""
+        """The episode's :class:`~baxter_imitate.tasks.config.TaskConfig` (``None`` before)."""
         return self._task_config
 
     @property
@@ -329,7 +329,7 @@ def _dm_control_mujoco():
     GLFW first when unset); choosing baxter-imitate's headless backend before makes
     ``physics.render()`` use the same one as the observations.
     """
-    from baxter_imitate.rendering import RenderingError, select_backend
+    from baxter_imitate.world.rendering import RenderingError, select_backend
 
     try:
         select_backend()

@@ -5,7 +5,7 @@
    minute per worker (wall clock in the worker and CPU seconds per demo), the file size per
    demo, and the extrapolated wall time of the paper-sized file (289 demos: 230/29/30).
 2. Loading: DataLoader samples per second for each dataset class of
-   :mod:`baxter_imitate.data` on the largest file, ``--batch-size`` 32, with 0 and
+   :mod:`baxter_imitate.data.loaders` on the largest file, ``--batch-size`` 32, with 0 and
    ``--loader-workers`` worker processes.
 
 The target is the full pouring file (289 demos at 128x128) in under 15 minutes on a 2-core
@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from baxter_imitate import dataset
+from baxter_imitate.data import dataset
 from baxter_imitate.doctor import versions
 
 PAPER_DEMOS = sum(dataset.DEFAULT_COUNTS.values())
@@ -70,7 +70,7 @@ def bench_loading(path: str, loader_workers: int, batch_size: int, seconds: floa
     import torch
     from torch.utils.data import DataLoader
 
-    from baxter_imitate import data
+    from baxter_imitate.data import loaders as data
 
     torch.set_num_threads(1)
     rows = []

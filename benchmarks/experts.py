@@ -1,9 +1,9 @@
 """Success rates of the scripted robot expert, per task and object set (pure physics).
 
-Runs :class:`~baxter_imitate.experts.robot.ScriptedRobotExpert`'s trajectory on seeds
+Runs :class:`~baxter_imitate.tasks.experts.robot.ScriptedRobotExpert`'s trajectory on seeds
 ``0 .. N-1`` of every requested task and object set (each episode's world is
 ``sample_task_config(task, np.random.default_rng(seed), object_set)``), for the planned
-number of steps (the plan, then :data:`~baxter_imitate.experts.robot.SETTLE_TIME` of
+number of steps (the plan, then :data:`~baxter_imitate.tasks.experts.robot.SETTLE_TIME` of
 holding still; never more than the environments' 200), and prints a table of the latched
 success flags with counts, 95 % Wilson intervals and the mean fraction of beads that ended
 in the target cup, the smallest planned clearance of the acting arm from the table and
@@ -28,13 +28,14 @@ import time
 import mujoco
 import numpy as np
 
-from baxter_imitate import props, success
-from baxter_imitate.config import TASKS, sample_task_config
 from baxter_imitate.doctor import versions
-from baxter_imitate.dynamics import DYNAMICS, LATEST_VERSION
-from baxter_imitate.experts.robot import ScriptedRobotExpert, planned_clearance
-from baxter_imitate.props import object_set_names
-from baxter_imitate.task import TaskSim
+from baxter_imitate.tasks import success
+from baxter_imitate.tasks.config import TASKS, sample_task_config
+from baxter_imitate.tasks.dynamics import DYNAMICS, LATEST_VERSION
+from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert, planned_clearance
+from baxter_imitate.tasks.sim import TaskSim
+from baxter_imitate.world import props
+from baxter_imitate.world.props import object_set_names
 
 FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
 

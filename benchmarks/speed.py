@@ -33,7 +33,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from baxter_imitate.doctor import versions  # noqa: E402
-from baxter_imitate.rendering import Renderer, select_backend  # noqa: E402
+from baxter_imitate.world.rendering import Renderer, select_backend  # noqa: E402
 
 BARE_XML = """
 <mujoco>
@@ -94,9 +94,9 @@ def render_rates(model, data, seconds: float) -> dict[str, float]:
 
 def composed_scene():
     """The benchmark's composed scene: pouring, robot acting, cup with beads in the hand."""
-    from baxter_imitate.config import sample_task_config
-    from baxter_imitate.grasping import initial_state
-    from baxter_imitate.scene import compose_scene
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.tasks.grasping import initial_state
+    from baxter_imitate.world.scene import compose_scene
 
     scene = compose_scene(sample_task_config("pour", np.random.default_rng(0)))
     return scene, initial_state(scene)

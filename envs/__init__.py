@@ -14,7 +14,7 @@ from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
 from baxter_imitate.envs.pour_v1 import PourEnvV1
 
-from baxter_imitate.task import EPISODE_STEPS as MAX_EPISODE_STEPS  # 20 s at 10 Hz
+from baxter_imitate.tasks.sim import EPISODE_STEPS as MAX_EPISODE_STEPS  # 20 s at 10 Hz
 
 ENVS = {
     "BaxterImitate/Pour-v0": "baxter_imitate.envs.pour_v0:PourEnv",

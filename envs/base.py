@@ -2,9 +2,9 @@
 
 Subclasses fix the task and write its docstring (Description, Observation Space, Action
 Space, Success, Version History); all behaviour lives here and in the core modules it
-wraps: :class:`baxter_imitate.task.TaskSim` (physics and success), the scripted human
-demonstrator (:func:`baxter_imitate.experts.human.record_human_demo`) and the offscreen
-:class:`baxter_imitate.rendering.Renderer`.
+wraps: :class:`baxter_imitate.tasks.sim.TaskSim` (physics and success), the scripted human
+demonstrator (:func:`baxter_imitate.tasks.experts.human.record_human_demo`) and the offscreen
+:class:`baxter_imitate.world.rendering.Renderer`.
 """
 
 from __future__ import annotations
@@ -17,14 +17,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from baxter_imitate import robot
-from baxter_imitate.config import TaskConfig, sample_task_config
-from baxter_imitate.demo_cache import DemoCache
-from baxter_imitate.dynamics import LATEST_VERSION, dynamics
-from baxter_imitate.props import object_set_names
-from baxter_imitate.rendering import Renderer
-from baxter_imitate.scene import CAMERAS
-from baxter_imitate.task import CONTROL_HZ, TaskSim
+from baxter_imitate.data.demo_cache import DemoCache
+from baxter_imitate.tasks.config import TaskConfig, sample_task_config
+from baxter_imitate.tasks.dynamics import LATEST_VERSION, dynamics
+from baxter_imitate.tasks.sim import CONTROL_HZ, TaskSim
+from baxter_imitate.world import robot
+from baxter_imitate.world.props import object_set_names
+from baxter_imitate.world.rendering import Renderer
+from baxter_imitate.world.scene import CAMERAS
 
 RENDER_SIZE = 480  # side of the render_mode="rgb_array" view
 DEMO_CACHE_SIZE = 8  # human demos kept per process (about 10 MB each at 128x128)
@@ -45,7 +45,7 @@ def _human_demo(
     The process keeps the last :data:`DEMO_CACHE_SIZE` demos; ``disk`` (opt-in) keeps
     every video it has seen, across processes and runs.
     """
-    from baxter_imitate.experts.human import seeded_human_demo
+    from baxter_imitate.tasks.experts.human import seeded_human_demo
 
     key = (config.to_json(), int(demo_seed), int(image_size), int(version))
     if key in _demo_cache:
@@ -99,7 +99,7 @@ class BaxterImitateEnv(gym.Env):
         object_set: ``"train"`` or ``"novel"``: where reset draws its objects from.
         render_mode: ``None`` or ``"rgb_array"`` (a 480x480 ``pretty`` head view).
         demo_cache: a folder in which to keep the human demo videos across runs (opt-in,
-            :mod:`baxter_imitate.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``
+            :mod:`baxter_imitate.data.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``
             environment variable, else none): a reset of an episode seen before then skips
             recording the person, with byte-identical videos.
 
@@ -168,7 +168,7 @@ class BaxterImitateEnv(gym.Env):
         ``options={"human_demo": video}`` uses a given video (a ``(200, S, S, 3)`` uint8
         array, ``S`` the env's ``image_size``) rather than recording one: a dataset demo's
         ``human/images`` with its ``config`` replays that episode without re-rendering
-        (:func:`baxter_imitate.dataset.replay_options` gathers all three).
+        (:func:`baxter_imitate.data.dataset.replay_options` gathers all three).
         """
         super().reset(seed=seed)
         options = dict(options or {})
@@ -250,7 +250,7 @@ class BaxterImitateEnv(gym.Env):
 
     # ------------------------------------------------------------------ helpers
     def _check_video(self, video) -> np.ndarray:
-        from baxter_imitate.task import DEMO_STEPS
+        from baxter_imitate.tasks.sim import DEMO_STEPS
 
         arr = np.asarray(video)
         want = (DEMO_STEPS, self.image_size, self.image_size, 3)

@@ -37,7 +37,7 @@ class PlaceEnv(BaxterImitateEnv):
         (horizontally) of the box centre while above the box's rim; ``info["dropped"]``
         latches once the released object (touching neither finger) has come to rest inside
         the box with its centre within 5 cm (horizontally) of the box centre;
-        ``info["is_success"] = dropped``. Thresholds: :mod:`baxter_imitate.success`.
+        ``info["is_success"] = dropped``. Thresholds: :mod:`baxter_imitate.tasks.success`.
         Reward: ``float(is_success)``; no termination.
 
     Version History:

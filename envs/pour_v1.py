@@ -44,7 +44,7 @@ class PourEnvV1(BaxterImitateEnv):
         latches once the held cup is tilted past 90 degrees from upright while its mouth is
         within those 5 cm; ``info["is_success"] = poured``; ``info["beads_in_target"]`` is
         the fraction of beads resting inside the target cup. Thresholds:
-        :mod:`baxter_imitate.success`. Reward: ``float(is_success)``; no termination.
+        :mod:`baxter_imitate.tasks.success`. Reward: ``float(is_success)``; no termination.
 
     Version History:
         * v1: Baxter's joint speed limits enforced (above); the acting arm starts with

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import yourdfpy
 
-from baxter_imitate import robot
-from baxter_imitate.paths import asset_path
-from baxter_imitate.robot import ARM_JOINTS, Baxter
+from baxter_imitate.world import robot
+from baxter_imitate.world.paths import asset_path
+from baxter_imitate.world.robot import ARM_JOINTS, Baxter
 
 BAXTER_XML = asset_path("baxter", "baxter.xml")
 SCENE_XML = asset_path("baxter", "scene.xml")

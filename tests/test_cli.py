@@ -5,9 +5,9 @@ import pytest
 
 import baxter_imitate
 from baxter_imitate import cli
-from baxter_imitate.experts.robot import ScriptedRobotExpert
-from baxter_imitate.rollout import run_episode
-from baxter_imitate.video import write_mp4
+from baxter_imitate.evaluation.rollout import run_episode
+from baxter_imitate.evaluation.video import write_mp4
+from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
 
 gym.register_envs(baxter_imitate)
 

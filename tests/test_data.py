@@ -16,9 +16,14 @@ import pytest
 import torch
 from torch.utils.data import DataLoader
 
-from baxter_imitate import data, dataset
-from baxter_imitate.data import EndToEndDataset, GoalGeneratorDataset, InverseModelDataset
-from baxter_imitate.dataset import DatasetError
+from baxter_imitate.data import dataset
+from baxter_imitate.data import loaders as data
+from baxter_imitate.data.dataset import DatasetError
+from baxter_imitate.data.loaders import (
+    EndToEndDataset,
+    GoalGeneratorDataset,
+    InverseModelDataset,
+)
 
 SIZE = 32
 N_DEMOS = {"train": 2, "val": 1, "test": 1}

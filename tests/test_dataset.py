@@ -21,10 +21,11 @@ import h5py
 import numpy as np
 import pytest
 
-from baxter_imitate import dataset, robot
 from baxter_imitate.cli import main
-from baxter_imitate.config import TaskConfig
-from baxter_imitate.dataset import DatasetError
+from baxter_imitate.data import dataset
+from baxter_imitate.data.dataset import DatasetError
+from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.world import robot
 
 SIZE = 64
 COUNTS = {"train": 2, "val": 1, "test": 1}
@@ -150,8 +151,8 @@ def test_demos_are_successful_and_within_limits(small):
 
 
 def test_human_and_robot_share_one_task_configuration(small):
-    from baxter_imitate.experts.human import record_human_demo
-    from baxter_imitate.task import TaskSim
+    from baxter_imitate.tasks.experts.human import record_human_demo
+    from baxter_imitate.tasks.sim import TaskSim
 
     with h5py.File(small, "r") as f:
         for split in COUNTS:
@@ -437,7 +438,7 @@ def test_seeds_and_subsampling():
 
 
 def test_the_dataset_and_the_envs_agree_on_the_demo_length():
-    from baxter_imitate import dataset
-    from baxter_imitate.task import DEMO_STEPS
+    from baxter_imitate.data import dataset
+    from baxter_imitate.tasks.sim import DEMO_STEPS
 
     assert dataset.N_STEPS == DEMO_STEPS

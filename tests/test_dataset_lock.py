@@ -21,14 +21,14 @@ from pathlib import Path
 import h5py
 import pytest
 
-from baxter_imitate import dataset, locking
 from baxter_imitate.cli import main
-from baxter_imitate.locking import LockedError, WriterLock, lock_path
+from baxter_imitate.data import dataset, locking
+from baxter_imitate.data.locking import LockedError, WriterLock, lock_path
 
 ARGS = ["--task", "place", "--n-train", "3", "--n-val", "0", "--n-test", "0"]
 ARGS += ["--image-size", "32", "--workers", "1", "--no-progress"]
 HOLD = (
-    "import sys\nfrom baxter_imitate.locking import WriterLock\n"
+    "import sys\nfrom baxter_imitate.data.locking import WriterLock\n"
     "with WriterLock(sys.argv[1]):\n    print('locked', flush=True)\n    sys.stdin.read()\n"
 )
 

@@ -4,7 +4,7 @@ import pytest
 from baxter_imitate.envs import base
 
 import baxter_imitate
-from baxter_imitate.demo_cache import DemoCache
+from baxter_imitate.data.demo_cache import DemoCache
 
 gym.register_envs(baxter_imitate)
 
@@ -21,7 +21,7 @@ def test_disk_cache_serves_identical_videos_without_recording(tmp_path, monkeypa
     recorded = _fresh_reset(tmp_path)
     entries = list(tmp_path.glob("*/*.npz"))
     assert len(entries) == 1
-    import baxter_imitate.experts.human as human_expert
+    import baxter_imitate.tasks.experts.human as human_expert
 
     def must_not_record(*args, **kwargs):
         raise AssertionError("the cached demo was recorded again")
@@ -39,7 +39,7 @@ def test_damaged_or_stale_entries_are_ignored_and_rewritten(tmp_path, monkeypatc
     assert DemoCache(tmp_path).get(_key_of(entry, tmp_path)) is not None  # rewritten whole
 
     # another package version is another key: the old entry is never served
-    import baxter_imitate.demo_cache as dc
+    import baxter_imitate.data.demo_cache as dc
 
     monkeypatch.setattr(dc, "_versions", lambda: {"baxter_imitate": "9.9", "mujoco": "9.9"})
     _fresh_reset(tmp_path)

@@ -7,8 +7,8 @@ from baxter_imitate.envs import ENVS
 from gymnasium.utils.env_checker import check_env
 
 import baxter_imitate
-from baxter_imitate import success
-from baxter_imitate.config import TaskConfig
+from baxter_imitate.tasks import success
+from baxter_imitate.tasks.config import TaskConfig
 
 gym.register_envs(baxter_imitate)
 ENV_IDS = sorted(env_id for env_id in gym.registry if env_id.startswith("BaxterImitate/"))

@@ -9,8 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from baxter_imitate import collision, human, kinematics
-from baxter_imitate.paths import asset_path
+from baxter_imitate.world import collision, human, kinematics
+from baxter_imitate.world.paths import asset_path
 
 PREFIX = "human/"
 STANCE_X = 1.4  # the human's root in the test scene: across the table, facing -x
@@ -452,8 +452,8 @@ def _table_scene(height: float):
     """The benchmark's human-acting scene (real stance and table) with a given stature."""
     import dataclasses
 
-    from baxter_imitate.config import sample_task_config
-    from baxter_imitate.scene import compose_scene
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.world.scene import compose_scene
 
     config = sample_task_config("place", np.random.default_rng(0)).with_actor("human")
     config = dataclasses.replace(config, human=dataclasses.replace(config.human, height=height))
@@ -466,7 +466,7 @@ def _table_scene(height: float):
 @pytest.mark.parametrize("height", [1.60, 1.75, 1.90])
 def test_side_grasps_over_the_table_keep_the_trunk_nearly_upright(height):
     """Holding an upright object anywhere in the object region, just above the table."""
-    from baxter_imitate import workspace
+    from baxter_imitate.world import workspace
 
     model, data = _table_scene(height)
     for side, region in (("right", "left"), ("left", "right")):  # the hand on the objects' side

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baxter_imitate.config import sample_task_config
-from baxter_imitate.experts import human as human_expert
-from baxter_imitate.experts import plan as task_plans
-from baxter_imitate.rendering import Renderer
+from baxter_imitate.tasks.config import sample_task_config
+from baxter_imitate.tasks.experts import human as human_expert
+from baxter_imitate.tasks.experts import plan as task_plans
+from baxter_imitate.world.rendering import Renderer
 
 SIZE = 64  # small frames keep the tests fast; the default 128 is exercised once
 

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from baxter_imitate import collision, props
+from baxter_imitate.world import collision, props
 
 TIMESTEP = 0.002
 RED = (0.8, 0.15, 0.15, 1.0)

@@ -4,8 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from baxter_imitate import rendering
-from baxter_imitate.rendering import Renderer, RenderingError
+from baxter_imitate.world import rendering
+from baxter_imitate.world.rendering import Renderer, RenderingError
 
 RED_BOX_XML = """
 <mujoco>

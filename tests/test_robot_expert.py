@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baxter_imitate import robot
-from baxter_imitate.config import sample_task_config
-from baxter_imitate.experts.robot import (
+from baxter_imitate.tasks.config import sample_task_config
+from baxter_imitate.tasks.experts.robot import (
     ScriptedRobotExpert,
     plan_robot_trajectory,
     planned_clearance,
     retime,
 )
-from baxter_imitate.task import CONTROL_HZ, EPISODE_STEPS, TaskSim
+from baxter_imitate.tasks.sim import CONTROL_HZ, EPISODE_STEPS, TaskSim
+from baxter_imitate.world import robot
 
 # (task, object set, seed): every cup and place-object shape, both arms.
 EPISODES = [

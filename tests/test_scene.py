@@ -2,10 +2,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from baxter_imitate import grasping, kinematics, robot, success
-from baxter_imitate.config import TaskConfig, sample_task_config
-from baxter_imitate.rendering import Renderer
-from baxter_imitate.scene import CAMERAS, compose_scene
+from baxter_imitate.tasks import grasping, success
+from baxter_imitate.tasks.config import TaskConfig, sample_task_config
+from baxter_imitate.world import kinematics, robot
+from baxter_imitate.world.rendering import Renderer
+from baxter_imitate.world.scene import CAMERAS, compose_scene
 
 TASKS = ("pour", "place")
 
@@ -124,8 +125,10 @@ def test_held_cup_keeps_its_grip_through_a_120_degree_tilt():
     grippers = np.array([1.0, 1.0])
     grippers[robot.ARMS.index(arm)] = 0.0
     start = targets[w2]
-    for step in range(1000):  # 1 s turning the wrist roll by 120 degrees, 1 s holding
-        targets[w2] = start + np.deg2rad(120.0) * min(1.0, step / 500)
+    toward_room = 1.0 if start < 0 else -1.0  # roll the way the joint limits leave room
+    steps = int(round(1.0 / model.opt.timestep))
+    for step in range(2 * steps):  # 1 s turning the wrist roll by 120 degrees, 1 s holding
+        targets[w2] = start + toward_room * np.deg2rad(120.0) * min(1.0, step / steps)
         baxter.set_ctrl(data, targets, grippers)
         mujoco.mj_step(model, data)
     tilt = success.tilt_angle(data.xmat[scene.source_body].reshape(3, 3)[:, 2])

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from baxter_imitate import success
-from baxter_imitate.success import PlaceFlags, PourFlags
+from baxter_imitate.tasks import success
+from baxter_imitate.tasks.success import PlaceFlags, PourFlags
 
 TARGET_XY = np.array([0.7, -0.1])
 RIM_Z = 0.85

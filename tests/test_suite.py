@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from dm_env import specs, test_utils
 
-from baxter_imitate import robot, suite
+from baxter_imitate import suite
+from baxter_imitate.world import robot
 
 SIZE = 32
 

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from baxter_imitate import robot
-from baxter_imitate.config import sample_task_config
-from baxter_imitate.task import TaskSim
+from baxter_imitate.tasks.config import sample_task_config
+from baxter_imitate.tasks.sim import TaskSim
+from baxter_imitate.world import robot
 
 
 def test_observer_sees_the_state_between_control_steps():

@@ -23,12 +23,12 @@ import functools
 import mujoco
 import numpy as np
 
-from baxter_imitate import collision, human, props, workspace
-from baxter_imitate.config import TaskConfig
-from baxter_imitate.dynamics import Dynamics, dynamics
-from baxter_imitate.kinematics import look_at_quat, quat_from_yaw
-from baxter_imitate.paths import asset_path
-from baxter_imitate.robot import Baxter
+from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.tasks.dynamics import Dynamics, dynamics
+from baxter_imitate.world import collision, human, props, workspace
+from baxter_imitate.world.kinematics import look_at_quat, quat_from_yaw
+from baxter_imitate.world.paths import asset_path
+from baxter_imitate.world.robot import Baxter
 
 CAMERAS = ("head", "third_person")
 THIRD_PERSON_EYE = (0.19, 0.0, 1.68)  # Baxter's head camera, in the world frame
@@ -253,13 +253,13 @@ def compose_scene(config: TaskConfig, version: int | Dynamics | None = None) -> 
     """Compile the scene of a task configuration.
 
     The source object starts on the table at ``config.source_xy`` (with its beads inside);
-    :func:`baxter_imitate.grasping.initial_state` (robot acting) or the human expert then
+    :func:`baxter_imitate.tasks.grasping.initial_state` (robot acting) or the human expert then
     puts it in the acting hand.
 
     Args:
         config: the task configuration.
         version: the environment version whose simulation settings the model gets
-            (:mod:`baxter_imitate.dynamics`; default the newest).
+            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
 
     """
     dyn = dynamics(version)

@@ -1,6 +1,6 @@
 """Read a scene's state into the success predicates: one judge for the robot and the human.
 
-:class:`SuccessJudge` extracts what :mod:`baxter_imitate.success` needs (the source cup's
+:class:`SuccessJudge` extracts what :mod:`baxter_imitate.tasks.success` needs (the source cup's
 mouth and axis, the held object's centre and speed, the target's axis and rim, the beads)
 from a MuJoCo state after every control step and keeps the latched flags. Whether the
 source has been *released* depends on who holds it (Baxter's fingers, or the weld that
@@ -14,8 +14,9 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from baxter_imitate import props, success
-from baxter_imitate.scene import SOURCE, Scene
+from baxter_imitate.tasks import success
+from baxter_imitate.world import props
+from baxter_imitate.world.scene import SOURCE, Scene
 
 
 class SuccessJudge:

@@ -1,7 +1,7 @@
 """Grasps and episode start states: the held object in Baxter's gripper or the human's hand.
 
 One grasp convention serves the robot and the human (see ``assets/objects/README.md``,
-``assets/baxter/README.md`` and :mod:`baxter_imitate.human`): a prop is approached along its
+``assets/baxter/README.md`` and :mod:`baxter_imitate.world.human`): a prop is approached along its
 own +x axis, squeezed along its y axis at its grasp point (site ``<prop>_grasp``), and its
 axis (+z) points along the hand frame's +x. The hand frames: Baxter's ``<arm>_grip`` site
 (z = approach, fingers along y) and the human's ``human_<side>_hand`` site (z out of the
@@ -18,8 +18,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from baxter_imitate import human, kinematics, props, robot
-from baxter_imitate.scene import HUMAN_PREFIX, Scene
+from baxter_imitate.world import human, kinematics, props, robot
+from baxter_imitate.world.scene import HUMAN_PREFIX, Scene
 
 # Columns: the prop's x, y, z axes in the hand frame (approach z; prop axis along hand x).
 PROP_IN_HAND = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
@@ -121,7 +121,7 @@ def _settle(scene: Scene, data: mujoco.MjData) -> None:
 def _on_canonical_wrist(scene, data, result, grip_pos, grip_quat) -> kinematics.IKResult:
     """The start IK solution moved to the neutral wrist branch, re-solved to the exact pose.
 
-    The wrist flip of :func:`baxter_imitate.robot.canonical_wrist` is exact for an ideal
+    The wrist flip of :func:`baxter_imitate.world.robot.canonical_wrist` is exact for an ideal
     spherical wrist; Baxter's w1 sits 1 cm off the w0 axis, so the flipped posture puts
     the hand up to 2 cm off the grasp, and a few IK iterations from it, pulled toward it,
     put it back. The original solution is kept if that fails or leaves the branch.
@@ -148,7 +148,7 @@ def robot_start_state(scene: Scene) -> mujoco.MjData:
     """The robot-acting start: the acting hand holds the source just above the table.
 
     From env version 1 on (``scene.dynamics.canonical_wrist``) the arm's wrist is put on
-    the branch of the neutral pose (:func:`baxter_imitate.robot.canonical_wrist`), so that
+    the branch of the neutral pose (:func:`baxter_imitate.world.robot.canonical_wrist`), so that
     every episode starts in the same kind of posture.
     """
     model, config, baxter = scene.model, scene.config, scene.robot
@@ -184,7 +184,7 @@ def robot_start_state(scene: Scene) -> mujoco.MjData:
 def human_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm]:
     """The human-acting start: the person holds the source just above the table.
 
-    Returns the state and the :class:`~baxter_imitate.human.HumanArm` that solved it (warm
+    Returns the state and the :class:`~baxter_imitate.world.human.HumanArm` that solved it (warm
     for tracking the demonstration's hand path).
     """
     model, config = scene.model, scene.config

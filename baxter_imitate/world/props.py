@@ -20,7 +20,7 @@ always faces +y and one -y (and, for 4 and 16 sides, +x and -x). Tapered cups ha
 radius of ``TAPER_RATIO * radius`` at the bottom. Walls are ``wall`` thick and the floor
 is ``wall`` thick, so the inner floor is at ``z = wall`` and the rim at ``z = height``.
 
-Collision classes (see :mod:`baxter_imitate.collision`). Props use single geoms that are
+Collision classes (see :mod:`baxter_imitate.world.collision`). Props use single geoms that are
 both visual and collision, in ``VISUAL_GROUP`` (rendered by default), which keeps the
 geom count, and so the renderer's and the collider's cost, low: cup, box and handle geoms
 are ``CONTAINER`` (they catch beads), objects to place are ``SOLID``, beads are ``BEAD``
@@ -49,8 +49,8 @@ from typing import Any, ClassVar
 import mujoco
 import numpy as np
 
-from baxter_imitate import collision
-from baxter_imitate.paths import asset_path
+from baxter_imitate.world import collision
+from baxter_imitate.world.paths import asset_path
 
 CUP_SHAPES = ("straight", "tapered", "mug", "square", "hex")
 PLACE_OBJECT_SHAPES = ("block", "can", "ball", "toy_star", "toy_l")

@@ -1,29 +1,29 @@
 """The scripted robot expert: the shared task plan tracked by Baxter's arm through IK.
 
 :func:`plan_robot_trajectory` reads an episode's start state from a
-:class:`~baxter_imitate.task.TaskSim` (the held object's grasp point and orientation, the
-target's position), builds the task plan of :mod:`baxter_imitate.experts.plan`, samples it
+:class:`~baxter_imitate.tasks.sim.TaskSim` (the held object's grasp point and orientation, the
+target's position), builds the task plan of :mod:`baxter_imitate.tasks.experts.plan`, samples it
 at every control step, turns each object pose into the pose of the acting arm's grip site
 (the grasp is rigid, so the grip site's target is the grasp point itself, turned by
-:func:`baxter_imitate.grasping.hand_pose_for_object`) and solves damped-least-squares IK
-on MuJoCo Jacobians (:func:`baxter_imitate.kinematics.solve_ik`, the call
-:func:`~baxter_imitate.grasping.solve_arm` makes, but with the null-space pull toward the
+:func:`baxter_imitate.tasks.grasping.hand_pose_for_object`) and solves damped-least-squares IK
+on MuJoCo Jacobians (:func:`baxter_imitate.world.kinematics.solve_ik`, the call
+:func:`~baxter_imitate.tasks.grasping.solve_arm` makes, but with the null-space pull toward the
 episode's *start* posture rather than the neutral pose, so the arm keeps the elbow and
 wrist configuration it started in), warm-started from the previous step's
 solution and clipped to the joint limits. The pour is a roll of the wrist (w2) by
-:data:`~baxter_imitate.experts.plan.POUR_TILT`; from the start posture w2 has room for it
+:data:`~baxter_imitate.tasks.experts.plan.POUR_TILT`; from the start posture w2 has room for it
 only toward the midline, which is the direction the plan tilts. The idle arm and its
 (open) gripper keep their start targets; the acting gripper follows the plan's ``grip``.
 :func:`planned_clearance` checks the planned arm against the table and the target with
 MuJoCo's collision geometry.
 
 The result is a (T, 16) array of absolute joint targets and gripper commands at
-:data:`~baxter_imitate.task.CONTROL_HZ`, one row per control step: row ``k`` is the
+:data:`~baxter_imitate.tasks.sim.CONTROL_HZ`, one row per control step: row ``k`` is the
 configuration the plan wants at the *end* of step ``k`` (time ``(k + 1) / CONTROL_HZ``),
 so the position servos chase targets that move at most ``VELOCITY_LIMITS / CONTROL_HZ``
 a step. After the plan ends the last row is held for :data:`SETTLE_TIME` seconds, so the
 beads run out and a released object comes to rest; ``T`` is at most
-:data:`~baxter_imitate.task.EPISODE_STEPS`.
+:data:`~baxter_imitate.tasks.sim.EPISODE_STEPS`.
 
 :class:`ScriptedRobotExpert` replays such a trajectory as a :class:`~baxter_imitate.policy.Policy`.
 """
@@ -35,11 +35,12 @@ import math
 import mujoco
 import numpy as np
 
-from baxter_imitate import grasping, kinematics, robot
-from baxter_imitate.experts import plan as task_plans
 from baxter_imitate.policy import Policy
-from baxter_imitate.scene import SOURCE
-from baxter_imitate.task import CONTROL_HZ, EPISODE_STEPS, TaskSim
+from baxter_imitate.tasks import grasping
+from baxter_imitate.tasks.experts import plan as task_plans
+from baxter_imitate.tasks.sim import CONTROL_HZ, EPISODE_STEPS, TaskSim
+from baxter_imitate.world import kinematics, robot
+from baxter_imitate.world.scene import SOURCE
 
 SETTLE_TIME = 2.0  # s: the last row is held this long after the plan ends
 VELOCITY_MARGIN = 0.9  # consecutive targets differ by at most this fraction of the limit
@@ -98,7 +99,7 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
 
     Returns:
         float32 array (T, 16): per control step the 14 joint targets (radians,
-        :data:`baxter_imitate.robot.ARM_JOINTS` order) and the left and right gripper
+        :data:`baxter_imitate.world.robot.ARM_JOINTS` order) and the left and right gripper
         commands (0 closed, 1 open), ``T <= EPISODE_STEPS``.
 
     Raises:
@@ -218,7 +219,7 @@ class ScriptedRobotExpert(Policy):
     robot demonstrations.
 
     Args:
-        sim: the episode's :class:`~baxter_imitate.task.TaskSim`, or an object exposing one
+        sim: the episode's :class:`~baxter_imitate.tasks.sim.TaskSim`, or an object exposing one
             as ``.sim`` (e.g. the Gymnasium environment's ``env.unwrapped``).
 
     """

@@ -3,7 +3,7 @@
 A :class:`TaskConfig` says which task, which objects (shape, size, colour) stand where,
 which robot arm acts, how the human demonstrator looks, and whether the robot or the human
 performs the task in the composed scene. :func:`sample_task_config` draws one from an object
-set through a caller's generator; :func:`baxter_imitate.scene.compose_scene` turns one into a
+set through a caller's generator; :func:`baxter_imitate.world.scene.compose_scene` turns one into a
 MuJoCo model. Saving a configuration and loading it back gives an equal object, so benchmark
 episode lists can be fixed as JSON files.
 """
@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from baxter_imitate import props, workspace
-from baxter_imitate.human import HumanAppearance, sample_appearance
+from baxter_imitate.world import props, workspace
+from baxter_imitate.world.human import HumanAppearance, sample_appearance
 
 TASKS = ("pour", "place")
 ARMS = ("left", "right")
@@ -47,8 +47,8 @@ class TaskConfig:
             (the held object into the target box).
         object_set: the object set the props were drawn from (``"train"`` or ``"novel"``).
         arm: the robot arm that holds the source object and acts (``"left"``/``"right"``).
-        source: the held object: a :class:`~baxter_imitate.props.CupSpec` (pour) or a
-            :class:`~baxter_imitate.props.PlaceObjectSpec` (place).
+        source: the held object: a :class:`~baxter_imitate.world.props.CupSpec` (pour) or a
+            :class:`~baxter_imitate.world.props.PlaceObjectSpec` (place).
         source_xy: where the source object starts on the table (world x, y in metres).
         target: the target cup (pour) or box (place).
         target_xy: the target's centre on the table (world x, y in metres).
@@ -183,11 +183,11 @@ def sample_task_config(
     """Draw a task configuration: props from ``object_set``, poses within the workspace.
 
     The target's centre is placed first anywhere in
-    :data:`~baxter_imitate.workspace.OBJECT_REGION`; the acting arm is the one on the
+    :data:`~baxter_imitate.world.workspace.OBJECT_REGION`; the acting arm is the one on the
     target's side; the source's centre starts in that arm's half of the region, with its
-    footprint clear of the target's by :data:`~baxter_imitate.workspace.OBJECT_CLEARANCE`,
+    footprint clear of the target's by :data:`~baxter_imitate.world.workspace.OBJECT_CLEARANCE`,
     and the target clear of the acting arm's reach from its shoulder to the source
-    (:data:`~baxter_imitate.workspace.ARM_PATH_CLEARANCE`).
+    (:data:`~baxter_imitate.world.workspace.ARM_PATH_CLEARANCE`).
     All draws come from ``rng``.
 
     Raises:

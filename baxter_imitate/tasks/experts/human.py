@@ -1,16 +1,16 @@
 """The scripted human demonstrator: a third-person video of the person doing the task.
 
 The human expert (:func:`record_human_demo`) performs what the robot watches. It composes the
-configuration's scene with the person acting (:func:`baxter_imitate.scene.compose_scene`
+configuration's scene with the person acting (:func:`baxter_imitate.world.scene.compose_scene`
 of ``config.with_actor("human")``), starts from the shared grasp convention
-(:func:`baxter_imitate.grasping.human_start_state`: the person, standing across the table,
+(:func:`baxter_imitate.tasks.grasping.human_start_state`: the person, standing across the table,
 holds the source object thumb-up just above its place) and plays the *same* task plan the
-robot expert plays (:func:`baxter_imitate.experts.plan.task_plan`, from the person's own
+robot expert plays (:func:`baxter_imitate.tasks.experts.plan.task_plan`, from the person's own
 start pose) with the person's arm inverse kinematics:
 
 * **Pour**: lift the cup, carry it beside the target cup, tilt it past 90 degrees so the
   beads run out into the target, hold, return it upright and lift it away. The person
-  holds the cup by its axis only (:func:`baxter_imitate.human.solve_arm_axis_ik`: the
+  holds the cup by its axis only (:func:`baxter_imitate.world.human.solve_arm_axis_ik`: the
   hand's roll about a cup's axis changes nothing), so the pour becomes a forearm roll
   toward the body's midline, and of a few tilt axes (the plan's start yaw, which a cup
   does not care about either) plays the one its arm reaches most naturally.
@@ -29,7 +29,8 @@ set (zero velocity) from the IK. The ``third_person`` camera sees the scene at
 :data:`CONTROL_HZ` (the raw video, whose length varies with the pace), subsampled to
 ``n_frames`` (the paper subsamples every demo to 200 steps); only the kept frames are
 rendered. The outcome is judged with the robot's success predicates
-(:func:`baxter_imitate.success.update_pour`, :func:`~baxter_imitate.success.update_place`).
+(:func:`baxter_imitate.tasks.success.update_pour`,
+:func:`~baxter_imitate.tasks.success.update_place`).
 
 Everything is drawn from the caller's generator: the same configuration and generator
 state give byte-identical videos.
@@ -43,13 +44,14 @@ import math
 import mujoco
 import numpy as np
 
-from baxter_imitate import grasping, human, kinematics, success, workspace
-from baxter_imitate.config import TaskConfig
-from baxter_imitate.experts import plan as task_plans
-from baxter_imitate.judge import SuccessJudge
-from baxter_imitate.rendering import Renderer
-from baxter_imitate.scene import HUMAN_PREFIX, Scene, compose_scene
-from baxter_imitate.task import DEMO_STEPS
+from baxter_imitate.tasks import grasping, success
+from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.tasks.experts import plan as task_plans
+from baxter_imitate.tasks.judge import SuccessJudge
+from baxter_imitate.tasks.sim import DEMO_STEPS
+from baxter_imitate.world import human, kinematics, workspace
+from baxter_imitate.world.rendering import Renderer
+from baxter_imitate.world.scene import HUMAN_PREFIX, Scene, compose_scene
 
 CAMERA = "third_person"
 CONTROL_HZ = 25  # IK ticks and raw video frames per second of the person's performance
@@ -316,10 +318,10 @@ def record_human_demo(
         rng: the source of every random choice (the pace); same state, same bytes.
         image_size: side of the square frames (pixels).
         n_frames: frames of the returned video (the paper's 200).
-        renderer: a :class:`~baxter_imitate.rendering.Renderer` of ``image_size`` to reuse
+        renderer: a :class:`~baxter_imitate.world.rendering.Renderer` of ``image_size`` to reuse
             (its model is switched to this scene's); one is made and closed otherwise.
         version: the environment version whose simulation settings the scene gets
-            (:mod:`baxter_imitate.dynamics`; default the newest).
+            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
 
     Returns:
         The :class:`HumanDemo`.

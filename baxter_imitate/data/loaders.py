@@ -1,4 +1,4 @@
-"""PyTorch datasets over a paired dataset file (see :mod:`baxter_imitate.dataset`).
+"""PyTorch datasets over a paired dataset file (see :mod:`baxter_imitate.data.dataset`).
 
 Three datasets, one per model family of the paper, each indexing every ``(demo, t)`` of a
 split whose targets exist (``t + k <= 199``):
@@ -18,7 +18,7 @@ channel axis (frame-major: ``[f0 RGB, f1 RGB, ...]``). Two kinds of 16-value vec
 mixed up (unless ``with_gripper=False``, which keeps the 14 arm joints of both):
 
 * ``target`` is an **action** (the file's ``robot/actions``): 14 arm joint angles (radians,
-  :data:`baxter_imitate.robot.ARM_JOINTS` order), then the left and right gripper
+  :data:`baxter_imitate.world.robot.ARM_JOINTS` order), then the left and right gripper
   *commands* (0 closes, 1 opens): what a policy sends to ``env.step``;
 * ``agent_pos_t`` is an **observation** (``robot/agent_pos``, the env's ``agent_pos``): the
   same 14 joints, then the gripper *openings* in [0, 1].
@@ -47,8 +47,8 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset
 
-from baxter_imitate import dataset as ds
-from baxter_imitate.dataset import DatasetError
+from baxter_imitate.data import dataset as ds
+from baxter_imitate.data.dataset import DatasetError
 
 GOAL_JITTER = 140 / 128  # the paper's resize-then-crop ratio
 INVERSE_CROP = 0.85  # the paper's random-crop fraction

@@ -2,7 +2,7 @@
 
 :func:`solve_ik` moves a chosen set of hinge/slide joints so that a site reaches a target
 position and, optionally, orientation. It is used for the demonstrating human's arms
-(:mod:`baxter_imitate.human`) and for Baxter's arms. It works on a scratch
+(:mod:`baxter_imitate.world.human`) and for Baxter's arms. It works on a scratch
 :class:`mujoco.MjData` (pass one to reuse it), so the caller's ``data`` is never modified.
 
 Quaternions are MuJoCo's: ``(w, x, y, z)``, unit norm. The helpers below wrap MuJoCo's own

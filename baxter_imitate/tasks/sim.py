@@ -1,21 +1,21 @@
 """One episode of a task in simulation: fixed-rate joint-target control and success tracking.
 
 :class:`TaskSim` is what the Gymnasium environments, the scripted experts and the dataset
-generator share: it composes the scene of a :class:`~baxter_imitate.config.TaskConfig`,
+generator share: it composes the scene of a :class:`~baxter_imitate.tasks.config.TaskConfig`,
 resets to the start state (the acting hand holding the source object), applies 16-value
 actions at :data:`CONTROL_HZ` and keeps the latched success flags of
-:mod:`baxter_imitate.success` up to date after every control step.
+:mod:`baxter_imitate.tasks.success` up to date after every control step.
 
 Actions: 14 absolute joint-position targets (radians, the order of
-:data:`baxter_imitate.robot.ARM_JOINTS`) clipped to the published joint limits, then the
+:data:`baxter_imitate.world.robot.ARM_JOINTS`) clipped to the published joint limits, then the
 left and right gripper commands in [0, 1] (0 closed, 1 open), clipped to that range.
 
 What the simulation does with them depends on the environment version
-(:mod:`baxter_imitate.dynamics`): the physics timestep and substeps per 10 Hz control step
+(:mod:`baxter_imitate.tasks.dynamics`): the physics timestep and substeps per 10 Hz control step
 (:attr:`TaskSim.substeps`; v0: 50 of 2 ms), the solver, and, from v1 on, Baxter's joint speed
 limits: over each control step each servo's set-point moves in a straight line toward the
 action's target, at no more than :data:`SPEED_LIMIT_MARGIN` of
-:data:`~baxter_imitate.robot.VELOCITY_LIMITS`, so a target within reach of one step
+:data:`~baxter_imitate.world.robot.VELOCITY_LIMITS`, so a target within reach of one step
 arrives at its end and a far one is approached at the published speed, and the joints
 move no faster than the limits (within servo transients).
 """
@@ -25,12 +25,12 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from baxter_imitate import robot
-from baxter_imitate.config import TaskConfig
-from baxter_imitate.dynamics import CONTROL_HZ, DYNAMICS, dynamics
-from baxter_imitate.grasping import initial_state
-from baxter_imitate.judge import SuccessJudge
-from baxter_imitate.scene import Scene, compose_scene
+from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.tasks.dynamics import CONTROL_HZ, DYNAMICS, dynamics
+from baxter_imitate.tasks.grasping import initial_state
+from baxter_imitate.tasks.judge import SuccessJudge
+from baxter_imitate.world import robot
+from baxter_imitate.world.scene import Scene, compose_scene
 
 # Version 0's figures, kept for the code that predates versions; use ``TaskSim.substeps``.
 PHYSICS_TIMESTEP = DYNAMICS[0].timestep
@@ -81,14 +81,14 @@ class TaskSim:
     Args:
         config: the episode's world (its ``actor`` is forced to ``"robot"``).
         version: the environment version whose simulation settings apply
-            (:mod:`baxter_imitate.dynamics`; default the newest).
+            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
 
     Attributes:
         dynamics: those settings.
         substeps: physics steps per control step.
         scene: the composed scene (model and ids).
         data: the simulation state.
-        judge: the :class:`~baxter_imitate.judge.SuccessJudge` that keeps the flags.
+        judge: the :class:`~baxter_imitate.tasks.judge.SuccessJudge` that keeps the flags.
         steps: control steps taken since the reset.
 
     """

@@ -1,6 +1,6 @@
 """One writer per output file: an advisory lock next to the file, ``<out>.lock``.
 
-:func:`baxter_imitate.dataset.generate` holds a :class:`WriterLock` from before it looks at
+:func:`baxter_imitate.data.dataset.generate` holds a :class:`WriterLock` from before it looks at
 the output file until the file is complete, so that two ``baxter-imitate generate`` runs on
 the same ``--out`` cannot interleave their demos, parts folders or consolidation. The second
 run is refused with a :class:`LockedError` naming the first (pid, host, start time, command).

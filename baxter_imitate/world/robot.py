@@ -121,7 +121,7 @@ def canonical_wrist(arm_q: np.ndarray) -> np.ndarray:
     Baxter's wrist (w0 roll, w1 pitch, w2 roll) reaches every orientation twice:
     ``(w0, w1, w2)`` and ``(w0 -+ pi, -w1, w2 -+ pi)`` give the hand the same orientation,
     and nearly the same place (w1 sits 1 cm off the w0 axis, so the hand moves by up to
-    2 cm; :func:`baxter_imitate.grasping.robot_start_state` re-solves the IK from it). The
+    2 cm; :func:`baxter_imitate.tasks.grasping.robot_start_state` re-solves the IK from it). The
     two look alike in a camera image, so a learned policy cannot tell which one it is on;
     a person, and Baxter's demonstrators, keep one. This returns the branch with
     ``w1 >= 0`` (the neutral pose has w1 = 1.26), or ``arm_q`` unchanged when it is on it

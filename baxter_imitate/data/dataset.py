@@ -4,19 +4,19 @@ The paper trains on MIME: pairs of a third-person human video and a kinesthetic 
 demonstration of the same task with the same objects, paired but not aligned in time. This
 module generates the equivalent from the simulated tasks (:func:`generate`), stores it as
 one HDF5 file per task and reads it back (:func:`open_dataset`, :func:`read_demo`); the
-PyTorch datasets live in :mod:`baxter_imitate.data`.
+PyTorch datasets live in :mod:`baxter_imitate.data.loaders`.
 
-Every demo is one :class:`~baxter_imitate.config.TaskConfig` played twice: by the scripted
-robot expert (:func:`~baxter_imitate.experts.robot.plan_robot_trajectory`, recorded from the
+Every demo is one :class:`~baxter_imitate.tasks.config.TaskConfig` played twice: by the scripted
+robot expert (:func:`~baxter_imitate.tasks.experts.robot.plan_robot_trajectory`, recorded from the
 robot's ``head`` camera at :data:`ROBOT_RECORD_HZ` = 20 Hz, twice per 10 Hz control step) and
 by the scripted human demonstrator
-(:func:`~baxter_imitate.experts.human.record_human_demo`, recorded from the
+(:func:`~baxter_imitate.tasks.experts.human.record_human_demo`, recorded from the
 ``third_person`` camera at the person's own, randomly varied pace). Both are brought to
 :data:`N_STEPS` = 200 steps, as in the paper, by subsampling:
 ``robot/time_index[j] = round(j * (T_raw - 1) / 199)`` of the ``T_raw`` = 2T + 1 raw frames
 of the expert's T control steps, so no robot frame repeats. T is the plan's length and
 hardly varies: the scripted robot keeps one pace (the person's varies, see
-:func:`~baxter_imitate.experts.human.sample_time_warp`), so ``T_raw`` clusters around
+:func:`~baxter_imitate.tasks.experts.human.sample_time_warp`), so ``T_raw`` clusters around
 about 291 frames for pouring and 231 for placing. Only demos whose robot *and* human
 performances succeed are kept; a failure is retried with the next ``attempt`` (new seeds)
 and counted in the file's ``failures`` attribute.
@@ -123,7 +123,7 @@ import h5py
 import numpy as np
 
 FORMAT_VERSION = 2
-N_STEPS = 200  # = baxter_imitate.task.DEMO_STEPS; literal so reading a file loads no simulator
+N_STEPS = 200  # = baxter_imitate.tasks.sim.DEMO_STEPS; literal so reading a file loads no simulator
 # The robot's head video and state are recorded twice per 10 Hz control step, so that the
 # expert's 115-145 control steps give 231-291 raw frames and 200 is a true subsample.
 ROBOT_RECORD_HZ = 20
@@ -233,7 +233,7 @@ def _first_words(err: Exception, n: int = 6) -> str:
 
 
 def _renderer(cache: dict, key: str, model, image_size: int):
-    from baxter_imitate.rendering import Renderer
+    from baxter_imitate.world.rendering import Renderer
 
     r = cache.get(key)
     if r is None or r.width != image_size:
@@ -247,8 +247,8 @@ def _renderer(cache: dict, key: str, model, image_size: int):
 
 def _robot_demo(config, image_size: int, cache: dict) -> dict:
     """Play the scripted expert on ``config``; raw head frames, states and actions."""
-    from baxter_imitate.experts.robot import plan_robot_trajectory
-    from baxter_imitate.task import CONTROL_HZ, TaskSim
+    from baxter_imitate.tasks.experts.robot import plan_robot_trajectory
+    from baxter_imitate.tasks.sim import CONTROL_HZ, TaskSim
 
     try:
         sim = TaskSim(config, ENV_VERSION)
@@ -283,7 +283,7 @@ def _robot_demo(config, image_size: int, cache: dict) -> dict:
 
 
 def _human_demo(config, demo_seed: int, image_size: int, renderer):
-    from baxter_imitate.experts.human import seeded_human_demo
+    from baxter_imitate.tasks.experts.human import seeded_human_demo
 
     demo = seeded_human_demo(config, demo_seed, image_size, renderer, ENV_VERSION)
     flags = _flags(demo.success)
@@ -313,8 +313,8 @@ def make_demo(
         RuntimeError: if :data:`MAX_ATTEMPTS` attempts all fail.
 
     """
-    from baxter_imitate.config import sample_task_config
-    from baxter_imitate.rendering import RenderingError
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.world.rendering import RenderingError
 
     cache = {} if renderers is None else renderers
     reasons: list[str] = []
@@ -366,7 +366,7 @@ def action_labels(raw_agent_pos: np.ndarray, raw_actions: np.ndarray) -> np.ndar
         raw_actions: (T, 16) actions at 10 Hz.
 
     """
-    from baxter_imitate.dynamics import CONTROL_HZ
+    from baxter_imitate.tasks.dynamics import CONTROL_HZ
 
     per_step = ROBOT_RECORD_HZ // CONTROL_HZ
     frames = np.arange(len(raw_agent_pos))
@@ -600,7 +600,7 @@ def generate(
     ``workers > 1`` must do so under ``if __name__ == "__main__":``.
 
     One run at a time writes ``out``: it holds the lock ``<out>.lock``
-    (:class:`~baxter_imitate.locking.WriterLock`) from before it looks at ``out`` until the
+    (:class:`~baxter_imitate.data.locking.WriterLock`) from before it looks at ``out`` until the
     file is complete; the kernel drops the lock of a run that dies, even by ``kill -9``.
 
     Raises:
@@ -609,7 +609,7 @@ def generate(
         RuntimeError: if a worker dies (finished demos are kept; rerun to resume).
 
     """
-    from baxter_imitate.locking import WriterLock
+    from baxter_imitate.data.locking import WriterLock
 
     settings = GenerateSettings(task, n_train, n_val, n_test, image_size, seed)
     out = Path(out)
@@ -785,9 +785,9 @@ def demo_names(group: h5py.Group) -> list[str]:
 def read_demo(path: str | Path, split: str = "train", index: int = 0) -> dict:
     """Read one demo fully into memory: ``{path: ndarray}`` plus ``"attrs"`` and ``"config"``.
 
-    ``"config"`` is the :class:`~baxter_imitate.config.TaskConfig` (actor ``"robot"``).
+    ``"config"`` is the :class:`~baxter_imitate.tasks.config.TaskConfig` (actor ``"robot"``).
     """
-    from baxter_imitate.config import TaskConfig
+    from baxter_imitate.tasks.config import TaskConfig
 
     with open_dataset(path) as f:
         group = split_group(f, split)

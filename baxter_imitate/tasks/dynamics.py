@@ -14,7 +14,7 @@ acting arm's start posture is whichever inverse-kinematics solution the solver l
 
 Version 1 (``Pour-v1``, ``Place-v1``): Baxter's published joint speed limits are enforced
 (:attr:`Dynamics.speed_limited`): the servo set-point slews toward the action's target at
-no more than :data:`baxter_imitate.robot.VELOCITY_LIMITS` (the way Baxter's joint position
+no more than :data:`baxter_imitate.world.robot.VELOCITY_LIMITS` (the way Baxter's joint position
 mode moves at a speed ratio); the start posture takes one wrist branch
 (:attr:`Dynamics.canonical_wrist`); and the physics is cheaper: a 5 ms step (20 substeps
 a control step) with MuJoCo's constraint islands and midphase off (see :data:`DYNAMICS`

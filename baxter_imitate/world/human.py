@@ -17,8 +17,8 @@ the left hand).
 Composing the person into a scene (MuJoCo 4.0.1)::
 
     import mujoco
-    from baxter_imitate.human import apply_appearance, HumanAppearance
-    from baxter_imitate.paths import asset_path
+    from baxter_imitate.world.human import apply_appearance, HumanAppearance
+    from baxter_imitate.world.paths import asset_path
 
     scene = mujoco.MjSpec()  # or the scene being composed
     human = mujoco.MjSpec.from_file(str(asset_path("human", "human.xml")))
@@ -51,7 +51,7 @@ from collections.abc import Mapping, Sequence
 import mujoco
 import numpy as np
 
-from baxter_imitate import kinematics
+from baxter_imitate.world import kinematics
 
 # --------------------------------------------------------------------------------------
 # Names in human.xml (before any attach prefix).
@@ -497,7 +497,7 @@ def solve_arm_ik(
     """Solve the human arm for a world hand pose (the ``human_{side}_hand`` site).
 
     Moves the waist (yaw, pitch; unless ``include_waist`` is false) and the arm's seven
-    joints with :func:`baxter_imitate.kinematics.solve_ik`, preferring in the null space
+    joints with :func:`baxter_imitate.world.kinematics.solve_ik`, preferring in the null space
     a natural posture (:data:`NATURAL_ARM_POSE`, trunk upright). The solve starts from
     ``q_init``, or else from the joint values in ``data``: track a path by writing each
     solution back (:func:`set_human_qpos` or :meth:`IKResult.apply`) or passing the
@@ -518,11 +518,11 @@ def solve_arm_ik(
         nullspace_gain: pull toward the natural posture per iteration (one number or
             one per joint; default gentle for the trunk and arm, firmer for the wrist).
         scratch: an ``MjData`` of ``model`` to compute in (overwritten).
-        **ik_kwargs: passed on to :func:`~baxter_imitate.kinematics.solve_ik`
+        **ik_kwargs: passed on to :func:`~baxter_imitate.world.kinematics.solve_ik`
             (``tol_pos``, ``tol_rot``, ``max_iters``, ``damping``, ...).
 
     Returns:
-        The :class:`~baxter_imitate.kinematics.IKResult`; ``result.as_dict(model)`` maps
+        The :class:`~baxter_imitate.world.kinematics.IKResult`; ``result.as_dict(model)`` maps
         prefixed joint names to values.
 
     """
@@ -585,7 +585,7 @@ def solve_arm_axis_ik(
     Like :func:`solve_arm_ik`, but only the thumb axis (site x, the held object's axis) is
     prescribed: the hand's roll about it is left free, so the null space's natural posture
     chooses it. Holding an axially symmetric object (a cup) that is all a grasp fixes. The
-    damped least-squares iteration of :func:`baxter_imitate.kinematics.solve_ik` (weighted,
+    damped least-squares iteration of :func:`baxter_imitate.world.kinematics.solve_ik` (weighted,
     with joint-limit active set, step limit and null-space refinement) on the position
     error and the swing taking the site's x axis to ``target_axis``, whose Jacobian has
     the rotation about the site's x axis projected out. The pull toward the natural
@@ -614,7 +614,7 @@ def solve_arm_axis_ik(
         refine_iters: extra iterations after convergence spent on the natural posture.
 
     Returns:
-        The :class:`~baxter_imitate.kinematics.IKResult` (``rot_error``: the axis angle).
+        The :class:`~baxter_imitate.world.kinematics.IKResult` (``rot_error``: the axis angle).
 
     """
     names, q_null, w, gain = _ik_setup(side, include_waist, prefix, waist_weight, nullspace_gain)

@@ -4,7 +4,7 @@ A plan is a list of :class:`Keyframe`: at ``time`` seconds the source object's *
 point* (the point between the fingers, or in the human's palm) should be at ``pos`` with
 the object's orientation ``quat``, and the hand should hold (``grip="closed"``) or have
 released (``"open"``) it. Because both actors hold the object by the same grasp
-(:mod:`baxter_imitate.grasping`), the same plan drives Baxter's grip site through its arm
+(:mod:`baxter_imitate.tasks.grasping`), the same plan drives Baxter's grip site through its arm
 IK and the person's hand through the human arm IK: they perform the same task, each with
 its own kinematics, from its own start pose.
 
@@ -23,8 +23,8 @@ import dataclasses
 
 import numpy as np
 
-from baxter_imitate import kinematics, props
-from baxter_imitate.config import TaskConfig
+from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.world import kinematics, props
 
 POUR_TILT = np.deg2rad(125.0)  # beads leave every cup shape past ~100 degrees
 MOUTH_CLEARANCE = 0.015  # m: lowest point of the tilted rim above the target's rim
