@@ -3,10 +3,12 @@
 1. The composed pouring scene (Baxter holding a cup with beads, target cup, table): physics
    steps/s and head frames/s at 64/128/256 px in both presets, beside a bare MuJoCo scene of
    a few boxes measured in the same run, as ratios.
-2. The environments with one 128x128 head camera at 10 Hz: env steps/s and reset time
-   (human demo included, never from the cache), beside a bare MuJoCo loop over the same
-   model (50 ``mj_step`` + one ``mujoco.Renderer`` frame a step, shadows and multisampling
-   off, a 128x128 framebuffer): the floor an env step can approach.
+2. The environments, v0 and v1 side by side, with one 128x128 head camera at 10 Hz: env
+   steps/s (and v1's as a ratio of v0's) and reset time (human demo recorded, never from
+   the process cache; then with the opt-in on-disk demo cache filling and hit), beside a
+   bare MuJoCo loop over the same model (the version's substeps of ``mj_step`` + one
+   ``mujoco.Renderer`` frame a step, shadows and multisampling off, a 128x128
+   framebuffer): the floor an env step can approach.
 
 The process is pinned to ``--cores`` cores (default 1), as the
 targets are stated per core. Absolute numbers only mean something with the machine line
@@ -27,6 +29,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import argparse  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
+import tempfile  # noqa: E402
 import time  # noqa: E402
 
 import mujoco  # noqa: E402
@@ -102,20 +105,37 @@ def composed_scene():
     return scene, initial_state(scene)
 
 
-def env_rates(task: str, seconds: float, resets: int) -> dict[str, float]:
-    """Env steps/s and mean reset time, and the bare step+render loop on the same model."""
+def env_rates(env_id: str, seconds: float, resets: int, cache_dir: str) -> dict[str, float]:
+    """Env steps/s, reset times, and the bare step+render loop on the same model.
+
+    Resets are timed three ways on fresh seeds (the process cache never hits): recording
+    the human demo (cold), with the on-disk demo cache filling (``demo_cache``, first
+    visit), and again from the filled cache (a repeat of the same episodes).
+    """
     import gymnasium as gym
+    from baxter_imitate.envs import base
 
     import baxter_imitate
 
     gym.register_envs(baxter_imitate)
-    env_id = {"pour": "BaxterImitate/Pour-v0", "place": "BaxterImitate/Place-v0"}[task]
     env = gym.make(env_id, image_size=128)
+    cached = gym.make(env_id, image_size=128, demo_cache=cache_dir)
     env.reset(seed=0)  # warm-up: GL contexts, imports
-    start = time.perf_counter()
-    for seed in range(1, resets + 1):
-        obs, _ = env.reset(seed=1000 + seed)  # new seeds: the demo cache never hits
-    reset_s = (time.perf_counter() - start) / resets
+    cached.reset(seed=0)
+    seeds = [1000 + s for s in range(1, resets + 1)]
+
+    def mean_reset(which) -> float:
+        start = time.perf_counter()
+        for seed in seeds:
+            base._demo_cache.clear()
+            obs, _ = which.reset(seed=seed)
+        return (time.perf_counter() - start) / resets
+
+    reset_s = mean_reset(env)
+    cache_fill_s = mean_reset(cached)
+    cache_hit_s = mean_reset(cached)
+    cached.close()
+    obs, _ = env.reset(seed=seeds[-1])
     hold = obs["agent_pos"]
     step_rate = timed_rate(lambda: env.step(hold), seconds, min_calls=20)
 
@@ -132,9 +152,10 @@ def env_rates(task: str, seconds: float, resets: int) -> dict[str, float]:
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
     option = mujoco.MjvOption()
     option.sitegroup[:] = 0
+    substeps = sim.substeps
 
     def bare_step() -> None:
-        for _ in range(50):
+        for _ in range(substeps):
             mujoco.mj_step(model, data)
         renderer.update_scene(data, "head", scene_option=option)
         renderer.render()
@@ -142,7 +163,13 @@ def env_rates(task: str, seconds: float, resets: int) -> dict[str, float]:
     bare_rate = timed_rate(bare_step, seconds, min_calls=20)
     renderer.close()
     env.close()
-    return {"env_steps_per_s": step_rate, "bare_steps_per_s": bare_rate, "reset_s": reset_s}
+    return {
+        "env_steps_per_s": step_rate,
+        "bare_steps_per_s": bare_rate,
+        "reset_s": reset_s,
+        "reset_cache_fill_s": cache_fill_s,
+        "reset_cache_hit_s": cache_hit_s,
+    }
 
 
 def pin_cores(cores: int) -> None:
@@ -203,19 +230,32 @@ def main() -> None:
 
     targets = {"pour": 100.0, "place": 250.0}
     print(
-        f"\n{'env (128x128 head, 10 Hz)':<28}{'env steps/s':>12}{'bare steps/s':>14}"
-        f"{'env/bare':>10}{'reset s':>10}"
+        f"\n{'env (128x128 head, 10 Hz)':<26}{'steps/s':>9}{'bare':>8}{'env/bare':>9}"
+        f"{'v1/v0':>7}{'reset s':>9}{'cache fill':>11}{'cache hit':>10}"
     )
-    for task in ("pour", "place"):
-        r = env_rates(task, args.seconds, args.resets)
-        results["figures"][f"{task}_env"] = r
-        verdict = "meets" if r["env_steps_per_s"] >= targets[task] else "MISSES"
-        reset_ok = "meets" if r["reset_s"] < 2.0 else "MISSES"
-        print(
-            f"{task:<28}{r['env_steps_per_s']:>12.1f}{r['bare_steps_per_s']:>14.1f}"
-            f"{r['env_steps_per_s'] / r['bare_steps_per_s']:>10.2f}{r['reset_s']:>10.2f}"
-            f"   {verdict} {targets[task]:.0f} steps/s, {reset_ok} the 2 s reset"
-        )
+    with tempfile.TemporaryDirectory() as cache_dir:
+        for task in ("pour", "place"):
+            rates = {}
+            for version in (0, 1):
+                env_id = f"BaxterImitate/{task.capitalize()}-v{version}"
+                r = rates[version] = env_rates(env_id, args.seconds, args.resets, cache_dir)
+                results["figures"][f"{task}_v{version}_env"] = r
+                ratio = r["env_steps_per_s"] / rates[0]["env_steps_per_s"]
+                print(
+                    f"{env_id:<26}{r['env_steps_per_s']:>9.1f}{r['bare_steps_per_s']:>8.1f}"
+                    f"{r['env_steps_per_s'] / r['bare_steps_per_s']:>9.2f}{ratio:>7.2f}"
+                    f"{r['reset_s']:>9.2f}{r['reset_cache_fill_s']:>11.2f}"
+                    f"{r['reset_cache_hit_s']:>10.3f}"
+                )
+            new = rates[1]
+            verdict = "meets" if new["env_steps_per_s"] >= targets[task] else "MISSES"
+            speedup = new["env_steps_per_s"] / rates[0]["env_steps_per_s"]
+            reset_ratio = new["reset_s"] / rates[0]["reset_s"]
+            print(
+                f"  {task} v1: {verdict} {targets[task]:.0f} steps/s; {speedup:.2f}x v0's steps/s "
+                f"(target 1.5x); cold reset {reset_ratio:.2f} of v0's, cached reset "
+                f"{new['reset_cache_hit_s'] / rates[0]['reset_s']:.3f} of v0's (target 0.5)"
+            )
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)
