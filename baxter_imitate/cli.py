@@ -39,7 +39,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
 
     gym.register_envs(baxter_imitate)
-    env_id = {"pour": "BaxterImitate/Pour-v0", "place": "BaxterImitate/Place-v0"}[args.task]
+    from baxter_imitate.envs import LATEST_IDS
+
+    env_id = LATEST_IDS[args.task]
     env = gym.make(env_id, object_set=args.object_set, render_mode="rgb_array")
     try:
         policy = ScriptedRobotExpert(env.unwrapped)
