@@ -10,6 +10,10 @@ Subcommands:
 * ``generate``: write the paired human/robot dataset of a task
   (see :mod:`baxter_imitate.data.dataset`).
 * ``dataset info`` / ``dataset show``: describe a dataset file; draw a demo's contact sheet.
+* ``train goal-generator|inverse-model``: train a model on a dataset file
+  (see :mod:`baxter_imitate.learning.trainer`).
+* ``eval``: score a policy on the evaluation protocol's episodes
+  (see :mod:`baxter_imitate.evaluation.runner`).
 """
 
 from __future__ import annotations
@@ -100,6 +104,12 @@ def build_parser() -> argparse.ArgumentParser:
     from baxter_imitate.data import dataset
 
     dataset.add_cli(sub)  # generate, dataset info, dataset show
+    from baxter_imitate.learning import trainer
+
+    trainer.add_cli(sub)  # train <model>
+    from baxter_imitate.evaluation import runner
+
+    runner.add_cli(sub)  # eval
     return parser
 
 

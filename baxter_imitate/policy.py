@@ -34,3 +34,19 @@ class Policy(abc.ABC):
     @abc.abstractmethod
     def act(self, observation: dict) -> np.ndarray:
         """Return the float32[16] action for the current observation."""
+
+
+class HoldStill(Policy):
+    """Holds the start pose and grip: the floor of every benchmark table."""
+
+    name = "hold_still"
+
+    def reset(self, human_demo: np.ndarray, observation: dict) -> None:
+        """Remember the start posture as joint targets, the grippers as they are."""
+        self.start = np.asarray(observation["agent_pos"], np.float32).copy()
+        # agent_pos ends with openings; a hand holding something must keep closing
+        self.start[14:] = np.where(self.start[14:] < 0.99, 0.0, 1.0)
+
+    def act(self, observation: dict) -> np.ndarray:
+        """The start posture, every step."""
+        return self.start.copy()

@@ -29,6 +29,7 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.doctor import versions
+from baxter_imitate.evaluation.runner import wilson_interval
 from baxter_imitate.tasks import success
 from baxter_imitate.tasks.config import TASKS, sample_task_config
 from baxter_imitate.tasks.dynamics import DYNAMICS, LATEST_VERSION
@@ -38,17 +39,6 @@ from baxter_imitate.world import props
 from baxter_imitate.world.props import object_set_names
 
 FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
-
-
-def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """The Wilson score interval of a binomial proportion (95 % for ``z = 1.96``)."""
-    if n == 0:
-        return 0.0, 1.0
-    p = successes / n
-    denom = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 def _robot_bodies(model: mujoco.MjModel) -> set[int]:

@@ -1,8 +1,9 @@
 """Run a policy in an environment and make side-by-side rollout videos.
 
 A rollout video shows, frame by frame, the human demonstration the policy imitates (left)
-next to the robot's first-person view (right), with the step and the success flags drawn
-on the frames.
+next to the robot's first-person view, and, for a policy that exposes one (``subgoal``),
+the sub-goal image it is pursuing (right: the paper's Figure 4), with the step and the
+success flags drawn on the frames.
 """
 
 from __future__ import annotations
@@ -45,18 +46,32 @@ def _flags_text(info: dict) -> str:
     return text
 
 
-def side_by_side(human: np.ndarray, robot: np.ndarray, info: dict, size: int = 256) -> np.ndarray:
-    """One video frame: human demo frame | robot view, with the step and flags drawn."""
-    left = cv2.resize(human, (size, size), interpolation=cv2.INTER_NEAREST)
-    right = cv2.resize(robot, (size, size), interpolation=cv2.INTER_AREA)
-    frame = np.concatenate([left, np.full((size, 4, 3), 255, np.uint8), right], axis=1)
+def side_by_side(
+    human: np.ndarray,
+    robot: np.ndarray,
+    info: dict,
+    size: int = 256,
+    subgoal: np.ndarray | None = None,
+) -> np.ndarray:
+    """One video frame: human demo | robot view (| imagined sub-goal), step and flags drawn."""
+    panels = [
+        ("human demo", human, cv2.INTER_NEAREST),
+        ("robot head camera", robot, cv2.INTER_AREA),
+    ]
+    if subgoal is not None:
+        panels.append(("imagined sub-goal", subgoal, cv2.INTER_NEAREST))
+    gap = np.full((size, 4, 3), 255, np.uint8)
+    row = []
+    for i, (_, image, interp) in enumerate(panels):
+        row += [gap] if i else []
+        row.append(cv2.resize(np.ascontiguousarray(image), (size, size), interpolation=interp))
+    frame = np.concatenate(row, axis=1)
     band = np.zeros((22, frame.shape[1], 3), np.uint8)
     frame = np.concatenate([frame, band], axis=0)
     font = cv2.FONT_HERSHEY_SIMPLEX
-    cv2.putText(frame, "human demo", (4, 14), font, 0.4, (255, 255, 255), 1, cv2.LINE_AA)
-    cv2.putText(
-        frame, "robot head camera", (size + 8, 14), font, 0.4, (255, 255, 255), 1, cv2.LINE_AA
-    )
+    for i, (title, _, _) in enumerate(panels):
+        x = i * (size + 4) + 4
+        cv2.putText(frame, title, (x, 14), font, 0.4, (255, 255, 255), 1, cv2.LINE_AA)
     text = f"step {info.get('step', 0):3d}  " + _flags_text(info)
     colour = (80, 255, 80) if info.get("is_success") else (255, 255, 255)
     cv2.putText(frame, text, (4, size + 16), font, 0.4, colour, 1, cv2.LINE_AA)
@@ -90,7 +105,12 @@ def run_episode(
         done = terminated or truncated
         infos.append(info)
         if record:
-            # the demo plays at its own pace: show the frame at the same fraction of the episode
-            t = min(len(demo) - 1, steps * len(demo) // max(1, env.spec.max_episode_steps or 200))
-            frames.append(side_by_side(demo[t], robot_view(), info, frame_size))
+            # a policy that tracks the video says where it is; else show the frame at the
+            # same fraction of the episode (the demo plays at its own pace)
+            t = getattr(policy, "human_index", None)
+            if t is None:
+                t = steps * len(demo) // max(1, env.spec.max_episode_steps or 200)
+            t = min(len(demo) - 1, int(t))
+            subgoal = getattr(policy, "subgoal", None)
+            frames.append(side_by_side(demo[t], robot_view(), info, frame_size, subgoal))
     return Rollout(infos=infos, frames=frames, steps=steps)

@@ -1,0 +1,318 @@
+"""The evaluation harness: score a policy on the protocol's episodes, in parallel, resumably.
+
+:func:`evaluate` runs a policy (by name, :mod:`baxter_imitate.evaluation.registry`) on the
+first ``episodes`` seeds of :mod:`baxter_imitate.evaluation.protocol` for a task and object
+set, in worker processes (``spawn``; each builds one env and one policy and runs with one
+torch thread), and writes to ``out/``:
+
+* ``episodes.jsonl``: one JSON record per finished episode, appended as it finishes
+  (index, seed, task configuration JSON, flags, ``beads_in_target``, steps, wall time);
+* ``settings.json``: what was asked (a rerun with other settings is refused; the same
+  command resumes, keeping the finished episodes);
+* ``eval_info.json``: the settings, versions (package, MuJoCo, torch), protocol version,
+  each checkpoint's sha256, every episode, and the aggregate: rates of every flag with
+  Wilson 95% intervals, mean ``beads_in_target``, mean steps;
+* ``videos/episode_<i>.mp4`` for the first ``videos`` episodes (H.264: human demo | robot
+  view | the policy's sub-goal when it has one).
+
+The result does not depend on the number of workers: an episode is fixed by its seed, and
+the records are sorted by index.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import dataclasses
+import hashlib
+import json
+import math
+import multiprocessing
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
+
+FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion (95 % for ``z = 1.96``)."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclasses.dataclass(frozen=True)
+class EvalSettings:
+    """What an evaluation runs (a rerun into the same folder must ask for the same)."""
+
+    policy: str
+    task: str
+    object_set: str = "novel"
+    episodes: int = 50
+    checkpoints: tuple[str, ...] = ()
+    options: tuple[tuple[str, object], ...] = ()
+    env_version: int | None = None
+    image_size: int = 128
+    protocol_version: int = PROTOCOL_VERSION
+
+    def env_id(self) -> str:
+        """The Gymnasium id the episodes run in."""
+        from baxter_imitate.tasks.dynamics import LATEST_VERSION
+
+        version = LATEST_VERSION if self.env_version is None else self.env_version
+        return f"BaxterImitate/{self.task.capitalize()}-v{version}"
+
+    def to_dict(self) -> dict:
+        """JSON-ready, with the env id resolved."""
+        d = dataclasses.asdict(self)
+        d["checkpoints"] = list(self.checkpoints)
+        d["options"] = dict(self.options)
+        d["env_id"] = self.env_id()
+        return d
+
+
+_WORKER: dict = {}
+
+
+def _init_worker(settings: EvalSettings) -> None:
+    import gymnasium as gym
+    import torch
+
+    import baxter_imitate
+    from baxter_imitate.evaluation.registry import make_policy
+
+    torch.set_num_threads(1)
+    gym.register_envs(baxter_imitate)
+    env = gym.make(
+        settings.env_id(), image_size=settings.image_size, object_set=settings.object_set
+    )
+    _WORKER["env"] = env
+    _WORKER["policy"] = make_policy(
+        settings.policy, env, settings.checkpoints, dict(settings.options)
+    )
+
+
+def _episode(index: int, seed: int, video: str | None) -> dict:
+    from baxter_imitate.evaluation.rollout import run_episode
+    from baxter_imitate.evaluation.video import write_mp4
+
+    env, policy = _WORKER["env"], _WORKER["policy"]
+    start = time.perf_counter()
+    rollout = run_episode(env, policy, seed=seed, record=video is not None)
+    if video is not None:
+        write_mp4(video, rollout.frames, fps=10)
+    final = rollout.final
+    flags = {
+        k: bool(final[k]) for k in ("reached", "poured", "dropped", "is_success") if k in final
+    }
+    return {
+        "index": index,
+        "seed": seed,
+        "task_config": env.unwrapped.task_config.to_json(),
+        "flags": flags,
+        "beads_in_target": float(final["beads_in_target"]) if "beads_in_target" in final else None,
+        "steps": rollout.steps,
+        "wall_s": time.perf_counter() - start,
+        "video": None if video is None else Path(video).name,
+    }
+
+
+def _sha256(path: str) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def aggregate(task: str, records: list[dict]) -> dict:
+    """Rates with Wilson 95% intervals, mean beads and steps of a list of episode records."""
+    n = len(records)
+    out: dict = {"episodes": n}
+    for flag in FLAGS[task]:
+        k = sum(r["flags"].get(flag, False) for r in records)
+        lo, hi = wilson_interval(k, n)
+        out[flag] = {"count": k, "rate": k / n if n else 0.0, "wilson95": [lo, hi]}
+    beads = [r["beads_in_target"] for r in records if r.get("beads_in_target") is not None]
+    out["mean_beads_in_target"] = sum(beads) / len(beads) if beads else None
+    out["mean_steps"] = sum(r["steps"] for r in records) / n if n else 0.0
+    return out
+
+
+def _finished(path: Path) -> dict[int, dict]:
+    done: dict[int, dict] = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            try:
+                record = json.loads(line)
+            except ValueError:  # a line torn by a kill: that episode runs again
+                continue
+            done[int(record["index"])] = record
+    return done
+
+
+def evaluate(
+    settings: EvalSettings,
+    out: str | Path,
+    workers: int = 1,
+    videos: int = 0,
+    progress: bool = True,
+    log: Callable[[str], None] | None = print,
+) -> dict:
+    """Run (or finish) an evaluation; returns the content of ``eval_info.json``.
+
+    Raises:
+        ValueError: if ``out`` holds an evaluation with other settings, or for bad settings
+            (unknown policy, task, too many episodes, unusable checkpoints).
+
+    """
+    import mujoco
+    import torch
+
+    import baxter_imitate
+
+    say = log or (lambda _m: None)
+    out = Path(out)
+    seeds = episode_seeds(
+        settings.task, settings.object_set, settings.episodes, settings.protocol_version
+    )
+    missing = [c for c in settings.checkpoints if not Path(c).exists()]
+    if missing:
+        raise ValueError(f"no checkpoint at {', '.join(missing)}")
+    out.mkdir(parents=True, exist_ok=True)
+    marker = out / "settings.json"
+    wanted = settings.to_dict()
+    if marker.exists():
+        stored = json.loads(marker.read_text())
+        if stored != wanted:
+            diff = [k for k in wanted if stored.get(k) != wanted[k]]
+            raise ValueError(
+                f"{out} holds an evaluation with other settings ({', '.join(diff)}); rerun "
+                "the same command to finish it, or choose another --out"
+            )
+    else:
+        marker.write_text(json.dumps(wanted, indent=1, sort_keys=True))
+    journal = out / "episodes.jsonl"
+    done = _finished(journal)
+    todo = [(i, s) for i, s in enumerate(seeds) if i not in done]
+    if done:
+        say(f"resuming {out}: {len(done)} of {len(seeds)} episodes already finished")
+    start = time.perf_counter()
+    if todo:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(seeds), initial=len(done), desc=f"{settings.policy} {settings.task}",
+                   unit="ep", disable=not progress)  # fmt: skip
+
+        def video_path(i: int) -> str | None:
+            return str(out / "videos" / f"episode_{i:03d}.mp4") if i < videos else None
+
+        def record(result: dict) -> None:
+            done[result["index"]] = result
+            with open(journal, "a") as f:
+                f.write(json.dumps(result) + "\n")
+                f.flush()
+                os.fsync(f.fileno())
+            wins = sum(r["flags"].get("is_success", False) for r in done.values())
+            bar.set_postfix(success=f"{wins}/{len(done)}", refresh=False)
+            bar.update()
+
+        try:
+            if workers <= 1:
+                _init_worker(settings)
+                try:
+                    for i, s in todo:
+                        record(_episode(i, s, video_path(i)))
+                finally:
+                    _WORKER.pop("env").close()
+            else:
+                ctx = multiprocessing.get_context("spawn")
+                with concurrent.futures.ProcessPoolExecutor(
+                    max_workers=min(workers, len(todo)),
+                    mp_context=ctx,
+                    initializer=_init_worker,
+                    initargs=(settings,),
+                ) as pool:
+                    futures = [pool.submit(_episode, i, s, video_path(i)) for i, s in todo]
+                    for fut in concurrent.futures.as_completed(futures):
+                        record(fut.result())
+        finally:
+            bar.close()
+    records = [done[i] for i in sorted(done)]
+    info = {
+        "settings": wanted,
+        "protocol_version": settings.protocol_version,
+        "versions": {
+            "baxter_imitate": baxter_imitate.__version__,
+            "mujoco": mujoco.__version__,
+            "torch": torch.__version__,
+        },
+        "checkpoints": [{"path": c, "sha256": _sha256(c)} for c in settings.checkpoints],
+        "aggregate": aggregate(settings.task, records),
+        "episodes": records,
+        "wall_s_this_run": time.perf_counter() - start,
+    }
+    tmp = out / "eval_info.json.tmp"
+    tmp.write_text(json.dumps(info, indent=1))
+    os.replace(tmp, out / "eval_info.json")
+    agg = info["aggregate"]
+    say(
+        f"{settings.policy} on {settings.task}/{settings.object_set}: "
+        + ", ".join(
+            f"{f} {agg[f]['count']}/{agg['episodes']} "
+            f"[{agg[f]['wilson95'][0]:.2f}, {agg[f]['wilson95'][1]:.2f}]"
+            for f in FLAGS[settings.task]
+        )
+        + (
+            f", beads {agg['mean_beads_in_target']:.2f}"
+            if agg["mean_beads_in_target"] is not None
+            else ""
+        )
+    )
+    return info
+
+
+# ---------------------------------------------------------------------------- CLI
+def _cmd_eval(args) -> int:
+    from baxter_imitate.learning.trainer import _key_value
+
+    settings = EvalSettings(
+        policy=args.policy,
+        task=args.task,
+        object_set=args.object_set,
+        episodes=args.episodes,
+        checkpoints=tuple(str(c) for c in args.checkpoint or ()),
+        options=tuple(sorted(dict(_key_value(o) for o in args.policy_arg or ()).items())),
+        env_version=args.env_version,
+        image_size=args.image_size,
+    )
+    evaluate(
+        settings, args.out, workers=args.workers, videos=args.videos, progress=not args.no_progress
+    )
+    print(f"wrote {Path(args.out) / 'eval_info.json'}")
+    return 0
+
+
+def add_cli(subparsers) -> None:
+    """Register ``eval`` on the CLI's subparsers."""
+    p = subparsers.add_parser("eval", help="score a policy on the protocol's episodes")
+    p.add_argument("--policy", required=True, help="expert, hold_still, hierarchy, or module:Class")
+    p.add_argument("--checkpoint", action="append", help="a checkpoint file (repeatable)")
+    p.add_argument("--task", choices=tuple(FLAGS), default="pour")
+    p.add_argument("--object-set", choices=("train", "novel"), default="novel")
+    p.add_argument("--episodes", type=int, default=50, help="the protocol's first N seeds")
+    p.add_argument("--workers", type=int, default=1, help="worker processes")
+    p.add_argument("--videos", type=int, default=0, help="MP4s of the first K episodes")
+    p.add_argument("--env-version", type=int, default=None, help="default: the newest")
+    p.add_argument("--image-size", type=int, default=128)
+    p.add_argument("--policy-arg", action="append", metavar="KEY=VALUE", help="policy option")
+    p.add_argument("--out", type=Path, required=True, help="the results folder")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=_cmd_eval)

@@ -1,0 +1,194 @@
+"""Checkpoints: weights plus the configuration that built them, loadable without unpickling code.
+
+A checkpoint is one file written with :func:`torch.save` that holds only tensors, numbers,
+strings, lists and dicts, so :func:`torch.load` reads it with ``weights_only=True`` (no
+pickled classes, nothing executed). Its entries:
+
+``format``, ``format_version``
+    ``"baxter-imitate-checkpoint"`` and :data:`FORMAT_VERSION`.
+``kind``
+    the model's :attr:`~baxter_imitate.learning.model.TrainableModel.kind`.
+``config``
+    the model's configuration as JSON (every hyperparameter).
+``model``, ``optimizers``
+    the model's ``state_dict`` and each optimizer's, by name.
+``epoch``, ``best``, ``history``
+    epochs completed, the best validation metric so far, and the per-epoch log (JSON).
+``dataset``, ``versions``
+    JSON: the training file's path, task, image size, seed and format version; the
+    package, MuJoCo and torch versions that wrote the checkpoint.
+
+Files are written to a temporary name and renamed into place, so a crash leaves the
+previous checkpoint whole. :func:`export_safetensors` writes the weights alone as
+``.safetensors`` with the same metadata, the format to ship weights in.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import torch
+
+FORMAT = "baxter-imitate-checkpoint"
+FORMAT_VERSION = 1
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that is missing, corrupt, of another kind, size or format version."""
+
+
+@dataclasses.dataclass
+class Checkpoint:
+    """A loaded checkpoint (see the module docstring for the fields)."""
+
+    path: Path
+    kind: str
+    config: dict
+    model: dict
+    optimizers: dict
+    epoch: int
+    best: float
+    history: list
+    dataset: dict
+    versions: dict
+
+    @property
+    def image_size(self) -> int:
+        """The side of the images the model was trained on."""
+        return int(self.config["image_size"])
+
+    def build(self, model_class):
+        """The model of this checkpoint, weights loaded, in eval mode."""
+        if model_class.kind != self.kind:
+            raise CheckpointError(
+                f"{self.path} is a {self.kind!r} checkpoint, not a {model_class.kind!r} one"
+            )
+        model = model_class.from_config_dict(self.config)
+        model.load_state_dict(self.model)
+        return model.eval()
+
+
+def versions() -> dict:
+    """The package, MuJoCo and torch versions (recorded in every checkpoint)."""
+    import mujoco
+
+    import baxter_imitate
+
+    return {
+        "baxter_imitate": baxter_imitate.__version__,
+        "mujoco": mujoco.__version__,
+        "torch": torch.__version__,
+    }
+
+
+def save_checkpoint(
+    path: str | Path,
+    model,
+    optimizers: dict,
+    epoch: int,
+    best: float,
+    history: list,
+    dataset: dict,
+) -> Path:
+    """Write a checkpoint atomically (temporary file, then rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "kind": model.kind,
+        "config": json.dumps(model.config_dict(), sort_keys=True),
+        "model": {k: v.detach().cpu() for k, v in model.state_dict().items()},
+        "optimizers": {name: opt.state_dict() for name, opt in optimizers.items()},
+        "epoch": int(epoch),
+        "best": float(best),
+        "history": json.dumps(history),
+        "dataset": json.dumps(dataset, sort_keys=True),
+        "versions": json.dumps(versions(), sort_keys=True),
+    }
+    tmp = path.with_name(f"{path.name}.tmp{os.getpid()}")
+    torch.save(payload, tmp)
+    os.replace(tmp, path)
+    return path
+
+
+def load_checkpoint(
+    path: str | Path, kind: str | None = None, image_size: int | None = None
+) -> Checkpoint:
+    """Read a checkpoint (``weights_only``) and check what it is.
+
+    Args:
+        path: the file.
+        kind: the model kind the caller needs (``None``: any).
+        image_size: the image side the caller will feed it (``None``: any).
+
+    Raises:
+        CheckpointError: for a missing, unreadable or foreign file, another format version,
+            another kind or another image size (the message says which and what to do).
+
+    """
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"no checkpoint at {path}; train one with `baxter-imitate train ...`")
+    try:
+        raw: Any = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # torch raises many kinds for a damaged or foreign file
+        raise CheckpointError(
+            f"{path} cannot be read as a checkpoint (truncated, corrupt, or not a "
+            f"baxter-imitate checkpoint: {type(err).__name__}: {str(err)[:200]})"
+        ) from err
+    if not isinstance(raw, dict) or raw.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is not a baxter-imitate checkpoint")
+    if raw.get("format_version") != FORMAT_VERSION:
+        raise CheckpointError(
+            f"{path} has checkpoint format version {raw.get('format_version')}; this "
+            f"baxter-imitate reads version {FORMAT_VERSION}: retrain, or install the version "
+            f"that wrote it ({json.loads(raw.get('versions', '{}')).get('baxter_imitate')})"
+        )
+    ckpt = Checkpoint(
+        path=path,
+        kind=str(raw["kind"]),
+        config=json.loads(raw["config"]),
+        model=raw["model"],
+        optimizers=raw["optimizers"],
+        epoch=int(raw["epoch"]),
+        best=float(raw["best"]),
+        history=json.loads(raw["history"]),
+        dataset=json.loads(raw["dataset"]),
+        versions=json.loads(raw["versions"]),
+    )
+    if kind is not None and ckpt.kind != kind:
+        raise CheckpointError(
+            f"{path} is a {ckpt.kind!r} checkpoint where a {kind!r} one is needed"
+        )
+    if image_size is not None and ckpt.image_size != int(image_size):
+        raise CheckpointError(
+            f"{path} was trained on {ckpt.image_size}x{ckpt.image_size} images, not "
+            f"{image_size}x{image_size}: use data (or an env) of its size, or retrain"
+        )
+    return ckpt
+
+
+def export_safetensors(ckpt: Checkpoint, out: str | Path) -> Path:
+    """Write a checkpoint's weights as ``.safetensors``, its metadata in the header."""
+    from safetensors.torch import save_file
+
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    metadata = {
+        "format": FORMAT,
+        "kind": ckpt.kind,
+        "config": json.dumps(ckpt.config, sort_keys=True),
+        "dataset": json.dumps(ckpt.dataset, sort_keys=True),
+        "versions": json.dumps(ckpt.versions, sort_keys=True),
+        "epoch": str(ckpt.epoch),
+    }
+    tensors = {k: v.contiguous() for k, v in ckpt.model.items()}
+    tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
+    save_file(tensors, str(tmp), metadata=metadata)
+    os.replace(tmp, out)
+    return out

@@ -1,0 +1,88 @@
+"""The contract between a model and the training loop.
+
+A model says how to compute its losses; :class:`~baxter_imitate.learning.trainer.Trainer`
+does everything else (devices, seeding, data loading, epochs, progress, logs, checkpoints,
+resume). The pattern is pix2pix's ``optimize_parameters``: one model may own several
+optimizers (a GAN's generator and discriminator), so :meth:`TrainableModel.train_step`
+runs its own backward passes and optimizer steps.
+"""
+
+from __future__ import annotations
+
+import abc
+import dataclasses
+from typing import Any, ClassVar
+
+import torch
+from torch import nn
+
+
+class TrainableModel(nn.Module, abc.ABC):
+    """A network the training loop can train, checkpoint and resume.
+
+    Subclasses set :attr:`kind` (the name checkpoints are checked against) and
+    :attr:`config_class` (a frozen dataclass holding every hyperparameter, JSON-ready
+    fields only), build their layers in ``__init__(config)`` and implement the abstract
+    methods. The trainer reads three fields of every config: ``image_size`` (the side of
+    the dataset images the model expects), ``epochs`` and ``batch_size``.
+
+    Attributes:
+        kind: checkpoint kind, e.g. ``"goal_generator"``.
+        config_class: the dataclass type of :attr:`config`.
+        config: the configuration the model was built from.
+        val_metric: the key of :meth:`val_step`'s output that picks the ``best`` checkpoint
+            (lower is better).
+
+    """
+
+    kind: ClassVar[str] = ""
+    config_class: ClassVar[type] = object
+    val_metric: ClassVar[str] = "loss"
+
+    def __init__(self, config: Any) -> None:
+        super().__init__()
+        if not isinstance(config, self.config_class):
+            raise TypeError(
+                f"{type(self).__name__} needs a {self.config_class.__name__}, "
+                f"got {type(config).__name__}"
+            )
+        self.config = config
+
+    @abc.abstractmethod
+    def make_dataset(self, path, split: str) -> torch.utils.data.Dataset:
+        """The dataset of this model's samples from a paired dataset file's split."""
+
+    @abc.abstractmethod
+    def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        """The optimizers, by name (their state is checkpointed under these names)."""
+
+    @abc.abstractmethod
+    def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
+        """One optimisation step on a batch (already on the device); returns float losses."""
+
+    @abc.abstractmethod
+    def val_step(self, batch: dict) -> dict:
+        """Float losses/metrics of a batch under ``torch.no_grad`` and ``eval()``."""
+
+    def end_epoch(self, epoch: int, optimizers: dict) -> None:
+        """Hook at the end of each training epoch (e.g. a learning-rate schedule)."""
+
+    def sample_images(self, batch: dict):
+        """An ``(H, W, 3)`` uint8 image to save after each epoch, or ``None``."""
+        return None
+
+    def config_dict(self) -> dict:
+        """The configuration as plain JSON-ready data."""
+        return dataclasses.asdict(self.config)
+
+    @classmethod
+    def from_config_dict(cls, data: dict) -> TrainableModel:
+        """Build the model from :meth:`config_dict` output (unknown keys are refused)."""
+        fields = {f.name for f in dataclasses.fields(cls.config_class)}
+        unknown = set(data) - fields
+        if unknown:
+            raise ValueError(
+                f"{cls.kind} config has unknown fields {sorted(unknown)}: the checkpoint was "
+                "written by another version of the model"
+            )
+        return cls(cls.config_class(**data))

@@ -1,0 +1,441 @@
+"""The one training loop: every model of the package trains through :func:`train`.
+
+A model (:class:`~baxter_imitate.learning.model.TrainableModel`) says how to compute its
+losses; this loop owns the rest:
+
+* **Checks before any work**: the dataset file exists, is complete and readable, has
+  samples in the train and val splits, and its image size is the model's; a resumed run's
+  checkpoint is of the same kind, configuration, task and image size.
+* **Seeding**: the weights are initialised from ``seed``; every epoch's shuffling,
+  augmentation and dropout are drawn from generators seeded by ``(seed, epoch)``, so a
+  run resumed from its ``last`` checkpoint ends exactly where an uninterrupted run would
+  (same seed, same data, one thread: the same weights).
+* **Outputs** in ``out/``: ``run.json`` (the resolved configuration, data and versions),
+  ``metrics.csv`` (one row per epoch: train and val losses, seconds), TensorBoard event
+  files in ``tb/`` when ``tensorboard`` is installed, ``curves.png`` (matplotlib, when
+  installed), ``samples/epoch_<n>.png`` when the model draws samples, and the checkpoints
+  ``last.pt`` (every epoch) and ``best.pt`` (lowest validation metric), written
+  atomically.
+* **Progress**: a bar per epoch with the running losses.
+* **Devices**: ``"auto"`` takes CUDA when torch finds it, else the CPU; ``threads`` sets
+  torch's CPU threads (default: the cores this process may use).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.utils.data import DataLoader
+
+from baxter_imitate.data import dataset as ds
+from baxter_imitate.learning.checkpoint import (
+    CheckpointError,
+    load_checkpoint,
+    save_checkpoint,
+    versions,
+)
+
+RUN_FILE = "run.json"
+
+
+@dataclasses.dataclass
+class TrainOptions:
+    """How to run a training (what to train is the model's configuration).
+
+    Attributes:
+        data: the paired dataset file.
+        out: the run folder (created; a folder with a ``last.pt`` is resumed).
+        seed: seeds the weights and every epoch's draws.
+        device: ``"auto"``, ``"cpu"``, ``"cuda"`` or ``"cuda:N"``.
+        threads: torch CPU threads (``None``: the cores this process may use).
+        steps_per_epoch: cap on the optimisation steps of an epoch (``None``: the whole
+            train split; a quick run or a test sets it).
+        val_batches: cap on the validation batches (``None``: the whole val split).
+        progress: show a progress bar.
+        log: where one-line messages go (``None``: silent).
+
+    """
+
+    data: Path
+    out: Path
+    seed: int = 0
+    device: str = "auto"
+    threads: int | None = None
+    steps_per_epoch: int | None = None
+    val_batches: int | None = None
+    progress: bool = True
+    log: Callable[[str], None] | None = print
+
+
+def resolve_device(name: str) -> torch.device:
+    """``"auto"`` is CUDA when available, else the CPU; other names are checked."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    device = torch.device(name)
+    if device.type == "cuda" and not torch.cuda.is_available():
+        raise ValueError(f"--device {name}: torch finds no CUDA device here; use cpu or auto")
+    return device
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def _epoch_seed(seed: int, epoch: int) -> int:
+    return int(np.random.SeedSequence([int(seed), int(epoch)]).generate_state(1)[0])
+
+
+def _dataset_info(path: Path) -> dict:
+    with ds.open_dataset(path) as f:
+        a = f.attrs
+        return {
+            "path": str(path),
+            "task": str(a["task"]),
+            "image_size": int(a["image_size"]),
+            "seed": int(a["seed"]),
+            "format_version": int(a["format_version"]),
+            "env_id": str(a.get("env_id", "")),
+        }
+
+
+def _to_device(batch: dict, device: torch.device) -> dict:
+    return {
+        k: v.to(device, non_blocking=True) if torch.is_tensor(v) else v for k, v in batch.items()
+    }
+
+
+def _mean_rows(rows: list[tuple[dict, int]]) -> dict:
+    total = sum(n for _, n in rows)
+    keys = rows[0][0].keys() if rows else ()
+    return {k: sum(float(r[k]) * n for r, n in rows) / total for k in keys}
+
+
+class _Logs:
+    """metrics.csv, TensorBoard and curves.png of a run."""
+
+    def __init__(self, out: Path, resume_epoch: int) -> None:
+        self.out = out
+        self.tb = None
+        try:
+            from torch.utils.tensorboard import SummaryWriter
+        except ImportError:  # tensorboard is optional
+            SummaryWriter = None
+        if SummaryWriter is not None:
+            self.tb = SummaryWriter(str(out / "tb"), purge_step=resume_epoch + 1)
+
+    def write(self, history: list[dict]) -> None:
+        keys: list[str] = []
+        for row in history:
+            keys += [k for k in row if k not in keys]
+        tmp = self.out / "metrics.csv.tmp"
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=keys)
+            writer.writeheader()
+            writer.writerows(history)
+        os.replace(tmp, self.out / "metrics.csv")
+        row = history[-1]
+        if self.tb is not None:
+            for k, v in row.items():
+                if k != "epoch" and isinstance(v, int | float):
+                    self.tb.add_scalar(k.replace("_", "/", 1), v, row["epoch"])
+            self.tb.flush()
+        _plot_curves(history, self.out / "curves.png")
+
+    def close(self) -> None:
+        if self.tb is not None:
+            self.tb.close()
+
+
+def _plot_curves(history: list[dict], path: Path) -> None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:  # matplotlib is optional
+        return
+    names = sorted({k.split("_", 1)[1] for r in history for k in r if k.startswith("val_")})
+    if not names:
+        return
+    fig, axes = plt.subplots(1, len(names), figsize=(4 * len(names), 3), squeeze=False)
+    epochs = [r["epoch"] for r in history]
+    for ax, name in zip(axes[0], names, strict=True):
+        for split in ("train", "val"):
+            key = f"{split}_{name}"
+            if any(key in r for r in history):
+                ax.plot(epochs, [r.get(key, math.nan) for r in history], marker=".", label=split)
+        ax.set_title(name)
+        ax.set_xlabel("epoch")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def _check_resume(ckpt, model, dataset: dict) -> None:
+    if ckpt.kind != model.kind:
+        raise CheckpointError(
+            f"{ckpt.path} is a {ckpt.kind!r} run; this command trains a {model.kind!r}: "
+            "choose another --out"
+        )
+    if ckpt.config != model.config_dict():
+        diff = {
+            k: (ckpt.config.get(k), v)
+            for k, v in model.config_dict().items()
+            if ckpt.config.get(k) != v
+        }
+        raise CheckpointError(
+            f"{ckpt.path} was trained with another configuration ("
+            + ", ".join(f"{k}: run {a!r}, asked {b!r}" for k, (a, b) in diff.items())
+            + "); rerun with the same options to resume, or choose another --out"
+        )
+    for key in ("task", "image_size"):
+        if ckpt.dataset.get(key) != dataset[key]:
+            raise CheckpointError(
+                f"{ckpt.path} was trained on a {key} {ckpt.dataset.get(key)!r} dataset, "
+                f"{dataset['path']} has {key} {dataset[key]!r}: resume on the same data, "
+                "or choose another --out"
+            )
+
+
+def train(model_class, config, options: TrainOptions) -> dict:
+    """Train (or resume) a model; returns a summary of the run.
+
+    Args:
+        model_class: a :class:`~baxter_imitate.learning.model.TrainableModel` subclass.
+        config: its configuration (``model_class.config_class``).
+        options: data, output folder, seed, device and caps.
+
+    Returns:
+        ``{"out", "epochs", "resumed_from", "best", "seconds", "history"}``.
+
+    Raises:
+        FileNotFoundError, DatasetError: for a missing, incomplete or unusable dataset.
+        CheckpointError: for a run folder that holds another kind of run.
+        ValueError: for a split without samples or a dataset of another image size.
+
+    """
+    say = options.log or (lambda _m: None)
+    data, out = Path(options.data), Path(options.out)
+    dataset = _dataset_info(data)  # raises before any work on a bad file
+    if dataset["image_size"] != config.image_size:
+        raise ValueError(
+            f"{data} holds {dataset['image_size']}x{dataset['image_size']} images but the "
+            f"model is configured for {config.image_size}x{config.image_size}: pass "
+            f"--image-size {dataset['image_size']}, or generate data of that size"
+        )
+    device = resolve_device(options.device)
+    torch.set_num_threads(int(options.threads or _cores()))
+    torch.manual_seed(int(options.seed))
+    model = model_class(config)
+    loaders = {}
+    for split in ("train", "val"):
+        part = model.make_dataset(data, split)
+        if len(part) == 0:
+            raise ValueError(
+                f"the {split} split of {data} has no samples: generate it with --n-{split} > 0"
+            )
+        loaders[split] = part
+    model.to(device)
+    optimizers = model.configure_optimizers()
+
+    out.mkdir(parents=True, exist_ok=True)
+    last, best_path = out / "last.pt", out / "best.pt"
+    start_epoch, best, history = 0, math.inf, []
+    if last.exists():
+        ckpt = load_checkpoint(last)
+        _check_resume(ckpt, model, dataset)
+        model.load_state_dict(ckpt.model)
+        for name, opt in optimizers.items():
+            opt.load_state_dict(ckpt.optimizers[name])
+        start_epoch, best, history = ckpt.epoch, ckpt.best, ckpt.history
+        say(f"resuming {out} after epoch {start_epoch} of {config.epochs}")
+    run = {
+        "kind": model.kind,
+        "config": model.config_dict(),
+        "dataset": dataset,
+        "seed": int(options.seed),
+        "device": str(device),
+        "threads": torch.get_num_threads(),
+        "steps_per_epoch": options.steps_per_epoch,
+        "versions": versions(),
+    }
+    (out / RUN_FILE).write_text(json.dumps(run, indent=1, sort_keys=True))
+
+    logs = _Logs(out, start_epoch)
+    started = time.perf_counter()
+    workers = int(getattr(config, "num_workers", 0))
+    try:
+        for epoch in range(start_epoch, int(config.epochs)):
+            epoch_seed = _epoch_seed(options.seed, epoch)
+            torch.manual_seed(epoch_seed)
+            shuffle = torch.Generator().manual_seed(epoch_seed)
+            tick = time.perf_counter()
+            train_rows = _run_epoch(
+                model, loaders["train"], optimizers, device, config, options, epoch, shuffle,
+                workers,
+            )  # fmt: skip
+            model.end_epoch(epoch, optimizers)
+            val_rows, sample = _validate(model, loaders["val"], device, config, options, workers)
+            row = {"epoch": epoch + 1, "seconds": time.perf_counter() - tick}
+            row.update({f"train_{k}": v for k, v in _mean_rows(train_rows).items()})
+            row.update({f"val_{k}": v for k, v in _mean_rows(val_rows).items()})
+            history.append(row)
+            metric = row[f"val_{model.val_metric}"]
+            improved = metric < best
+            best = min(best, metric)
+            save_checkpoint(last, model, optimizers, epoch + 1, best, history, dataset)
+            if improved:
+                save_checkpoint(best_path, model, optimizers, epoch + 1, best, history, dataset)
+            logs.write(history)
+            if sample is not None:
+                from baxter_imitate import sheet
+
+                (out / "samples").mkdir(exist_ok=True)
+                sheet.write_png(out / "samples" / f"epoch_{epoch + 1:03d}.png", sample)
+            say(
+                f"epoch {epoch + 1}/{config.epochs}: "
+                + ", ".join(f"{k} {v:.4g}" for k, v in row.items() if k != "epoch")
+            )
+    finally:
+        logs.close()
+    return {
+        "out": str(out),
+        "epochs": len(history),
+        "resumed_from": start_epoch,
+        "best": best,
+        "seconds": time.perf_counter() - started,
+        "history": history,
+    }
+
+
+def _run_epoch(model, dataset, optimizers, device, config, options, epoch, shuffle, workers):
+    from tqdm import tqdm
+
+    loader = DataLoader(
+        dataset,
+        batch_size=int(config.batch_size),
+        shuffle=True,
+        generator=shuffle,
+        num_workers=workers,
+        drop_last=len(dataset) >= int(config.batch_size),
+        persistent_workers=False,
+    )
+    steps = len(loader)
+    if options.steps_per_epoch is not None:
+        steps = min(steps, int(options.steps_per_epoch))
+    model.train()
+    rows = []
+    bar = tqdm(total=steps, desc=f"epoch {epoch + 1}/{config.epochs}", disable=not options.progress)
+    try:
+        for i, batch in enumerate(loader):
+            if i >= steps:
+                break
+            losses = model.train_step(_to_device(batch, device), optimizers)
+            rows.append((losses, len(next(iter(batch.values())))))
+            bar.set_postfix({k: f"{v:.4f}" for k, v in losses.items()}, refresh=False)
+            bar.update()
+    finally:
+        bar.close()
+    return rows
+
+
+def _validate(model, dataset, device, config, options, workers):
+    loader = DataLoader(dataset, batch_size=int(config.batch_size), num_workers=workers)
+    model.eval()
+    rows, sample = [], None
+    with torch.no_grad():
+        for i, batch in enumerate(loader):
+            if options.val_batches is not None and i >= int(options.val_batches):
+                break
+            batch = _to_device(batch, device)
+            rows.append((model.val_step(batch), len(next(iter(batch.values())))))
+            if i == 0:
+                sample = model.sample_images(batch)
+    model.train()
+    return rows, sample
+
+
+# ---------------------------------------------------------------------------- CLI
+def _parse_value(text: str):
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
+
+
+def _cmd_train(args) -> int:
+    from baxter_imitate.policies import trainable
+
+    model_class, preset = trainable(args.model)
+    overrides = dict(args.overrides or [])
+    for key in ("epochs", "image_size", "batch_size"):
+        value = getattr(args, key)
+        if value is not None:
+            overrides[key] = value
+    config = preset(args.preset, **overrides)
+    options = TrainOptions(
+        data=args.data,
+        out=args.out,
+        seed=args.seed,
+        device=args.device,
+        threads=args.threads,
+        steps_per_epoch=args.steps_per_epoch,
+        val_batches=args.val_batches,
+        progress=not args.no_progress,
+    )
+    summary = train(model_class, config, options)
+    print(
+        f"trained {args.model} in {args.out}: {summary['epochs']} epochs (resumed after "
+        f"{summary['resumed_from']}), best val {model_class.val_metric} {summary['best']:.4g}, "
+        f"{summary['seconds']:.0f} s"
+    )
+    return 0
+
+
+def _key_value(text: str) -> tuple[str, object]:
+    if "=" not in text:
+        raise ValueError(f"--set takes KEY=VALUE, got {text!r}")
+    key, value = text.split("=", 1)
+    return key.strip().replace("-", "_"), _parse_value(value)
+
+
+def add_cli(subparsers) -> None:
+    """Register ``train <model>`` on the CLI's subparsers."""
+    from baxter_imitate.policies import TRAINABLE
+
+    p = subparsers.add_parser("train", help="train a model on a paired dataset file")
+    p.add_argument("model", choices=sorted(TRAINABLE), help="what to train")
+    p.add_argument("--data", type=Path, required=True, help="the paired dataset (HDF5)")
+    p.add_argument("--out", type=Path, required=True, help="the run folder (resumed if present)")
+    p.add_argument("--preset", default="cpu", help="hyperparameter preset: cpu (default), paper")
+    p.add_argument("--epochs", type=int, default=None)
+    p.add_argument("--image-size", type=int, default=None, dest="image_size")
+    p.add_argument("--batch-size", type=int, default=None, dest="batch_size")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--device", default="auto", help="auto (CUDA if found), cpu, cuda, cuda:N")
+    p.add_argument("--threads", type=int, default=None, help="torch CPU threads")
+    p.add_argument("--steps-per-epoch", type=int, default=None, help="cap (quick runs)")
+    p.add_argument("--val-batches", type=int, default=None, help="cap on validation batches")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        type=_key_value,
+        metavar="KEY=VALUE",
+        help="override any configuration field (repeatable), e.g. --set k=2",
+    )
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=_cmd_train)

@@ -1,0 +1,168 @@
+"""The paper's decoupled hierarchical controller as a policy: goal generator + inverse model.
+
+:class:`HierarchicalPolicy` alternates the two levels at every env step:
+
+1. **Where it is in the human video.** The human video and the robot's episode are not
+   aligned in time, and they run at different rates: a dataset demo brings the person's
+   performance and the robot's (``T`` control steps of 0.1 s, recorded at 20 Hz) both to
+   200 steps, so one env step corresponds to about ``200 / T`` dataset steps (1.38 for
+   pouring, whose expert takes 145 steps; 1.74 for placing, 115). The policy advances its
+   human-video index by ``human_rate`` (default: that ratio for the task) per env step,
+   ``t_h(n) = min(199, round(n * human_rate))``.
+2. **The sub-goal.** Every ``replan_every`` env steps the goal generator imagines the
+   robot's view ``k`` dataset steps ahead (its configuration's ``k``, 10: about 0.7 s of
+   robot motion): ``s_hat = G(h_t, s_t, h_{t+k})`` from the human frames at ``t_h`` and
+   ``t_h + k`` and the current head image ``s_t``.
+3. **The action.** The inverse model maps ``(s_t, s_hat)`` (and, if it was trained with
+   ``use_state``, the current ``agent_pos``) to the 14 joint targets and 2 gripper commands
+   that reach it. In env v1 the set-points slew toward those targets at Baxter's joint speed
+   limits, so a sub-goal 0.7 s ahead is approached, not jumped to, and the next step plans
+   again from where the robot really is (receding horizon; the paper's code instead ran the
+   controller a fixed 100 steps per goal and never checked it was reached).
+
+With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
+and uses the demo's true future frames: the paper's "given perfect information" row.
+
+Images are resized to the models' training size when the env renders another
+(``cv2.INTER_AREA``); the imagined sub-goal is exposed as :attr:`HierarchicalPolicy.subgoal`
+so a rollout video can show human demo | robot view | imagined goal (the paper's Figure 4).
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import torch
+
+from baxter_imitate.data.loaders import to_array, to_images
+from baxter_imitate.learning.checkpoint import load_checkpoint
+from baxter_imitate.policy import Policy
+
+# Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
+HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
+
+
+def _resize(frames: np.ndarray, size: int) -> np.ndarray:
+    if frames.shape[-3:-1] == (size, size):
+        return frames
+    flat = frames.reshape(-1, *frames.shape[-3:])
+    out = np.stack([cv2.resize(f, (size, size), interpolation=cv2.INTER_AREA) for f in flat])
+    return out.reshape(*frames.shape[:-3], size, size, 3)
+
+
+class HierarchicalPolicy(Policy):
+    """Goal generator + inverse model (see the module docstring).
+
+    Args:
+        goal_generator: a trained :class:`~baxter_imitate.policies.goal_generator.GoalGenerator`
+            (or ``None`` with ``perfect_goals`` given at every reset).
+        inverse_model: a trained :class:`~baxter_imitate.policies.inverse_model.InverseModel`.
+        task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
+        human_rate: dataset steps of the human video per env step.
+        replan_every: env steps between sub-goals (1: every step).
+        device: where the networks run.
+
+    Attributes:
+        subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first).
+        human_index: the human frame the policy is at.
+
+    """
+
+    name = "hierarchy"
+
+    def __init__(
+        self,
+        goal_generator,
+        inverse_model,
+        task: str = "pour",
+        human_rate: float | None = None,
+        replan_every: int = 1,
+        device: str = "cpu",
+    ) -> None:
+        if replan_every < 1:
+            raise ValueError(f"replan_every must be at least 1, got {replan_every}")
+        self.device = torch.device(device)
+        self.goal_generator = None if goal_generator is None else goal_generator.eval()
+        self.inverse_model = inverse_model.eval().to(self.device)
+        if self.goal_generator is not None:
+            self.goal_generator.to(self.device)
+        self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
+        self.replan_every = int(replan_every)
+        self.image_size = inverse_model.config.image_size
+        if goal_generator is not None and goal_generator.config.image_size != self.image_size:
+            raise ValueError(
+                f"the goal generator works on {goal_generator.config.image_size} px images and "
+                f"the inverse model on {self.image_size} px: train both at one size"
+            )
+        self.subgoal: np.ndarray | None = None
+        self.human_index = 0
+        self._perfect: np.ndarray | None = None
+
+    @classmethod
+    def from_checkpoints(cls, goal_generator: str, inverse_model: str, **kwargs):
+        """Build the policy from the two checkpoint files."""
+        from baxter_imitate.policies.goal_generator import GoalGenerator
+        from baxter_imitate.policies.inverse_model import InverseModel
+
+        gg = load_checkpoint(goal_generator, kind=GoalGenerator.kind).build(GoalGenerator)
+        inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
+        return cls(gg, inv, **kwargs)
+
+    def reset(self, human_demo: np.ndarray, observation: dict, perfect_goals=None) -> None:
+        """Take the video to imitate (resized to the models' size) and start at its frame 0.
+
+        Args:
+            human_demo: ``(T, H, W, 3)`` uint8, the person's video.
+            observation: the first observation.
+            perfect_goals: optional ``(T, H, W, 3)`` uint8 robot video of the same demo:
+                its frames replace the goal generator's (the oracle-goal ablation).
+
+        """
+        video = np.asarray(human_demo)
+        if video.ndim != 4 or video.shape[-1] != 3 or len(video) < 2:
+            raise ValueError(f"human_demo must be a (T, H, W, 3) video, got shape {video.shape}")
+        self.human = _resize(video, self.image_size)
+        self._perfect = None if perfect_goals is None else _resize(perfect_goals, self.image_size)
+        if self.goal_generator is None and self._perfect is None:
+            raise ValueError("a policy without a goal generator needs perfect_goals at reset")
+        self.steps = 0
+        self.human_index = 0
+        self.subgoal = None
+        self._goal_tensor = None
+
+    def _human_frames(self, centre: int, context: int) -> np.ndarray:
+        idx = np.clip(np.arange(centre - context, centre + context + 1), 0, len(self.human) - 1)
+        return self.human[idx]
+
+    def _tensor(self, frames: np.ndarray) -> torch.Tensor:
+        return torch.from_numpy(to_array(frames))[None].to(self.device)
+
+    @torch.no_grad()
+    def act(self, observation: dict) -> np.ndarray:
+        """The joint targets and gripper commands toward the current sub-goal."""
+        last = len(self.human) - 1
+        self.human_index = min(last, int(round(self.steps * self.human_rate)))
+        head = _resize(np.asarray(observation["pixels"]["head"])[None], self.image_size)
+        robot_t = self._tensor(head)
+        if self._goal_tensor is None or self.steps % self.replan_every == 0:
+            if self._perfect is not None:
+                k = self.goal_generator.config.k if self.goal_generator is not None else 10
+                goal = self._tensor(self._perfect[min(last, self.human_index + k)][None])
+            else:
+                cfg = self.goal_generator.config
+                ahead = min(last, self.human_index + cfg.k)
+                inputs = torch.cat(
+                    [
+                        self._tensor(self._human_frames(self.human_index, cfg.human_context)),
+                        robot_t,
+                        self._tensor(self._human_frames(ahead, cfg.human_context)),
+                    ],
+                    dim=1,
+                )
+                goal = self.goal_generator.generate(inputs)
+            self._goal_tensor = goal
+            self.subgoal = to_images(goal[0])[0]
+        state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]
+        action = self.inverse_model.predict(robot_t, self._goal_tensor, state.to(self.device))
+        self.steps += 1
+        return action[0].cpu().numpy().astype(np.float32)

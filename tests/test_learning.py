@@ -1,0 +1,161 @@
+"""The training loop, checkpoints and resume, on a toy model and a synthetic dataset file."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+import torch
+from synthetic import write_synthetic
+from torch import nn
+
+from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
+from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.trainer import TrainOptions, train
+
+SIZE = 16
+
+
+@dataclasses.dataclass(frozen=True)
+class ToyConfig:
+    image_size: int = SIZE
+    epochs: int = 3
+    batch_size: int = 8
+    width: int = 4
+    lr: float = 1e-2
+
+
+class Toy(TrainableModel):
+    kind = "toy"
+    config_class = ToyConfig
+    val_metric = "loss"
+
+    def __init__(self, config):
+        super().__init__(config)
+        self.net = nn.Sequential(
+            nn.Conv2d(6, config.width, 3, 2), nn.ReLU(), nn.Dropout(0.2),
+            nn.AdaptiveAvgPool2d(1), nn.Flatten(), nn.Linear(config.width, 16),
+        )  # fmt: skip
+
+    def make_dataset(self, path, split):
+        return InverseModelDataset(path, split)
+
+    def configure_optimizers(self):
+        return {"model": torch.optim.Adam(self.parameters(), lr=self.config.lr)}
+
+    def train_step(self, batch, optimizers):
+        loss = nn.functional.mse_loss(self.net(batch["input"]), batch["target"])
+        optimizers["model"].zero_grad()
+        loss.backward()
+        optimizers["model"].step()
+        return {"loss": float(loss.detach())}
+
+    def val_step(self, batch):
+        return {"loss": float(nn.functional.mse_loss(self.net(batch["input"]), batch["target"]))}
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    return write_synthetic(tmp_path_factory.mktemp("d"), {"train": 2, "val": 1, "test": 0}, SIZE)
+
+
+def _options(data, out, **kw):
+    return TrainOptions(data=data, out=out, threads=1, steps_per_epoch=4, val_batches=2,
+                        progress=False, log=None, **kw)  # fmt: skip
+
+
+def _weights(path):
+    return load_checkpoint(path).model
+
+
+def test_a_run_writes_logs_curves_and_checkpoints(data, tmp_path):
+    summary = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "run"))
+    run = tmp_path / "run"
+    assert summary["epochs"] == 2 and summary["resumed_from"] == 0
+    for name in ("run.json", "metrics.csv", "last.pt", "best.pt", "curves.png"):
+        assert (run / name).exists(), name
+    rows = (run / "metrics.csv").read_text().splitlines()
+    assert rows[0].startswith("epoch,seconds,train_loss,val_loss") and len(rows) == 3
+    ckpt = load_checkpoint(run / "last.pt", kind="toy", image_size=SIZE)
+    assert ckpt.epoch == 2 and ckpt.dataset["image_size"] == SIZE
+    assert set(ckpt.versions) == {"baxter_imitate", "mujoco", "torch"}
+    model = ckpt.build(Toy)
+    assert not model.training
+    # torch.load(weights_only=True) reads it: no pickled code
+    raw = torch.load(run / "last.pt", weights_only=True)
+    assert raw["kind"] == "toy"
+
+
+def test_same_seed_same_weights_and_another_seed_differs(data, tmp_path):
+    a = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "a", seed=3))
+    b = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "b", seed=3))
+    c = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "c", seed=4))
+    wa, wb, wc = (_weights(tmp_path / x / "last.pt") for x in "abc")
+    assert all(torch.equal(wa[k], wb[k]) for k in wa)
+    assert not all(torch.equal(wa[k], wc[k]) for k in wa)
+    assert a["history"][-1]["val_loss"] == b["history"][-1]["val_loss"]
+    assert c["epochs"] == 2
+
+
+def test_an_interrupted_run_resumes_and_ends_where_an_uninterrupted_one_does(data, tmp_path):
+    train(Toy, ToyConfig(), _options(data, tmp_path / "whole"))
+
+    calls = {"n": 0}
+    original = Toy.train_step
+
+    def dies_in_epoch_two(self, batch, optimizers):
+        calls["n"] += 1
+        if calls["n"] == 6:  # the second step of epoch 2 (4 steps an epoch)
+            raise KeyboardInterrupt
+        return original(self, batch, optimizers)
+
+    Toy.train_step = dies_in_epoch_two
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            train(Toy, ToyConfig(), _options(data, tmp_path / "cut"))
+    finally:
+        Toy.train_step = original
+    assert load_checkpoint(tmp_path / "cut" / "last.pt").epoch == 1
+    summary = train(Toy, ToyConfig(), _options(data, tmp_path / "cut"))
+    assert summary["resumed_from"] == 1 and summary["epochs"] == 3
+    whole, cut = _weights(tmp_path / "whole" / "last.pt"), _weights(tmp_path / "cut" / "last.pt")
+    assert all(torch.equal(whole[k], cut[k]) for k in whole)
+
+
+def test_resume_refuses_another_configuration_or_kind(data, tmp_path):
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
+    with pytest.raises(CheckpointError, match="width: run 4, asked 5"):
+        train(Toy, ToyConfig(epochs=1, width=5), _options(data, tmp_path / "run"))
+
+    class Other(Toy):
+        kind = "other"
+
+    with pytest.raises(CheckpointError, match="'toy' run; this command trains a 'other'"):
+        train(Other, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
+
+
+def test_bad_inputs_fail_before_any_work(data, tmp_path):
+    with pytest.raises(FileNotFoundError, match="baxter-imitate generate"):
+        train(Toy, ToyConfig(), _options(tmp_path / "none.h5", tmp_path / "x"))
+    with pytest.raises(ValueError, match="holds 16x16 images.*--image-size 16"):
+        train(Toy, ToyConfig(image_size=32), _options(data, tmp_path / "x"))
+    empty = write_synthetic(tmp_path / "e", {"train": 1, "val": 0, "test": 0}, SIZE)
+    with pytest.raises(ValueError, match="val split .* has no samples"):
+        train(Toy, ToyConfig(), _options(empty, tmp_path / "y"))
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
+
+
+def test_checkpoints_of_the_wrong_kind_size_or_bytes_are_refused(data, tmp_path):
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
+    last = tmp_path / "run" / "last.pt"
+    with pytest.raises(CheckpointError, match="'toy' checkpoint where a 'goal_generator'"):
+        load_checkpoint(last, kind="goal_generator")
+    with pytest.raises(CheckpointError, match="trained on 16x16 images, not 64x64"):
+        load_checkpoint(last, image_size=64)
+    torn = tmp_path / "torn.pt"
+    torn.write_bytes(last.read_bytes()[:500])
+    with pytest.raises(CheckpointError, match="cannot be read"):
+        load_checkpoint(torn)
+    with pytest.raises(CheckpointError, match="no checkpoint"):
+        load_checkpoint(tmp_path / "nothing.pt")
