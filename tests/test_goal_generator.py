@@ -1,0 +1,300 @@
+"""The goal generator: U-Net and PatchGAN shapes, the three losses, config, presets, dataset.
+
+Tiny networks (a few filters, 16-64 px) so the whole file runs in seconds on a busy CPU.
+"""
+
+from __future__ import annotations
+
+import json
+
+import h5py
+import numpy as np
+import pytest
+import torch
+import torch.nn.functional as F  # noqa: N812
+from baxter_imitate.policies.goal_generator import (
+    PRESETS,
+    GoalGenerator,
+    GoalGeneratorConfig,
+    PatchDiscriminator,
+    UnetGenerator,
+    UnetSkipBlock,
+    preset,
+)
+from torch import nn
+from torch.utils.data import DataLoader
+
+from baxter_imitate.data import dataset
+from baxter_imitate.data.loaders import to_images
+
+torch.set_num_threads(1)
+
+
+def tiny(**overrides) -> GoalGeneratorConfig:
+    fields = dict(image_size=32, base_filters=4, disc_filters=4, batch_size=4, epochs=2,
+                  decay_epochs=0, num_workers=0)  # fmt: skip
+    return GoalGeneratorConfig(**{**fields, **overrides})
+
+
+def fake_batch(config: GoalGeneratorConfig, n: int = 4, seed: int = 0) -> dict:
+    """Smooth random images (4x4 noise upsampled): a target a tiny U-Net can fit quickly."""
+    g = torch.Generator().manual_seed(seed)
+    low = torch.rand(n, config.in_channels + 3, 4, 4, generator=g) * 2 - 1
+    x = F.interpolate(low, size=config.image_size, mode="bilinear")
+    return {"input": x[:, :-3].contiguous(), "target": x[:, -3:].contiguous()}
+
+
+# ---------------------------------------------------------------------------------- networks
+@pytest.mark.parametrize("context", [0, 2])
+@pytest.mark.parametrize("size", [16, 32, 64])
+def test_generator_output_shape_and_range(size, context):
+    torch.manual_seed(0)
+    config = tiny(image_size=size, human_context=context, loss="l1")
+    assert config.in_channels == (9 if context == 0 else 33)
+    model = GoalGenerator(config)
+    x = fake_batch(config, n=2)["input"] * 5  # far outside [-1, 1]: tanh still bounds it
+    for out in (model(x), model.generate(x)):
+        assert out.shape == (2, 3, size, size)
+        assert out.min() >= -1 and out.max() <= 1
+    assert model.generate(x[0]).shape == (3, size, size)
+    with pytest.raises(ValueError, match="inputs must be"):
+        model.generate(torch.zeros(2, config.in_channels + 3, size, size))
+
+
+def _count(module: nn.Module, kind: type, **attrs) -> int:
+    return sum(
+        isinstance(m, kind) and all(getattr(m, k) == v for k, v in attrs.items())
+        for m in module.modules()
+    )
+
+
+@pytest.mark.parametrize(("size", "depth", "dropouts"), [(128, 7, 2), (64, 6, 1), (32, 5, 0)])
+def test_unet_follows_pix2pix(size, depth, dropouts):
+    net = UnetGenerator(9, 3, size, ngf=1, dropout=0.5)
+    assert _count(net, nn.Conv2d, stride=(2, 2), kernel_size=(4, 4)) == depth
+    assert _count(net, nn.ConvTranspose2d, stride=(2, 2)) == depth
+    assert _count(net, nn.Dropout) == dropouts
+    assert _count(net, nn.Tanh) == 1
+    convs = [m for m in net.modules() if isinstance(m, nn.Conv2d)]
+    assert [c.out_channels for c in convs] == [min(2**i, 8) for i in range(depth)]
+    innermost = [m for m in net.modules() if isinstance(m, UnetSkipBlock)][-1]
+    seen = {}
+
+    def hook(module, inputs, output):
+        seen["shape"] = output.shape
+
+    innermost.model[1].register_forward_hook(hook)
+    net(torch.zeros(1, 9, size, size))
+    assert seen["shape"] == (1, 8, 1, 1)  # the 1x1 bottleneck
+    assert _count(innermost, nn.BatchNorm2d) == 1  # up path only
+    outer = net.model
+    assert _count(outer, nn.BatchNorm2d) == _count(outer, nn.Conv2d) * 2 - 3  # none outermost
+
+
+def test_paper_sized_networks_have_pix2pix_parameter_counts():
+    model = GoalGenerator(PRESETS["paper"])
+    count = sum(p.numel() for p in model.generator.parameters())
+    assert count == 41_828_995 + 6 * 64 * 4 * 4  # pix2pix unet_128 (3 in) + 6 input channels
+    assert model.discriminator.model[0].in_channels == 12
+
+
+@pytest.mark.parametrize(("size", "layers", "side"), [(128, 3, 14), (64, 3, 6), (32, 2, 6)])
+def test_discriminator_patch_map(size, layers, side):
+    disc = PatchDiscriminator(12, 2, layers)
+    out = disc(torch.zeros(3, 12, size, size))
+    assert out.shape == (3, 1, side, side)
+    assert PatchDiscriminator.patch_side(size, layers) == side
+    assert _count(disc, nn.BatchNorm2d) == layers  # none after the first conv
+
+
+def test_weights_are_initialised_as_pix2pix():
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(base_filters=16, disc_filters=16))
+    conv = [m for m in model.modules() if isinstance(m, nn.Conv2d | nn.ConvTranspose2d)]
+    weights = torch.cat([m.weight.detach().flatten() for m in conv])
+    assert abs(float(weights.mean())) < 2e-3 and abs(float(weights.std()) - 0.02) < 2e-3
+    bn = torch.cat([m.weight.detach() for m in model.modules() if isinstance(m, nn.BatchNorm2d)])
+    assert abs(float(bn.mean()) - 1) < 5e-3 and float(bn.std()) < 0.03
+
+
+# -------------------------------------------------------------------------------- training
+@pytest.mark.parametrize("loss", ["gan+l1", "l1", "l2"])
+def test_each_loss_trains_on_a_fixed_batch(loss):
+    torch.manual_seed(0)
+    config = tiny(loss=loss, base_filters=8, disc_filters=8, lr=1e-3)
+    model = GoalGenerator(config)
+    optimizers = model.configure_optimizers()
+    gan = loss == "gan+l1"
+    assert set(optimizers) == ({"generator", "discriminator"} if gan else {"generator"})
+    assert (model.discriminator is not None) == gan
+    batch = fake_batch(config)
+    history = [model.train_step(batch, optimizers) for _ in range(30)]
+    expected = {"loss", "l1"} | ({"gan_g", "d_loss"} if gan else set())
+    expected |= {"l2"} if loss == "l2" else set()
+    assert set(history[0]) == expected
+    assert all(isinstance(v, float) and np.isfinite(v) for h in history for v in h.values())
+    first = np.mean([h["loss"] for h in history[:3]])
+    last = np.mean([h["loss"] for h in history[-3:]])
+    assert last < 0.7 * first, (first, last)
+    assert history[-1]["l1"] < history[0]["l1"]
+    if gan:
+        assert all(p.requires_grad for p in model.discriminator.parameters())
+    metrics = model.val_step(batch)
+    assert set(metrics) == {"loss", "l1", "l2"} and model.training  # mode restored
+    assert metrics[GoalGenerator.val_metric] == pytest.approx(
+        float((model.generate(batch["input"]) - batch["target"]).abs().mean()), rel=1e-5
+    )
+
+
+def test_generate_is_deterministic_despite_dropout():
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=64, loss="l1"))  # 64 px: one dropout block
+    x = fake_batch(model.config, n=2)["input"]
+    assert torch.equal(model.generate(x), model.generate(x))
+    assert model.training
+
+
+def test_linear_lr_decay_over_the_last_epochs():
+    model = GoalGenerator(tiny(epochs=5, decay_epochs=3))
+    optimizers = model.configure_optimizers()
+    lrs = []
+    for epoch in range(5):
+        lrs.append(optimizers["discriminator"].param_groups[0]["lr"])
+        assert optimizers["generator"].param_groups[0]["lr"] == lrs[-1]
+        model.end_epoch(epoch, optimizers)
+    assert lrs == pytest.approx([2e-4 * f for f in (1, 1, 3 / 4, 2 / 4, 1 / 4)])
+    constant = GoalGenerator(tiny(epochs=3, decay_epochs=0))
+    optimizers = constant.configure_optimizers()
+    for epoch in range(3):
+        constant.end_epoch(epoch, optimizers)
+        assert optimizers["generator"].param_groups[0]["lr"] == 2e-4
+
+
+@pytest.mark.parametrize("context", [0, 2])
+def test_sample_images_grid(context):
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=16, human_context=context, loss="l1"))
+    s = 16
+    batch = fake_batch(model.config, n=6)
+    grid = model.sample_images(batch)
+    assert grid.shape == (4 * s, 5 * s, 3) and grid.dtype == np.uint8
+    n = 3 * (2 * context + 1)
+    x = batch["input"]
+    panels = [x[1, 3 * context : 3 * context + 3], x[1, n : n + 3], model.generate(x[1]),
+              batch["target"][1], x[1, n + 3 + 3 * context : n + 6 + 3 * context]]  # fmt: skip
+    for j, panel in enumerate(panels):
+        np.testing.assert_array_equal(grid[s : 2 * s, j * s : (j + 1) * s], to_images(panel)[0])
+    assert model.sample_images({k: v[:2] for k, v in batch.items()}).shape == (2 * s, 5 * s, 3)
+
+
+# ---------------------------------------------------------------------------------- config
+@pytest.mark.parametrize("size", [8, 48, 100, 0])
+def test_non_power_of_two_image_size_is_refused(size):
+    with pytest.raises(ValueError, match="power of two >= 16.*log2"):
+        GoalGeneratorConfig(image_size=size)
+
+
+def test_bad_fields_are_refused():
+    with pytest.raises(ValueError, match="loss must be one of gan\\+l1, l1, l2.*'foo'"):
+        GoalGeneratorConfig(loss="foo")
+    with pytest.raises(ValueError, match="disc_layers=3 needs image_size >= 32"):
+        GoalGeneratorConfig(image_size=16)
+    GoalGeneratorConfig(image_size=16, loss="l1")  # no discriminator, no constraint
+    with pytest.raises(ValueError, match="decay_epochs"):
+        GoalGeneratorConfig(epochs=2, decay_epochs=3)
+    with pytest.raises(ValueError, match="dropout"):
+        GoalGeneratorConfig(dropout=1.0)
+    with pytest.raises(ValueError, match="batch_size"):
+        GoalGeneratorConfig(batch_size=0)
+    with pytest.raises(TypeError, match="GoalGeneratorConfig"):
+        GoalGenerator({"image_size": 32})
+
+
+def test_presets():
+    assert set(PRESETS) == {"paper", "cpu"}
+    assert PRESETS["paper"] == GoalGeneratorConfig()
+    paper = PRESETS["paper"]
+    assert (paper.image_size, paper.base_filters, paper.disc_filters, paper.batch_size) == (
+        128, 64, 64, 1)  # fmt: skip
+    assert (paper.epochs, paper.decay_epochs, paper.lambda_l1, paper.lr) == (200, 100, 100, 2e-4)
+    cpu = preset("cpu", epochs=1)
+    assert cpu.epochs == 1 and cpu.image_size == 64 == PRESETS["cpu"].image_size
+    assert cpu == GoalGeneratorConfig(**{**PRESETS["cpu"].__dict__, "epochs": 1})
+    with pytest.raises(ValueError, match="unknown goal generator preset 'gpu'.*'cpu', 'paper'"):
+        preset("gpu")
+    with pytest.raises(ValueError, match="unknown goal generator config fields \\['ngf'\\]"):
+        preset("cpu", ngf=8)
+    with pytest.raises(ValueError, match="power of two"):
+        preset("cpu", image_size=60)
+
+
+def test_config_round_trip():
+    model = GoalGenerator(tiny(human_context=2, loss="l2", lambda_l1=10.0))
+    data = json.loads(json.dumps(model.config_dict()))
+    again = GoalGenerator.from_config_dict(data)
+    assert again.config == model.config and again.kind == "goal_generator"
+    again.load_state_dict(model.state_dict())  # strict: same layers
+    with pytest.raises(ValueError, match="unknown fields"):
+        GoalGenerator.from_config_dict({**data, "ngf": 4})
+
+
+# ------------------------------------------------------------------- a tiny dataset file
+SIZE = 32
+N_DEMOS = {"train": 1, "val": 1, "test": 1}
+
+
+def _demo(rng, split: str, index: int) -> dict:
+    agent_pos = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    actions = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    idx = dataset.subsample_indices(241)
+    return {
+        "arrays": {
+            "human/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
+            "human/time_warp": np.linspace(0, 20, 200),
+            "robot/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
+            "robot/agent_pos": agent_pos,
+            "robot/actions": actions,
+            "robot/time_index": idx,
+            "robot/time": idx / dataset.ROBOT_RECORD_HZ,
+            "robot/raw_agent_pos": rng.uniform(-1, 1, (241, 16)).astype(np.float32),
+            "robot/raw_actions": rng.uniform(-1, 1, (120, 16)).astype(np.float32),
+        },
+        "attrs": {"index": index, "split": split, "attempt": 0, "failure_reasons": "[]",
+                  "config": "{}"},
+    }  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def path(tmp_path_factory):
+    root = tmp_path_factory.mktemp("data")
+    out, parts = root / "synthetic.h5", root / "synthetic.h5.parts"
+    rng = np.random.default_rng(0)
+    for split, n in N_DEMOS.items():
+        (parts / split).mkdir(parents=True)
+        for i in range(n):
+            with h5py.File(parts / split / f"demo_{i}.h5", "w") as f:
+                dataset.write_demo_group(f.create_group("demo"), _demo(rng, split, i))
+    settings = dataset.GenerateSettings("pour", *N_DEMOS.values(), image_size=SIZE)
+    dataset._consolidate(out, parts, settings)
+    return out
+
+
+@pytest.mark.parametrize("context", [0, 2])
+def test_make_dataset_feeds_the_model(path, context):
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=SIZE, human_context=context, k=5))
+    data = model.make_dataset(path, "train")
+    assert len(data) == 200 - 5 and data.augment
+    assert data.in_channels == model.config.in_channels
+    assert not model.make_dataset(path, "val").augment
+    batch = next(iter(DataLoader(data, batch_size=4, shuffle=True)))
+    assert batch["input"].shape == (4, model.config.in_channels, SIZE, SIZE)
+    metrics = model.train_step(batch, model.configure_optimizers())
+    assert np.isfinite(metrics["loss"])
+    assert model.sample_images(batch).shape == (4 * SIZE, 5 * SIZE, 3)
+
+
+def test_make_dataset_refuses_another_image_size(path):
+    model = GoalGenerator(tiny(image_size=64, loss="l1"))
+    with pytest.raises(ValueError, match="32x32 images.*64x64.*--image-size 32.*regenerate"):
+        model.make_dataset(path, "train")
