@@ -1,0 +1,587 @@
+"""The inverse model (the paper's low-level controller): ``(s_t, s_{t+k}) -> a_{t+k}``.
+
+A ResNet-18-style trunk, written in plain torch (no torchvision), embeds the robot's current
+image ``s_t`` and the goal image ``s_{t+k}``; the trunk is **shared** (one set of weights,
+both images go through it in one forward, stacked on the batch axis); the two features are
+concatenated and a fully connected head outputs the action ``a_{t+k}``: the 14 arm joint
+angles in radians (a raw linear output, optionally in units normalised per joint by
+statistics of the train split that travel in the checkpoint as buffers) and the two gripper
+commands (a sigmoid, in [0, 1]).
+
+Paper and code (see ``shared/reference/paper.md``): ImageNet-initialised ResNet-18 shared
+between ``s_t`` and ``s_{t+1}``, fully connected layers (code: 512-256-128-64-32-14) to the
+14 absolute joint angles, MSE, Adam lr 1e-3 and weight decay 1e-5, random crop of 85 % of
+the 128 px image. Where we differ, and why:
+
+* **From scratch.** Nothing can be downloaded here, so there are no ImageNet weights.
+* **Grippers.** Our action has 16 values: the paper's 14 joints plus the two gripper
+  commands, trained with binary cross-entropy (the commands are 0/1 labels) weighted by
+  ``gripper_weight``; the joints keep the paper's MSE.
+* **Target normalisation** (``normalize_targets``, on by default; the paper has none): the
+  joint loss is the MSE of per-joint standardised targets so that the joints that move
+  little are not drowned by those that move a lot; the metrics are always in radians.
+* **Optional departures**, off in both presets like the paper, both tested:
+  ``use_state`` feeds the current observation ``agent_pos_t`` (14 joints, 2 gripper
+  openings, standardised) into the head; ``predict_delta`` predicts the joint change
+  ``a_{t+k} - r_t`` (the gripper commands stay absolute) and adds ``r_t`` back.
+* **Small images.** The ``cpu`` preset trains on 64 px datasets (54 px crops) with a 3x3
+  stride-2 stem and no max-pool (ResNet's 7x7 stride-2 stem plus max-pool would shrink a
+  54 px crop to 14 px before the first stage and to 2 px at the last one); the ``paper``
+  preset keeps ResNet's stem at 128 px.
+* **Shared batch norm.** Both images pass through the trunk as one batch, so in training
+  the batch-norm statistics are those of the ``s_t`` and ``s_{t+k}`` images together (the
+  same module applied twice would normalise each set by its own statistics).
+
+The ``cpu`` preset was sized on this project's 2-core machine: train steps on batches of 64
+pairs of 54 px crops (``python -m baxter_imitate.policies.inverse_model --bench``), torch
+2.13 CPU, median of 5 steps, samples/s. The machine was never quiet (2 to 5 other CPU-bound
+jobs), so the wall-clock rates are those of a shared machine; samples per CPU-second of one
+thread do not depend on the load:
+
+=====  ======  ===============  =====================  ========  =================
+width  params  2 thr., default  2 thr., PASSIVE wait   1 thread  per CPU-s, 1 thr.
+=====  ======  ===============  =====================  ========  =================
+16     0.80 M  17               176-235                199-209   ~200
+24     1.71 M  17-18            74-91                  78-85     ~85
+32     2.96 M  11-15            58-63                  55-61     ~60
+=====  ======  ===============  =====================  ========  =================
+
+On a shared machine OpenMP's default busy-wait makes two threads 10 times *slower* than one
+(its threads spin on cores the other jobs hold); ``OMP_WAIT_POLICY=PASSIVE`` in the
+environment (before torch starts) or ``torch.set_num_threads(1)`` avoids it. The cost grows
+about as the square of the width (2.3 times from 16 to 24, 3.3 times from 16 to 32). End to
+end on the real 64 px pour dataset (a DataLoader with 1 worker, reading costs ~0.5 ms of CPU
+a sample, and train steps, 2 threads, PASSIVE wait, the machine shared) width 16 ran **140
+samples/s: about 5.5 minutes an epoch** of 230 x 199 = 45,770 samples, plus ~15 s validating
+29 x 199 samples (forward ~550 samples/s). We pick **width 16 and 4 epochs** (about 22
+minutes shared; a quiet machine, with up to twice the CPU, should take half): the same
+budget buys about 1.7 epochs at width 24 or 1.2 at width 32, and on 45k strongly correlated
+samples (consecutive frames of 230 demos) passes over the data matter more than a wider
+trunk on 64 px inputs that hold little detail. A check on the real data: 200 steps (12,800
+samples) of this preset already reach a joint RMSE of about 11 degrees on the first 1,024
+validation samples.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+import torch
+import torch.nn.functional as F  # noqa: N812
+from torch import nn
+
+from baxter_imitate.data import dataset as ds
+from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.learning.model import TrainableModel
+
+N_JOINTS = 14  # arm joints (radians), then the two gripper entries
+N_ACTION = 16
+STEMS = ("small", "resnet")
+STD_FLOOR = 1e-3  # radians: a joint that never moves is not blown up by its tiny std
+
+
+@dataclasses.dataclass(frozen=True)
+class InverseModelConfig:
+    """Every hyperparameter of the inverse model (ours, then the paper's in the comment).
+
+    Attributes:
+        image_size: side of the dataset images the model is trained on.
+        crop: side fraction of the training crop (random in training, centred otherwise).
+        k: step offset from ``s_t`` to the goal image ``s_{t+k}``, in dataset steps.
+        width: channels of the trunk's first stage (stages: w, 2w, 4w, 8w).
+        blocks: BasicBlocks per stage (four stages).
+        stem: ``"small"`` (3x3 stride-2 conv, no max-pool, for small crops) or
+            ``"resnet"`` (7x7 stride-2 conv and 3x3 stride-2 max-pool).
+        head: hidden sizes of the fully connected head (ReLU between layers).
+        use_state: also feed the observation ``agent_pos_t`` (16 values) into the head.
+        predict_delta: predict the joint change ``a_{t+k} - r_t`` (gripper stays absolute).
+        normalize_targets: standardise joint targets (and the state input) per value with
+            train-split statistics stored as buffers.
+        gripper_weight: weight of the gripper commands' BCE relative to the joint MSE.
+        lr: Adam learning rate.
+        weight_decay: Adam weight decay.
+        batch_size: samples per batch (the trainer reads it).
+        epochs: training epochs (the trainer reads it).
+        num_workers: DataLoader worker processes (the trainer reads it).
+
+    """
+
+    image_size: int = 64  # paper 128
+    crop: float = 0.85  # paper 0.85
+    k: int = 1  # paper 1 (s_t, s_{t+1}) -> r_{t+1}
+    width: int = 16  # paper 64 (ResNet-18)
+    blocks: tuple[int, ...] = (2, 2, 2, 2)  # paper (2, 2, 2, 2) (ResNet-18)
+    stem: str = "small"  # paper "resnet" (7x7/2 conv + max-pool)
+    head: tuple[int, ...] = (256, 128)  # paper code 512-256-128-64-32
+    use_state: bool = False  # paper False
+    predict_delta: bool = False  # paper False (absolute joint angles)
+    normalize_targets: bool = True  # paper False
+    gripper_weight: float = 1.0  # paper: no gripper output
+    lr: float = 1e-3  # paper 1e-3
+    weight_decay: float = 1e-5  # paper 1e-5
+    batch_size: int = 64  # paper: not given (pix2pix code uses 1 for the generator)
+    epochs: int = 4  # paper: not given
+    num_workers: int = 1  # not a paper setting
+
+    def __post_init__(self) -> None:
+        # JSON round trips turn tuples into lists; keep the dataclass hashable and equal.
+        object.__setattr__(self, "blocks", tuple(self.blocks))
+        object.__setattr__(self, "head", tuple(self.head))
+        for name in ("image_size", "k", "width", "batch_size", "epochs"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        if isinstance(self.num_workers, bool) or not isinstance(self.num_workers, int):
+            raise ValueError(f"num_workers must be an integer >= 0, got {self.num_workers!r}")
+        if self.num_workers < 0:
+            raise ValueError(f"num_workers must be an integer >= 0, got {self.num_workers!r}")
+        if not 0 < self.crop <= 1:
+            raise ValueError(f"crop must be a fraction in (0, 1], got {self.crop!r}")
+        if len(self.blocks) != 4 or any(
+            isinstance(b, bool) or not isinstance(b, int) or b < 1 for b in self.blocks
+        ):
+            raise ValueError(
+                f"blocks must be 4 positive integers (BasicBlocks per stage), got {self.blocks!r}"
+            )
+        if any(isinstance(h, bool) or not isinstance(h, int) or h < 1 for h in self.head):
+            raise ValueError(f"head must be positive layer sizes, got {self.head!r}")
+        if self.stem not in STEMS:
+            raise ValueError(f"stem must be one of {STEMS}, got {self.stem!r}")
+        if not self.gripper_weight >= 0:
+            raise ValueError(f"gripper_weight must be >= 0, got {self.gripper_weight!r}")
+        if not self.lr > 0:
+            raise ValueError(f"lr must be > 0, got {self.lr!r}")
+        if not self.weight_decay >= 0:
+            raise ValueError(f"weight_decay must be >= 0, got {self.weight_decay!r}")
+        if self.crop_size < 8:
+            raise ValueError(
+                f"image_size {self.image_size} with crop {self.crop} gives {self.crop_size} px "
+                "crops; the trunk needs at least 8 px"
+            )
+
+    @property
+    def crop_size(self) -> int:
+        """Side of the crops the model sees (the dataset's ``crop_size``)."""
+        return min(self.image_size, max(1, int(round(self.image_size * self.crop))))
+
+
+PRESETS: dict[str, InverseModelConfig] = {
+    # The paper's network from scratch: 128 px images, 109 px crops, ResNet-18 at full width.
+    "paper": InverseModelConfig(
+        image_size=128, width=64, stem="resnet", head=(512, 256, 128, 64, 32), epochs=30
+    ),
+    # Sized for this 2-core machine: 64 px images (54 px crops), width 16, 4 epochs in about
+    # 20 minutes (see the module docstring for the measured rates).
+    "cpu": InverseModelConfig(image_size=64, width=16, stem="small", head=(256, 128), epochs=4),
+}
+
+
+def preset(name: str, **overrides: Any) -> InverseModelConfig:
+    """The configuration of preset ``name`` with some fields replaced.
+
+    Raises:
+        ValueError: for an unknown preset or field name (the message lists the valid ones),
+            or an invalid value.
+
+    """
+    if name not in PRESETS:
+        raise ValueError(f"unknown inverse-model preset {name!r}; presets: {sorted(PRESETS)}")
+    fields = [f.name for f in dataclasses.fields(InverseModelConfig)]
+    unknown = sorted(set(overrides) - set(fields))
+    if unknown:
+        raise ValueError(f"unknown inverse-model config fields {unknown}; fields: {fields}")
+    return dataclasses.replace(PRESETS[name], **overrides)
+
+
+# ---------------------------------------------------------------------------- network
+def _bn(channels: int) -> nn.BatchNorm2d:
+    return nn.BatchNorm2d(channels)
+
+
+class BasicBlock(nn.Module):
+    """ResNet's basic block: two 3x3 convs with batch norm, ReLU, identity or projection skip.
+
+    Args:
+        cin: input channels.
+        cout: output channels.
+        stride: stride of the first conv (and of the projection).
+
+    """
+
+    def __init__(self, cin: int, cout: int, stride: int = 1) -> None:
+        super().__init__()
+        self.conv1 = nn.Conv2d(cin, cout, 3, stride, 1, bias=False)
+        self.bn1 = _bn(cout)
+        self.conv2 = nn.Conv2d(cout, cout, 3, 1, 1, bias=False)
+        self.bn2 = _bn(cout)
+        self.shortcut: nn.Module = nn.Identity()
+        if stride != 1 or cin != cout:
+            self.shortcut = nn.Sequential(nn.Conv2d(cin, cout, 1, stride, bias=False), _bn(cout))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """``relu(bn(conv(relu(bn(conv(x))))) + shortcut(x))``."""
+        y = F.relu(self.bn1(self.conv1(x)), inplace=True)
+        y = self.bn2(self.conv2(y))
+        return F.relu(y + self.shortcut(x), inplace=True)
+
+
+class ResNetTrunk(nn.Module):
+    """A ResNet-18-style image encoder: stem, four stages, global average pool.
+
+    Stages have ``width, 2 width, 4 width, 8 width`` channels, stride 2 from the second;
+    the output is an ``8 width`` feature per image.
+
+    Args:
+        width: channels of the first stage.
+        blocks: BasicBlocks per stage.
+        stem: ``"small"`` or ``"resnet"`` (see :class:`InverseModelConfig`).
+
+    """
+
+    def __init__(self, width: int, blocks: tuple[int, ...], stem: str = "small") -> None:
+        super().__init__()
+        if stem == "resnet":
+            self.stem = nn.Sequential(
+                nn.Conv2d(3, width, 7, 2, 3, bias=False),
+                _bn(width),
+                nn.ReLU(inplace=True),
+                nn.MaxPool2d(3, 2, 1),
+            )
+        else:
+            self.stem = nn.Sequential(
+                nn.Conv2d(3, width, 3, 2, 1, bias=False), _bn(width), nn.ReLU(inplace=True)
+            )
+        stages, cin = [], width
+        for i, n in enumerate(blocks):
+            cout = width * 2**i
+            layers = [BasicBlock(cin, cout, 1 if i == 0 else 2)]
+            layers += [BasicBlock(cout, cout) for _ in range(n - 1)]
+            stages.append(nn.Sequential(*layers))
+            cin = cout
+        self.stages = nn.Sequential(*stages)
+        self.out_features = cin
+        for m in self.modules():
+            if isinstance(m, nn.Conv2d):
+                nn.init.kaiming_normal_(m.weight, mode="fan_out", nonlinearity="relu")
+        for m in self.modules():  # zero-init the last BN of each block (residuals start at 0)
+            if isinstance(m, BasicBlock):
+                nn.init.zeros_(m.bn2.weight)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """``(N, 3, H, W)`` images -> ``(N, 8 width)`` features."""
+        return self.stages(self.stem(x)).mean(dim=(2, 3))
+
+
+# ---------------------------------------------------------------------------- model
+class InverseModel(TrainableModel):
+    """The paper's inverse model: ``(s_t, s_{t+k}[, r_t]) -> a_{t+k}`` (see the module doc).
+
+    :meth:`forward` returns raw outputs (joints in the normalised units of the loss,
+    gripper logits); :meth:`predict` returns actions (joints in radians, gripper commands in
+    [0, 1]) from full-size or cropped images.
+
+    Buffers (in the ``state_dict``, so checkpoints carry them): ``target_mean`` and
+    ``target_std`` (14 values, of the absolute joint targets or of their change from ``r_t``
+    with ``predict_delta``), ``state_mean`` and ``state_std`` (16 values of ``agent_pos_t``)
+    and ``normalizer_fitted``. :meth:`make_dataset` fits them on the train split the first
+    time (when ``normalize_targets``); :meth:`fit_normalizer` does it explicitly.
+    """
+
+    kind = "inverse_model"
+    config_class = InverseModelConfig
+    val_metric = "joint_rmse"
+
+    def __init__(self, config: InverseModelConfig) -> None:
+        super().__init__(config)
+        self.trunk = ResNetTrunk(config.width, config.blocks, config.stem)
+        n_in = 2 * self.trunk.out_features + (N_ACTION if config.use_state else 0)
+        layers: list[nn.Module] = []
+        for n in config.head:
+            layers += [nn.Linear(n_in, n), nn.ReLU(inplace=True)]
+            n_in = n
+        layers.append(nn.Linear(n_in, N_ACTION))
+        self.head = nn.Sequential(*layers)
+        self.register_buffer("target_mean", torch.zeros(N_JOINTS))
+        self.register_buffer("target_std", torch.ones(N_JOINTS))
+        self.register_buffer("state_mean", torch.zeros(N_ACTION))
+        self.register_buffer("state_std", torch.ones(N_ACTION))
+        self.register_buffer("normalizer_fitted", torch.tensor(False))
+
+    # ------------------------------------------------------------------ data
+    def make_dataset(self, path, split: str) -> InverseModelDataset:
+        """The split's :class:`InverseModelDataset` (``k`` and ``crop`` of the config).
+
+        For ``split == "train"``, fits the normaliser if it is not fitted yet.
+
+        Raises:
+            ValueError: if the file's image size is not ``config.image_size``.
+
+        """
+        data = InverseModelDataset(path, split, k=self.config.k, crop=self.config.crop)
+        if data.image_size != self.config.image_size:
+            raise ValueError(
+                f"{path} has {data.image_size} px images but this inverse model is configured "
+                f"for image_size {self.config.image_size}: use a dataset of "
+                f"{self.config.image_size} px images or set image_size={data.image_size}"
+            )
+        if split == "train" and self.config.normalize_targets and not self.normalizer_fitted:
+            self.fit_normalizer(data)
+        return data
+
+    def fit_normalizer(self, dataset: InverseModelDataset) -> None:
+        """Set the normalisation buffers from every sample's labels (no images are read).
+
+        Uses ``dataset``'s split, demos and ``k`` (its ``horizon``); a no-op apart from the
+        ``normalizer_fitted`` flag when ``normalize_targets`` is off.
+        """
+        if not self.config.normalize_targets:
+            self.normalizer_fitted.fill_(True)
+            return
+        targets, states = [], []
+        with h5py.File(Path(dataset.path), "r") as f:
+            group = ds.split_group(f, dataset.split)
+            for d, name in enumerate(dataset.demo_names):
+                t = dataset.index[dataset.index[:, 0] == d, 1]
+                if len(t) == 0:
+                    continue
+                actions = group[name]["robot/actions"][()]
+                agent_pos = group[name]["robot/agent_pos"][()]
+                targets.append(actions[t + dataset.horizon])
+                states.append(agent_pos[t])
+        if not targets:
+            raise ValueError(f"{dataset.path} split {dataset.split!r} has no samples")
+        target = np.concatenate(targets).astype(np.float64)
+        state = np.concatenate(states).astype(np.float64)
+        joints = target[:, :N_JOINTS]
+        if self.config.predict_delta:
+            joints = joints - state[:, :N_JOINTS]
+
+        def put(buffer: torch.Tensor, values: np.ndarray) -> None:
+            buffer.copy_(torch.as_tensor(values, dtype=buffer.dtype))
+
+        put(self.target_mean, joints.mean(0))
+        put(self.target_std, np.maximum(joints.std(0), STD_FLOOR))
+        put(self.state_mean, state.mean(0))
+        put(self.state_std, np.maximum(state.std(0), STD_FLOOR))
+        self.normalizer_fitted.fill_(True)
+
+    # ------------------------------------------------------------------ network
+    def forward(
+        self, robot_t: torch.Tensor, goal: torch.Tensor, agent_pos: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """Raw outputs ``(N, 16)``: normalised joints (or joint changes), gripper logits.
+
+        Args:
+            robot_t: ``(N, 3, C, C)`` current images in [-1, 1] at the crop size.
+            goal: ``(N, 3, C, C)`` goal images, the same shape.
+            agent_pos: ``(N, 16)`` observations ``r_t`` (needed with ``use_state``).
+
+        """
+        if robot_t.shape != goal.shape:
+            raise ValueError(
+                f"robot_t and goal images differ in shape: {tuple(robot_t.shape)} vs "
+                f"{tuple(goal.shape)}"
+            )
+        n = robot_t.shape[0]
+        features = self.trunk(torch.cat([robot_t, goal], 0))  # one shared pass for both
+        x = torch.cat([features[:n], features[n:]], 1)
+        if self.config.use_state:
+            if agent_pos is None:
+                raise ValueError("this inverse model has use_state: it needs agent_pos")
+            x = torch.cat([x, (agent_pos.to(x.dtype) - self.state_mean) / self.state_std], 1)
+        return self.head(x)
+
+    def _needs_pos(self) -> bool:
+        return self.config.use_state or self.config.predict_delta
+
+    def _decode_joints(self, raw: torch.Tensor, agent_pos: torch.Tensor | None) -> torch.Tensor:
+        """Joint angles in radians from the raw joint outputs."""
+        joints = raw[:, :N_JOINTS] * self.target_std + self.target_mean
+        if self.config.predict_delta:
+            joints = joints + agent_pos[:, :N_JOINTS].to(joints.dtype)
+        return joints
+
+    def _encode_joints(self, target: torch.Tensor, agent_pos: torch.Tensor) -> torch.Tensor:
+        """The joint targets in the units of the raw output."""
+        joints = target[:, :N_JOINTS]
+        if self.config.predict_delta:
+            joints = joints - agent_pos[:, :N_JOINTS]
+        return (joints - self.target_mean) / self.target_std
+
+    def _losses(self, batch: dict) -> tuple[torch.Tensor, dict]:
+        agent_pos = batch["agent_pos_t"].float()
+        target = batch["target"].float()
+        raw = self(batch["robot_t"], batch["robot_tk"], agent_pos)
+        joint_loss = F.mse_loss(raw[:, :N_JOINTS], self._encode_joints(target, agent_pos))
+        logits = raw[:, N_JOINTS:]
+        grip_target = target[:, N_JOINTS:].clamp(0, 1)
+        grip_loss = F.binary_cross_entropy_with_logits(logits, grip_target)
+        loss = joint_loss + self.config.gripper_weight * grip_loss
+        with torch.no_grad():
+            joints = self._decode_joints(raw.detach(), agent_pos)
+            mse = F.mse_loss(joints, target[:, :N_JOINTS])
+            mae = (torch.sigmoid(logits.detach()) - grip_target).abs().mean()
+        return loss, {
+            "loss": float(loss.detach()),
+            "joint_rmse": math.sqrt(float(mse)),
+            "gripper_mae": float(mae),
+        }
+
+    # ------------------------------------------------------------------ contract
+    def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        """One Adam over every parameter (the paper's lr 1e-3, weight decay 1e-5)."""
+        return {
+            "model": torch.optim.Adam(
+                self.parameters(), lr=self.config.lr, weight_decay=self.config.weight_decay
+            )
+        }
+
+    def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
+        """Joint MSE + ``gripper_weight`` x gripper BCE, one Adam step.
+
+        Returns ``loss``, ``joint_rmse`` (radians, over the batch's 14 joints) and
+        ``gripper_mae`` (mean absolute error of the gripper commands).
+        """
+        opt = optimizers["model"]
+        loss, out = self._losses(batch)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        return out
+
+    def val_step(self, batch: dict) -> dict:
+        """:meth:`train_step`'s metrics without the step, plus ``joint_rmse_deg``."""
+        with torch.no_grad():
+            _, out = self._losses(batch)
+        out["joint_rmse_deg"] = math.degrees(out["joint_rmse"])
+        return out
+
+    # ------------------------------------------------------------------ inference
+    def _to_crop(self, images: torch.Tensor, name: str) -> torch.Tensor:
+        size, side = self.config.image_size, self.config.crop_size
+        if images.dim() == 3:
+            images = images[None]
+        if images.dim() != 4 or images.shape[1] != 3:
+            raise ValueError(
+                f"{name} must be (N, 3, H, W) images in [-1, 1], got {tuple(images.shape)}"
+            )
+        h, w = images.shape[-2:]
+        if h == w == side:
+            return images
+        if h == w == size:
+            o = (size - side) // 2  # the dataset's evaluation (centre) crop
+            return images[:, :, o : o + side, o : o + side]
+        raise ValueError(
+            f"{name} is {h}x{w} px: this inverse model takes {size}x{size} images (centre-"
+            f"cropped to {side}x{side}) or {side}x{side} crops"
+        )
+
+    def predict(
+        self, robot_t: torch.Tensor, goal: torch.Tensor, agent_pos: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """Actions ``(N, 16)``: 14 joint targets in radians, 2 gripper commands in [0, 1].
+
+        Args:
+            robot_t: current images ``(N, 3, H, W)`` (or one ``(3, H, W)``) in [-1, 1],
+                either at ``image_size`` (centre-cropped like the dataset's evaluation crop)
+                or already at the crop size.
+            goal: goal images ``s_{t+k}``, the same way.
+            agent_pos: observations ``r_t`` ``(N, 16)``; needed with ``use_state`` or
+                ``predict_delta``.
+
+        Raises:
+            ValueError: for images of another size (the message names the sizes taken) or a
+                missing ``agent_pos``.
+
+        """
+        robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
+        if agent_pos is None and self._needs_pos():
+            raise ValueError(
+                "this inverse model has use_state or predict_delta: predict needs agent_pos"
+            )
+        device = self.target_mean.device
+        robot_t, goal = robot_t.to(device, torch.float32), goal.to(device, torch.float32)
+        if agent_pos is not None:
+            agent_pos = torch.as_tensor(agent_pos, dtype=torch.float32, device=device)
+            agent_pos = agent_pos.reshape(-1, N_ACTION)
+        was_training = self.training
+        self.eval()
+        try:
+            with torch.no_grad():
+                raw = self(robot_t, goal, agent_pos)
+                joints = self._decode_joints(raw, agent_pos)
+                return torch.cat([joints, torch.sigmoid(raw[:, N_JOINTS:])], 1)
+        finally:
+            self.train(was_training)
+
+
+# ---------------------------------------------------------------------------- benchmark
+def bench(widths=(16, 24, 32), crop: int = 54, batch: int = 64, steps: int = 6) -> list[dict]:
+    """Train-step samples/s on random batches of ``crop`` px crops for each trunk width.
+
+    Runs on the current torch thread count. ``samples_per_cpu_s`` (samples per second of
+    this process's CPU time) is the rate a quiet core would give; with one thread it does not
+    depend on what else the machine runs, unlike the wall-clock rates.
+    """
+    rows = []
+    for width in widths:
+        torch.manual_seed(0)
+        model = InverseModel(InverseModelConfig(image_size=crop, crop=1.0, width=width))
+        opts = model.configure_optimizers()
+        b = {
+            "robot_t": torch.rand(batch, 3, crop, crop) * 2 - 1,
+            "robot_tk": torch.rand(batch, 3, crop, crop) * 2 - 1,
+            "agent_pos_t": torch.rand(batch, 16),
+            "target": torch.rand(batch, 16),
+        }
+        model.train()
+        model.train_step(b, opts)  # warm-up
+        times, cpu = [], []
+        for _ in range(steps):
+            start, start_cpu = time.perf_counter(), time.process_time()
+            model.train_step(b, opts)
+            times.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
+        best, median = min(times), float(np.median(times))
+        rows.append(
+            {
+                "width": width,
+                "params": sum(p.numel() for p in model.parameters()),
+                "samples_per_s_median": batch / median,
+                "samples_per_s_best": batch / best,
+                "samples_per_cpu_s": batch / float(np.median(cpu)),
+            }
+        )
+    return rows
+
+
+def _main(argv=None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description="inverse-model train-step benchmark")
+    parser.add_argument("--bench", action="store_true", help="measure train-step samples/s")
+    parser.add_argument("--widths", type=int, nargs="+", default=[16, 24, 32])
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--steps", type=int, default=6)
+    args = parser.parse_args(argv)
+    if not args.bench:
+        parser.print_help()
+        return 0
+    torch.set_num_threads(args.threads)
+    for row in bench(tuple(args.widths), steps=args.steps):
+        print(
+            f"width {row['width']:3d}  params {row['params'] / 1e6:5.2f} M  "
+            f"{row['samples_per_s_median']:7.1f} samples/s median, "
+            f"{row['samples_per_s_best']:7.1f} best, {row['samples_per_cpu_s']:7.1f} per CPU-s"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())

@@ -1,0 +1,380 @@
+"""The inverse model: shapes, shared trunk, variants, learning, configs, crops, normaliser.
+
+Tiny networks (width 4, 32 px images) so the whole file runs in seconds on two cores. The
+synthetic dataset writer is a copy of ``test_data.py``'s (noise images, uniform labels).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import h5py
+import numpy as np
+import pytest
+import torch
+from baxter_imitate.policies.inverse_model import (
+    PRESETS,
+    InverseModel,
+    InverseModelConfig,
+    preset,
+)
+from torch import nn
+
+from baxter_imitate.data import dataset
+from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.learning.model import TrainableModel
+
+SIZE = 32
+CROP = 27  # round(32 * 0.85)
+N_DEMOS = {"train": 2, "val": 1, "test": 1}
+
+
+def _demo(rng, split: str, index: int) -> dict:
+    agent_pos = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    actions = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
+    actions[:, 14:] = rng.integers(0, 2, (200, 2))  # gripper commands are 0/1
+    idx = dataset.subsample_indices(241)  # 120 control steps recorded at 20 Hz
+    return {
+        "arrays": {
+            "human/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
+            "human/time_warp": np.linspace(0, 20, 200),
+            "robot/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
+            "robot/agent_pos": agent_pos,
+            "robot/actions": actions,
+            "robot/time_index": idx,
+            "robot/time": idx / dataset.ROBOT_RECORD_HZ,
+            "robot/raw_agent_pos": rng.uniform(-1, 1, (241, 16)).astype(np.float32),
+            "robot/raw_actions": rng.uniform(-1, 1, (120, 16)).astype(np.float32),
+        },
+        "attrs": {"index": index, "split": split, "attempt": 0, "failure_reasons": "[]",
+                  "config": "{}"},
+    }  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def path(tmp_path_factory):
+    root = tmp_path_factory.mktemp("data")
+    out, parts = root / "synthetic.h5", root / "synthetic.h5.parts"
+    rng = np.random.default_rng(0)
+    for split, n in N_DEMOS.items():
+        (parts / split).mkdir(parents=True)
+        for i in range(n):
+            with h5py.File(parts / split / f"demo_{i}.h5", "w") as f:
+                dataset.write_demo_group(f.create_group("demo"), _demo(rng, split, i))
+    settings = dataset.GenerateSettings("pour", *N_DEMOS.values(), image_size=SIZE)
+    dataset._consolidate(out, parts, settings)
+    return out
+
+
+@pytest.fixture(autouse=True)
+def _seed_and_one_thread():
+    # One thread: on a shared 2-core machine, OpenMP's 2 threads wait on each other and
+    # these tiny networks run 10-30 times slower than on one.
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    yield
+    torch.set_num_threads(threads)
+
+
+def tiny(**overrides) -> InverseModelConfig:
+    fields = {"image_size": SIZE, "width": 4, "head": (16,), "batch_size": 8, "epochs": 1}
+    return InverseModelConfig(**{**fields, **overrides})
+
+
+def _batch(n: int = 6, side: int = CROP) -> dict:
+    target = torch.rand(n, 16) * 2 - 1
+    target[:, 14:] = torch.randint(0, 2, (n, 2)).float()
+    return {
+        "robot_t": torch.rand(n, 3, side, side) * 2 - 1,
+        "robot_tk": torch.rand(n, 3, side, side) * 2 - 1,
+        "target": target,
+        "agent_pos_t": torch.rand(n, 16) * 2 - 1,
+    }
+
+
+# ---------------------------------------------------------------------------- network
+def test_is_a_trainable_model():
+    model = InverseModel(tiny())
+    assert isinstance(model, TrainableModel)
+    assert model.kind == "inverse_model"
+    assert model.val_metric == "joint_rmse"
+    with pytest.raises(TypeError, match="InverseModelConfig"):
+        InverseModel({"width": 4})
+
+
+def test_output_shape_and_gripper_range():
+    model = InverseModel(tiny())
+    b = _batch(5)
+    assert model(b["robot_t"], b["robot_tk"]).shape == (5, 16)
+    action = model.predict(b["robot_t"], b["robot_tk"])
+    assert action.shape == (5, 16)
+    assert torch.isfinite(action).all()
+    assert ((action[:, 14:] >= 0) & (action[:, 14:] <= 1)).all()
+
+
+def test_trunk_is_shared():
+    model = InverseModel(tiny())
+    convs = [m for m in model.modules() if isinstance(m, nn.Conv2d)]
+    trunk_convs = [m for m in model.trunk.modules() if isinstance(m, nn.Conv2d)]
+    assert len(convs) == len(trunk_convs) == 1 + 8 * 2 + 3  # stem, 8 blocks, 3 projections
+    n_trunk = sum(p.numel() for p in model.trunk.parameters())
+    n_head = sum(p.numel() for p in model.head.parameters())
+    assert sum(p.numel() for p in model.parameters()) == n_trunk + n_head
+    # the head sees the trunk feature of each image: swapping the images changes the output
+    model.eval()
+    b = _batch(3)
+    with torch.no_grad():
+        feats = model.trunk(torch.cat([b["robot_t"], b["robot_tk"]]))
+        expected = model.head(torch.cat([feats[:3], feats[3:]], 1))
+        assert torch.allclose(model(b["robot_t"], b["robot_tk"]), expected, atol=1e-6)
+
+
+def test_trunk_feature_width_and_stems():
+    for stem in ("small", "resnet"):
+        model = InverseModel(tiny(stem=stem, width=8))
+        assert model.trunk.out_features == 64
+        x = torch.zeros(2, 3, CROP, CROP)
+        assert model.trunk(x).shape == (2, 64)
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{"use_state": True}, {"predict_delta": True}, {"use_state": True, "predict_delta": True}],
+)
+def test_state_and_delta_variants(options):
+    model = InverseModel(tiny(**options))
+    b = _batch(4)
+    opts = model.configure_optimizers()
+    out = model.train_step(b, opts)
+    assert set(out) == {"loss", "joint_rmse", "gripper_mae"}
+    action = model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
+    assert action.shape == (4, 16)
+    with pytest.raises(ValueError, match="agent_pos"):
+        model.predict(b["robot_t"], b["robot_tk"])
+
+
+def test_delta_adds_the_current_joints_back():
+    model = InverseModel(tiny(predict_delta=True))
+    b = _batch(3)
+    zero = torch.zeros_like(b["agent_pos_t"])
+    a = model.predict(b["robot_t"], b["robot_tk"], zero)
+    moved = model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
+    assert torch.allclose(moved[:, :14] - a[:, :14], b["agent_pos_t"][:, :14], atol=1e-5)
+    assert torch.allclose(moved[:, 14:], a[:, 14:])  # gripper commands stay absolute
+
+
+# ---------------------------------------------------------------------------- learning
+@pytest.mark.parametrize("options", [{}, {"use_state": True, "predict_delta": True}])
+def test_loss_decreases_on_a_fixed_batch(options):
+    model = InverseModel(tiny(width=8, lr=1e-2, **options))  # memorise one batch quickly
+    opts = model.configure_optimizers()
+    b = _batch(8)
+    model.train()
+    losses = [model.train_step(b, opts)["loss"] for _ in range(30)]
+    assert all(math.isfinite(v) for v in losses)
+    assert losses[-1] < 0.5 * losses[0]
+
+
+def test_val_step_metrics_in_radians_and_degrees():
+    model = InverseModel(tiny())
+    model.eval()
+    b = _batch(4)
+    out = model.val_step(b)
+    assert set(out) == {"loss", "joint_rmse", "joint_rmse_deg", "gripper_mae"}
+    assert out["joint_rmse_deg"] == pytest.approx(math.degrees(out["joint_rmse"]))
+    action = model.predict(b["robot_t"], b["robot_tk"])
+    rmse = ((action[:, :14] - b["target"][:, :14]) ** 2).mean().sqrt()
+    assert out["joint_rmse"] == pytest.approx(float(rmse), rel=1e-4)
+    assert out["gripper_mae"] == pytest.approx(
+        float((action[:, 14:] - b["target"][:, 14:]).abs().mean()), rel=1e-4
+    )
+
+
+def test_optimizer_is_adam_with_config_values():
+    model = InverseModel(tiny(lr=3e-4, weight_decay=1e-4))
+    opts = model.configure_optimizers()
+    assert set(opts) == {"model"}
+    assert isinstance(opts["model"], torch.optim.Adam)
+    group = opts["model"].param_groups[0]
+    assert group["lr"] == 3e-4 and group["weight_decay"] == 1e-4
+
+
+# ---------------------------------------------------------------------------- configs
+@pytest.mark.parametrize(
+    ("bad", "match"),
+    [
+        ({"crop": 0.0}, "crop"),
+        ({"crop": 1.5}, "crop"),
+        ({"width": 0}, "width"),
+        ({"image_size": -3}, "image_size"),
+        ({"k": 0}, "k must"),
+        ({"batch_size": 0}, "batch_size"),
+        ({"epochs": 1.5}, "epochs"),
+        ({"num_workers": -1}, "num_workers"),
+        ({"blocks": (2, 2, 2)}, "blocks"),
+        ({"blocks": (2, 0, 2, 2)}, "blocks"),
+        ({"head": (16, 0)}, "head"),
+        ({"stem": "big"}, "stem"),
+        ({"lr": 0.0}, "lr"),
+        ({"gripper_weight": -1.0}, "gripper_weight"),
+        ({"image_size": 8}, "at least 8 px"),
+    ],
+)
+def test_bad_configs_are_refused(bad, match):
+    with pytest.raises(ValueError, match=match):
+        tiny(**bad)
+
+
+def test_presets_and_overrides():
+    assert set(PRESETS) == {"paper", "cpu"}
+    paper = preset("paper")
+    assert (paper.image_size, paper.crop, paper.k, paper.width) == (128, 0.85, 1, 64)
+    assert paper.blocks == (2, 2, 2, 2) and paper.lr == 1e-3 and paper.weight_decay == 1e-5
+    assert not paper.use_state and not paper.predict_delta
+    cpu = preset("cpu")
+    assert cpu.image_size == 64 and cpu.crop_size == 54
+    assert not cpu.use_state and not cpu.predict_delta
+    assert preset("cpu", width=24, use_state=True).width == 24
+    assert preset("cpu") == PRESETS["cpu"]  # overrides do not touch the preset
+    with pytest.raises(ValueError, match="cpu"):
+        preset("gpu")
+    with pytest.raises(ValueError, match="width"):
+        preset("cpu", widht=24)
+    with pytest.raises(ValueError, match="crop"):
+        preset("cpu", crop=2.0)
+
+
+def test_config_round_trip_through_json():
+    model = InverseModel(tiny(use_state=True, head=(16, 8), blocks=(1, 1, 2, 1)))
+    data = json.loads(json.dumps(model.config_dict()))
+    again = InverseModel.from_config_dict(data)
+    assert again.config == model.config
+    assert again.config.blocks == (1, 1, 2, 1)
+    again.load_state_dict(model.state_dict())
+    with pytest.raises(ValueError, match="unknown fields"):
+        InverseModel.from_config_dict({**data, "depth": 3})
+
+
+def test_config_is_frozen():
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        tiny().width = 8
+
+
+# ---------------------------------------------------------------------------- crops
+def test_predict_centre_crops_full_size_images():
+    model = InverseModel(tiny())
+    b = _batch(2, side=SIZE)
+    o = (SIZE - CROP) // 2
+    crop = (slice(None), slice(None), slice(o, o + CROP), slice(o, o + CROP))
+    full = model.predict(b["robot_t"], b["robot_tk"])
+    cropped = model.predict(b["robot_t"][crop], b["robot_tk"][crop])
+    assert torch.allclose(full, cropped)
+    one = model.predict(b["robot_t"][0], b["robot_tk"][0])  # a single (3, H, W) image
+    assert torch.allclose(one, full[:1], atol=1e-6)
+
+
+def test_predict_matches_the_dataset_centre_crop(path):
+    model = InverseModel(tiny())
+    data = model.make_dataset(path, "val")
+    item = data[5]
+    with h5py.File(path, "r") as f:
+        frames = f["data/val/demo_0/robot/images"][5:7]
+    full = torch.from_numpy(frames).permute(0, 3, 1, 2).float() / 127.5 - 1
+    assert torch.allclose(
+        model.predict(full[:1], full[1:]), model.predict(item["robot_t"], item["robot_tk"])
+    )
+
+
+def test_predict_refuses_other_sizes():
+    model = InverseModel(tiny())
+    b = _batch(2, side=30)
+    with pytest.raises(ValueError, match=r"30x30.*32x32.*27x27"):
+        model.predict(b["robot_t"], b["robot_tk"])
+    with pytest.raises(ValueError, match="3, H, W"):
+        model.predict(torch.zeros(2, 1, SIZE, SIZE), torch.zeros(2, 1, SIZE, SIZE))
+
+
+def test_predict_keeps_the_training_mode():
+    model = InverseModel(tiny())
+    model.train()
+    b = _batch(2)
+    model.predict(b["robot_t"], b["robot_tk"])
+    assert model.training
+
+
+# ---------------------------------------------------------------------------- data
+def test_make_dataset(path):
+    model = InverseModel(tiny(k=2))
+    data = model.make_dataset(path, "train")
+    assert isinstance(data, InverseModelDataset)
+    assert len(data) == 2 * (200 - 2)
+    item = data[0]
+    assert item["robot_t"].shape == (3, CROP, CROP) and item["target"].shape == (16,)
+    batch = torch.utils.data.default_collate([data[0], data[1], data[2]])
+    model.train()
+    out = model.train_step(batch, model.configure_optimizers())
+    assert math.isfinite(out["loss"])
+
+
+def test_make_dataset_refuses_another_image_size(path):
+    model = InverseModel(tiny(image_size=64))
+    with pytest.raises(ValueError, match=r"32 px.*image_size 64"):
+        model.make_dataset(path, "val")
+
+
+def test_normaliser_fitted_on_train_split(path):
+    model = InverseModel(tiny())
+    assert not model.normalizer_fitted
+    model.make_dataset(path, "val")
+    assert not model.normalizer_fitted  # only the train split fits it
+    model.make_dataset(path, "train")
+    assert model.normalizer_fitted
+    with h5py.File(path, "r") as f:
+        actions = np.concatenate([f[f"data/train/demo_{i}/robot/actions"][1:] for i in range(2)])
+        pos = np.concatenate([f[f"data/train/demo_{i}/robot/agent_pos"][:-1] for i in range(2)])
+    assert np.allclose(model.target_mean.numpy(), actions[:, :14].mean(0), atol=1e-5)
+    assert np.allclose(model.target_std.numpy(), actions[:, :14].std(0), atol=1e-5)
+    assert np.allclose(model.state_mean.numpy(), pos.mean(0), atol=1e-5)
+    fitted = model.target_mean.clone()
+    model.make_dataset(path, "train")  # a second call (e.g. on resume) keeps the buffers
+    assert torch.equal(model.target_mean, fitted)
+
+
+def test_delta_normaliser_is_of_joint_changes(path):
+    model = InverseModel(tiny(predict_delta=True))
+    model.make_dataset(path, "train")
+    with h5py.File(path, "r") as f:
+        g = f["data/train/demo_0/robot"]
+        delta0 = g["actions"][1:, :14] - g["agent_pos"][:-1, :14]
+        g = f["data/train/demo_1/robot"]
+        delta1 = g["actions"][1:, :14] - g["agent_pos"][:-1, :14]
+    delta = np.concatenate([delta0, delta1])
+    assert np.allclose(model.target_mean.numpy(), delta.mean(0), atol=1e-5)
+
+
+def test_normaliser_off_leaves_identity(path):
+    model = InverseModel(tiny(normalize_targets=False))
+    model.make_dataset(path, "train")
+    assert torch.equal(model.target_mean, torch.zeros(14))
+    assert torch.equal(model.target_std, torch.ones(14))
+
+
+def test_normaliser_buffers_survive_state_dict_round_trip(path):
+    model = InverseModel(tiny(use_state=True))
+    model.make_dataset(path, "train")
+    state = model.state_dict()
+    for name in ("target_mean", "target_std", "state_mean", "state_std", "normalizer_fitted"):
+        assert name in state
+    again = InverseModel.from_config_dict(model.config_dict())
+    assert not again.normalizer_fitted
+    again.load_state_dict(state)
+    assert again.normalizer_fitted
+    assert torch.equal(again.target_std, model.target_std)
+    b = _batch(3)
+    assert torch.allclose(
+        model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"]),
+        again.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"]),
+    )
