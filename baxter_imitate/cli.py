@@ -19,8 +19,14 @@ Subcommands:
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+# OpenMP's default busy-waiting makes torch with 2 threads about 10 times slower than with
+# one on a loaded 2-core machine (measured); it must be set before torch starts. A value the
+# user set wins.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def _cmd_sheet(args: argparse.Namespace) -> int:

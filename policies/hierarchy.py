@@ -15,7 +15,10 @@
    ``t_h + k`` and the current head image ``s_t``.
 3. **The action.** The inverse model maps ``(s_t, s_hat)`` (and, if it was trained with
    ``use_state``, the current ``agent_pos``) to the 14 joint targets and 2 gripper commands
-   that reach it. In env v1 the set-points slew toward those targets at Baxter's joint speed
+   that reach it. Its targets lie ``k_inv`` dataset steps ahead (its configuration's
+   ``k``); one env step covers ``human_rate`` of them, so the policy commands that part of
+   the way, ``q + min(1, human_rate / k_inv) (target - q)`` (the whole way for the paper's
+   ``k_inv = 1``). In env v1 the set-points slew toward those targets at Baxter's joint speed
    limits, so a sub-goal 0.7 s ahead is approached, not jumped to, and the next step plans
    again from where the robot really is (receding horizon; the paper's code instead ran the
    controller a fixed 100 steps per goal and never checked it was reached).
@@ -94,6 +97,7 @@ class HierarchicalPolicy(Policy):
                 f"the goal generator works on {goal_generator.config.image_size} px images and "
                 f"the inverse model on {self.image_size} px: train both at one size"
             )
+        self.step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
@@ -164,5 +168,10 @@ class HierarchicalPolicy(Policy):
             self.subgoal = to_images(goal[0])[0]
         state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]
         action = self.inverse_model.predict(robot_t, self._goal_tensor, state.to(self.device))
+        action = action[0].cpu().numpy().astype(np.float32)
+        # the inverse model's target lies k_inv dataset steps ahead; one env step covers
+        # human_rate of them: command the part of the way one step should go
+        joints = state[0, :14].numpy()
+        action[:14] = joints + self.step_fraction * (action[:14] - joints)
         self.steps += 1
-        return action[0].cpu().numpy().astype(np.float32)
+        return action

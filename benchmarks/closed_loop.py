@@ -1,0 +1,103 @@
+"""Table 4 of the paper: policies in closed loop on the novel objects, beside the expert.
+
+A thin layer over the evaluation harness (:func:`baxter_imitate.evaluation.runner.evaluate`,
+the same code as ``baxter-imitate eval``): every row runs the protocol's first
+``--episodes`` seeds of the task on the ``novel`` object set, in ``--workers`` processes,
+and reports reached / poured (or dropped) / is_success with Wilson 95% intervals and the
+mean ``beads_in_target``. Rows:
+
+* the scripted expert (privileged: the ceiling) and ``hold_still`` (the floor);
+* the hierarchy trained on pouring, on pouring, and on placing (the paper's protocol: it
+  was trained on pouring only and evaluated on placing);
+* the hierarchy trained on placing, on placing (``--place-goal-generator``,
+  ``--place-inverse-model``).
+
+Results are cached in ``--out/<row>/`` (a rerun resumes); the paper's real-robot figures
+stand beside ours.
+
+    python benchmarks/closed_loop.py --goal-generator runs/gg/best.pt
+        --inverse-model runs/inv/best.pt --episodes 50 --workers 2   (one line)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from baxter_imitate.doctor import versions
+from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
+
+PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
+    ("hierarchy", "pour"): (0.75, 0.60),
+    ("hierarchy", "place"): (0.70, 0.50),
+    ("end-to-end", "pour"): (0.20, 0.08),
+    ("end-to-end", "place"): (0.20, 0.10),
+    ("DAML", "pour"): (0.25, 0.15),
+    ("DAML", "place"): (0.20, 0.10),
+}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--goal-generator", help="pour-trained goal generator checkpoint")
+    parser.add_argument("--inverse-model", help="pour-trained inverse model checkpoint")
+    parser.add_argument("--place-goal-generator")
+    parser.add_argument("--place-inverse-model")
+    parser.add_argument("--tasks", nargs="+", default=["pour", "place"], choices=tuple(FLAGS))
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--image-size", type=int, default=64)
+    parser.add_argument("--videos", type=int, default=2)
+    parser.add_argument("--policy-arg", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--out", type=Path, default=Path("results/closed_loop"))
+    parser.add_argument("--json")
+    args = parser.parse_args()
+    from baxter_imitate.learning.trainer import _key_value
+
+    options = tuple(sorted(dict(_key_value(o) for o in args.policy_arg).items()))
+    rows = []
+    for task in args.tasks:
+        plan = [("scripted expert (privileged)", "expert", (), "-"),
+                ("hold still (floor)", "hold_still", (), "-")]  # fmt: skip
+        if args.goal_generator and args.inverse_model:
+            label = "hierarchy, trained on pour" + (" (paper protocol)" if task == "place" else "")
+            plan.append((label, "hierarchy", (args.goal_generator, args.inverse_model), "pour"))
+        if task == "place" and args.place_goal_generator and args.place_inverse_model:
+            ckpts = (args.place_goal_generator, args.place_inverse_model)
+            plan.append(("hierarchy, trained on place", "hierarchy", ckpts, "place"))
+        for label, policy, ckpts, trained in plan:
+            settings = EvalSettings(
+                policy=policy,
+                task=task,
+                object_set="novel",
+                episodes=args.episodes,
+                checkpoints=tuple(ckpts),
+                options=options if policy == "hierarchy" else (),
+                image_size=args.image_size,
+            )
+            name = f"{task}-{policy}" + (f"-{trained}" if policy == "hierarchy" else "")
+            info = evaluate(settings, args.out / name, workers=args.workers, videos=args.videos)
+            paper = PAPER.get((policy, task)) if policy == "hierarchy" else None
+            rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
+                         "paper": paper, "out": str(args.out / name)})  # fmt: skip
+
+    print("\n| task | method | reached | poured / dropped | is_success | beads | paper |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        agg, n = r["aggregate"], r["aggregate"]["episodes"]
+        cells = []
+        for flag in FLAGS[r["task"]]:
+            lo, hi = agg[flag]["wilson95"]
+            cells.append(f"{agg[flag]['count']}/{n} [{lo:.2f}, {hi:.2f}]")
+        beads = agg["mean_beads_in_target"]
+        beads = "-" if beads is None else f"{beads:.2f}"
+        paper = "-" if not r["paper"] else f"{r['paper'][0]:.0%} / {r['paper'][1]:.0%}"
+        print(f"| {r['task']} | {r['method']} | " + " | ".join(cells) + f" | {beads} | {paper} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"versions": versions(), "rows": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,122 @@
+"""Table 2 of the paper on our test split: how well the inverse model reaches a goal image.
+
+For every inverse-model checkpoint, predict the action label ``a_{t+k}`` from
+``(s_t, s_{t+k})`` (and ``agent_pos_t`` for a model trained with ``use_state``) on every
+sample of the test split (novel objects), and report the joint RMSE over the 14 arm
+joints: per demo, then the mean and standard error over demos, in degrees and radians,
+with the gripper commands' mean absolute error. Two floors from the same samples:
+"predict the train split's mean joint vector" and "repeat the current joints" (which a
+model given the current state must beat). The paper's figures (MIME, real Baxter, degrees
+presumably; as printed) stand beside ours.
+
+    python benchmarks/inverse_model.py --data data/pour.h5 --checkpoint runs/inv/best.pt
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import torch
+from baxter_imitate.policies.inverse_model import InverseModel
+from torch.utils.data import DataLoader
+
+from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.doctor import versions
+from baxter_imitate.learning.checkpoint import load_checkpoint
+
+PAPER = {"ours, single task": (8.1, 1.6), "end-to-end, single task": (8.9, 1.7),
+         "DAML, single task": (11.84, 2.1)}  # fmt: skip
+
+
+def per_demo_rmse(dataset, predict) -> tuple[np.ndarray, float]:
+    """Joint RMSE (rad) of every demo of a split, and the gripper commands' MAE."""
+    sq: dict[int, list] = {}
+    grip = []
+    for batch in DataLoader(dataset, batch_size=256):
+        with torch.no_grad():
+            pred = predict(batch)
+        err = (pred[:, :14] - batch["target"][:, :14]).numpy() ** 2
+        grip.append(np.abs((pred[:, 14:] - batch["target"][:, 14:]).numpy()).ravel())
+        for demo, e in zip(batch["demo"].tolist(), err, strict=True):
+            sq.setdefault(demo, []).append(e)
+    rmse = np.array([np.sqrt(np.mean(sq[d])) for d in sorted(sq)])
+    return rmse, float(np.concatenate(grip).mean())
+
+
+def row(name: str, rmse: np.ndarray, grip: float, extra=None) -> dict:
+    """A table row: mean and standard error over demos, in degrees and radians."""
+    stderr = rmse.std(ddof=1) / np.sqrt(len(rmse)) if len(rmse) > 1 else 0.0
+    return {"method": name, "rmse_rad": float(rmse.mean()), "stderr_rad": float(stderr),
+            "rmse_deg": float(np.rad2deg(rmse.mean())), "stderr_deg": float(np.rad2deg(stderr)),
+            "gripper_mae": grip, "demos": len(rmse), **(extra or {})}  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", required=True)
+    parser.add_argument("--checkpoint", action="append", default=[], help="repeatable")
+    parser.add_argument("--split", default="test")
+    parser.add_argument("--json")
+    args = parser.parse_args()
+    torch.set_num_threads(2)
+
+    rows = []
+    k = 1
+    models = [
+        load_checkpoint(p, kind=InverseModel.kind).build(InverseModel) for p in args.checkpoint
+    ]
+    if models:
+        k = models[0].config.k
+    test = InverseModelDataset(args.data, args.split, k=k, crop=1.0, augment=False)
+    train = InverseModelDataset(args.data, "train", k=k, crop=1.0, augment=False)
+    mean = np.mean([d.actions for d in (train._demo(i) for i in range(len(train.demo_names)))],
+                   axis=(0, 1))  # fmt: skip
+    mean_t = torch.from_numpy(mean.astype(np.float32))
+    rows.append(
+        row(
+            "mean joint vector (floor)",
+            *per_demo_rmse(test, lambda b: mean_t.expand(len(b["target"]), 16)),
+        )
+    )
+    rows.append(
+        row(
+            "repeat the current joints (floor)",
+            *per_demo_rmse(
+                test,
+                lambda b: torch.cat(
+                    [b["agent_pos_t"][:, :14], torch.zeros(len(b["target"]), 2)], 1
+                ),
+            ),
+        )
+    )
+    for path, model in zip(args.checkpoint, models, strict=True):
+        data = InverseModelDataset(args.data, args.split, k=model.config.k, crop=model.config.crop,
+                                   augment=False)  # fmt: skip
+        rmse, grip = per_demo_rmse(
+            data, lambda b, m=model: m.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
+        )
+        cfg = model.config
+        name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
+        rows.append(row(name, rmse, grip, {"checkpoint": path}))
+
+    print("| method | joint RMSE deg (stderr) | rad (stderr) | gripper MAE | demos |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        deg = f"{r['rmse_deg']:.2f} ({r['stderr_deg']:.2f})"
+        rad = f"{r['rmse_rad']:.4f} ({r['stderr_rad']:.4f})"
+        print(f"| {r['method']} | {deg} | {rad} | {r['gripper_mae']:.3f} | {r['demos']} |")
+    paper = "; ".join(f"{k} {v[0]}, {v[1]}" for k, v in PAPER.items())
+    print(f"\npaper (MIME pouring test, real Baxter; RMSE mean, stderr): {paper}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(
+                {"versions": versions(), "data": args.data, "rows": rows, "paper": PAPER},
+                f,
+                indent=1,
+            )
+
+
+if __name__ == "__main__":
+    main()

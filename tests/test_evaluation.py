@@ -1,0 +1,106 @@
+"""The evaluation harness: the protocol's seeds, policies by name, parallel and resumed runs."""
+
+from __future__ import annotations
+
+import json
+
+import gymnasium as gym
+import pytest
+
+import baxter_imitate
+from baxter_imitate.evaluation.protocol import episode_seeds
+from baxter_imitate.evaluation.registry import make_policy
+from baxter_imitate.evaluation.runner import EvalSettings, evaluate, wilson_interval
+from baxter_imitate.policy import HoldStill
+
+gym.register_envs(baxter_imitate)
+
+
+def test_protocol_v0_seeds_are_published_and_fixed():
+    # the README and the protocol module print these: they must never drift
+    assert episode_seeds("pour", "novel", 3) == [1625948742, 241500631, 3839871192]
+    assert episode_seeds("place", "novel", 2) == [1166260805, 279593848]
+    assert episode_seeds("pour", "train", 1) == [4221558276]
+    assert len(set(episode_seeds("pour", "novel"))) == 100
+    with pytest.raises(ValueError, match="100 episodes per task"):
+        episode_seeds("pour", "novel", 101)
+    with pytest.raises(ValueError, match="no evaluation protocol version 3"):
+        episode_seeds("pour", "novel", 5, version=3)
+
+
+def test_wilson_interval():
+    lo, hi = wilson_interval(0, 10)
+    assert lo == 0.0 and 0.27 < hi < 0.29
+    lo, hi = wilson_interval(10, 10)
+    assert 0.71 < lo < 0.73 and hi == 1.0
+
+
+def test_policies_by_name_and_clear_refusals():
+    env = gym.make("BaxterImitate/Place-v1", image_size=32)
+    assert isinstance(make_policy("hold_still", env), HoldStill)
+    assert make_policy("expert", env).privileged
+    assert isinstance(make_policy("baxter_imitate.policy:HoldStill", env), HoldStill)
+    with pytest.raises(ValueError, match="unknown policy 'nope'.*module:Class"):
+        make_policy("nope", env)
+    with pytest.raises(ValueError, match="importing no_such_module failed"):
+        make_policy("no_such_module:X", env)
+    with pytest.raises(ValueError, match="is not a baxter_imitate.policy.Policy subclass"):
+        make_policy("baxter_imitate.evaluation.runner:EvalSettings", env)
+    with pytest.raises(ValueError, match="does not implement act, reset"):
+        make_policy("baxter_imitate.policy:Policy", env)
+    with pytest.raises(ValueError, match="needs a goal_generator and an inverse_model"):
+        make_policy("hierarchy", env)
+    env.close()
+
+
+SETTINGS = EvalSettings(policy="hold_still", task="place", episodes=3, image_size=32)
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    return out, evaluate(SETTINGS, out, workers=1, videos=1, progress=False, log=None)
+
+
+def test_results_follow_the_documented_schema(serial):
+    out, info = serial
+    assert json.loads((out / "eval_info.json").read_text()) == info
+    assert set(info) >= {"settings", "protocol_version", "versions", "checkpoints", "aggregate",
+                         "episodes"}  # fmt: skip
+    assert set(info["versions"]) == {"baxter_imitate", "mujoco", "torch"}
+    assert info["settings"]["env_id"] == "BaxterImitate/Place-v1"
+    agg = info["aggregate"]
+    assert agg["episodes"] == 3 and set(agg) >= {"reached", "dropped", "is_success"}
+    assert agg["is_success"]["count"] == 0  # holding still never places
+    for i, ep in enumerate(info["episodes"]):
+        assert ep["index"] == i and ep["seed"] == episode_seeds("place", "novel", 3)[i]
+        assert ep["steps"] == 200 and set(ep["flags"]) == {"reached", "dropped", "is_success"}
+        assert json.loads(ep["task_config"])["task"] == "place"
+    assert (out / "videos" / "episode_000.mp4").stat().st_size > 1000
+    assert not (out / "videos" / "episode_001.mp4").exists()
+
+
+def test_the_result_does_not_depend_on_the_number_of_workers(serial, tmp_path):
+    _, one = serial
+    two = evaluate(SETTINGS, tmp_path, workers=2, progress=False, log=None)
+    strip = [{k: v for k, v in e.items() if k not in ("wall_s", "video")} for e in one["episodes"]]
+    assert strip == [{k: v for k, v in e.items() if k not in ("wall_s", "video")}
+                     for e in two["episodes"]]  # fmt: skip
+    assert one["aggregate"] == two["aggregate"]
+
+
+def test_a_rerun_keeps_finished_episodes_and_refuses_other_settings(serial, tmp_path):
+    out, info = serial
+    journal = (out / "episodes.jsonl").read_text().splitlines()
+    resumed = tmp_path / "resumed"
+    resumed.mkdir()
+    (resumed / "settings.json").write_text((out / "settings.json").read_text())
+    # two finished episodes and a line torn by a kill
+    (resumed / "episodes.jsonl").write_text("\n".join(journal[:2]) + '\n{"index": 2, "se')
+    messages = []
+    again = evaluate(SETTINGS, resumed, progress=False, log=messages.append)
+    assert "2 of 3 episodes already finished" in messages[0]
+    assert [e["seed"] for e in again["episodes"]] == [e["seed"] for e in info["episodes"]]
+    other = EvalSettings(policy="hold_still", task="place", episodes=2, image_size=32)
+    with pytest.raises(ValueError, match="other settings \\(episodes\\)"):
+        evaluate(other, resumed, progress=False, log=None)

@@ -1,0 +1,88 @@
+"""The hierarchical policy in the envs: full episodes, sub-goals, sizes, checkpoints, video."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from baxter_imitate.policies.goal_generator import GoalGenerator, GoalGeneratorConfig
+from baxter_imitate.policies.hierarchy import HierarchicalPolicy
+from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
+
+import baxter_imitate
+from baxter_imitate.evaluation.registry import make_policy
+from baxter_imitate.evaluation.rollout import run_episode
+from baxter_imitate.learning.checkpoint import save_checkpoint
+
+gym.register_envs(baxter_imitate)
+SIZE = 32
+
+
+def _models(use_state=True):
+    torch.manual_seed(0)
+    gg = GoalGenerator(GoalGeneratorConfig(image_size=SIZE, base_filters=4, disc_filters=4,
+                                           loss="l1", epochs=1, decay_epochs=0))  # fmt: skip
+    inv = InverseModel(InverseModelConfig(image_size=SIZE, width=4, head=(16,), epochs=1,
+                                          use_state=use_state, predict_delta=use_state))  # fmt: skip
+    return gg, inv
+
+
+@pytest.mark.parametrize("task", ["pour", "place"])
+def test_the_policy_runs_a_full_episode_and_exposes_its_subgoal(task):
+    env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=SIZE)
+    policy = HierarchicalPolicy(*_models(), task=task)
+    rollout = run_episode(env, policy, seed=1, record=True, frame_size=64)
+    env.close()
+    assert rollout.steps == 200 and "is_success" in rollout.final
+    assert policy.subgoal.shape == (SIZE, SIZE, 3) and policy.subgoal.dtype == np.uint8
+    assert policy.human_index == 199  # it has walked through the whole human video
+    # three panels: human demo | robot view | imagined sub-goal
+    assert rollout.frames[-1].shape == (64 + 22, 3 * 64 + 2 * 4, 3)
+
+
+def test_actions_are_valid_and_the_video_is_followed_at_the_human_rate():
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    policy = HierarchicalPolicy(*_models(use_state=False), task="place", replan_every=3)
+    obs, info = env.reset(seed=2)
+    policy.reset(info["human_demo"], obs)
+    for step in range(6):
+        action = policy.act(obs)
+        assert action.shape == (16,) and action.dtype == np.float32
+        assert np.all(action[14:] >= 0) and np.all(action[14:] <= 1)
+        assert policy.human_index == round(step * 200 / 115)
+        obs, *_ = env.step(action)
+    env.close()
+
+
+def test_an_env_of_another_image_size_is_resized_to_the_models():
+    env = gym.make("BaxterImitate/Place-v1", image_size=48)
+    policy = HierarchicalPolicy(*_models(), task="place")
+    obs, info = env.reset(seed=3)
+    policy.reset(info["human_demo"], obs)
+    assert policy.human.shape[1:] == (SIZE, SIZE, 3)
+    env.step(policy.act(obs))
+    env.close()
+    gg, inv = _models()
+    other = GoalGenerator(GoalGeneratorConfig(image_size=64, base_filters=4, disc_filters=4,
+                                              loss="l1", epochs=1, decay_epochs=0))  # fmt: skip
+    with pytest.raises(ValueError, match="64 px images and the inverse model on 32 px"):
+        HierarchicalPolicy(other, inv)
+
+
+def test_built_by_name_from_checkpoints_in_any_order(tmp_path):
+    gg, inv = _models()
+    data = {"task": "place", "image_size": SIZE}
+    save_checkpoint(tmp_path / "gg.pt", gg, {}, 1, 0.0, [], data)
+    save_checkpoint(tmp_path / "inv.pt", inv, {}, 1, 0.0, [], data)
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    policy = make_policy("hierarchy", env, [tmp_path / "inv.pt", tmp_path / "gg.pt"])
+    assert isinstance(policy, HierarchicalPolicy)
+    obs, info = env.reset(seed=4)
+    policy.reset(info["human_demo"], obs)
+    expected = HierarchicalPolicy(gg.eval(), inv.eval(), task="place")
+    expected.reset(info["human_demo"], obs)
+    np.testing.assert_array_equal(policy.act(obs), expected.act(obs))
+    with pytest.raises(ValueError, match="needs a goal_generator and an inverse_model"):
+        make_policy("hierarchy", env, [tmp_path / "inv.pt"])
+    env.close()
