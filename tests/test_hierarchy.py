@@ -21,10 +21,14 @@ SIZE = 32
 
 def _models(use_state=True):
     torch.manual_seed(0)
-    gg = GoalGenerator(GoalGeneratorConfig(image_size=SIZE, base_filters=4, disc_filters=4,
-                                           loss="l1", epochs=1, decay_epochs=0))  # fmt: skip
-    inv = InverseModel(InverseModelConfig(image_size=SIZE, width=4, head=(16,), epochs=1,
-                                          use_state=use_state, predict_delta=use_state))  # fmt: skip
+    gg_config = GoalGeneratorConfig(
+        image_size=SIZE, base_filters=4, disc_filters=4, loss="l1", epochs=1, decay_epochs=0
+    )
+    inv_config = InverseModelConfig(
+        image_size=SIZE, width=4, head=(16,), epochs=1, use_state=use_state,
+        predict_delta=use_state,
+    )  # fmt: skip
+    gg, inv = GoalGenerator(gg_config), InverseModel(inv_config)
     return gg, inv
 
 
