@@ -1,7 +1,7 @@
 """The inverse model: shapes, shared trunk, variants, learning, configs, crops, normaliser.
 
 Tiny networks (width 4, 32 px images) so the whole file runs in seconds on two cores. The
-synthetic dataset writer is a copy of ``test_data.py``'s (noise images, uniform labels).
+synthetic dataset file comes from ``tests/synthetic.py`` (noise images, uniform labels).
 """
 
 from __future__ import annotations
@@ -20,9 +20,9 @@ from baxter_imitate.policies.inverse_model import (
     InverseModelConfig,
     preset,
 )
+from synthetic import write_synthetic
 from torch import nn
 
-from baxter_imitate.data import dataset
 from baxter_imitate.data.loaders import InverseModelDataset
 from baxter_imitate.learning.model import TrainableModel
 
@@ -31,41 +31,9 @@ CROP = 27  # round(32 * 0.85)
 N_DEMOS = {"train": 2, "val": 1, "test": 1}
 
 
-def _demo(rng, split: str, index: int) -> dict:
-    agent_pos = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
-    actions = rng.uniform(-1, 1, (200, 16)).astype(np.float32)
-    actions[:, 14:] = rng.integers(0, 2, (200, 2))  # gripper commands are 0/1
-    idx = dataset.subsample_indices(241)  # 120 control steps recorded at 20 Hz
-    return {
-        "arrays": {
-            "human/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
-            "human/time_warp": np.linspace(0, 20, 200),
-            "robot/images": rng.integers(0, 256, (200, SIZE, SIZE, 3), dtype=np.uint8),
-            "robot/agent_pos": agent_pos,
-            "robot/actions": actions,
-            "robot/time_index": idx,
-            "robot/time": idx / dataset.ROBOT_RECORD_HZ,
-            "robot/raw_agent_pos": rng.uniform(-1, 1, (241, 16)).astype(np.float32),
-            "robot/raw_actions": rng.uniform(-1, 1, (120, 16)).astype(np.float32),
-        },
-        "attrs": {"index": index, "split": split, "attempt": 0, "failure_reasons": "[]",
-                  "config": "{}"},
-    }  # fmt: skip
-
-
 @pytest.fixture(scope="module")
 def path(tmp_path_factory):
-    root = tmp_path_factory.mktemp("data")
-    out, parts = root / "synthetic.h5", root / "synthetic.h5.parts"
-    rng = np.random.default_rng(0)
-    for split, n in N_DEMOS.items():
-        (parts / split).mkdir(parents=True)
-        for i in range(n):
-            with h5py.File(parts / split / f"demo_{i}.h5", "w") as f:
-                dataset.write_demo_group(f.create_group("demo"), _demo(rng, split, i))
-    settings = dataset.GenerateSettings("pour", *N_DEMOS.values(), image_size=SIZE)
-    dataset._consolidate(out, parts, settings)
-    return out
+    return write_synthetic(tmp_path_factory.mktemp("data"), N_DEMOS, SIZE)
 
 
 @pytest.fixture(autouse=True)
