@@ -99,6 +99,7 @@ class GoalGeneratorConfig:
     dropout: float = 0.5  # pix2pix: 0.5 in the inner decoder blocks
     init_gain: float = 0.02  # pix2pix: N(0, 0.02)
     num_workers: int = 4  # pix2pix --num_threads: 4 loader workers
+    residual: bool = False  # paper False; True: predict the change from s_t (our departure)
 
     def __post_init__(self) -> None:
         size = self.image_size
@@ -438,8 +439,16 @@ class GoalGenerator(TrainableModel):
         init_weights(self, c.init_gain)
 
     def forward(self, inputs: torch.Tensor) -> torch.Tensor:
-        """The generator's output for ``inputs`` ``(N, in_channels, S, S)``."""
-        return self.generator(inputs)
+        """The imagined goal for ``inputs`` ``(N, in_channels, S, S)``.
+
+        With ``config.residual`` the U-Net's output is a change added to ``s_t`` (clipped
+        to [-1, 1]), so an untrained generator starts at the "copy s_t" floor.
+        """
+        out = self.generator(inputs)
+        if self.config.residual:
+            n = 3 * (2 * self.config.human_context + 1)
+            out = (inputs[:, n : n + 3] + out).clamp(-1.0, 1.0)
+        return out
 
     # ------------------------------------------------------------------------ the contract
     def make_dataset(self, path: str | Path, split: str) -> GoalGeneratorDataset:
@@ -482,7 +491,7 @@ class GoalGenerator(TrainableModel):
 
         """
         x, target = batch["input"], batch["target"]
-        fake = self.generator(x)
+        fake = self(x)
         opt_g = optimizers["generator"]
         if self.discriminator is None:
             l1 = F.l1_loss(fake, target)
@@ -529,7 +538,7 @@ class GoalGenerator(TrainableModel):
         """
         x, target = batch["input"], batch["target"]
         with _EvalMode(self):
-            fake = self.generator(x)
+            fake = self(x)
             l1, l2 = F.l1_loss(fake, target), F.mse_loss(fake, target)
             if self.config.loss == "gan+l1":
                 gan_g = self.gan_loss(self.discriminator(torch.cat([x, fake], 1)), True)
@@ -575,7 +584,7 @@ class GoalGenerator(TrainableModel):
                 f"{c.image_size}), got {tuple(inputs.shape)}"
             )
         with _EvalMode(self):
-            out = self.generator(x)
+            out = self(x)
         return out[0] if single else out
 
     def sample_images(self, batch: dict, rows: int = 4) -> np.ndarray:

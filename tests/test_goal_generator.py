@@ -266,3 +266,17 @@ def test_make_dataset_refuses_another_image_size(path):
     model = GoalGenerator(tiny(image_size=64, loss="l1"))
     with pytest.raises(ValueError, match="32x32 images.*64x64.*--image-size 32.*regenerate"):
         model.make_dataset(path, "train")
+
+
+def test_a_residual_generator_starts_near_copying_the_current_view():
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=32, residual=True, loss="l1"))
+    x = torch.rand(2, model.config.in_channels, 32, 32) * 2 - 1
+    for p in model.generator.parameters():
+        torch.nn.init.zeros_(p)  # a U-Net whose change is 0: the output is s_t exactly
+    robot_t = x[:, 3:6]
+    assert torch.equal(model.generate(x), robot_t)
+    plain = GoalGenerator(tiny(image_size=32, loss="l1"))
+    for p in plain.generator.parameters():
+        torch.nn.init.zeros_(p)
+    assert not torch.equal(plain.generate(x), robot_t)
