@@ -42,7 +42,7 @@ def test_the_policy_runs_a_full_episode_and_exposes_its_subgoal(task):
     assert policy.subgoal.shape == (SIZE, SIZE, 3) and policy.subgoal.dtype == np.uint8
     assert policy.human_index == 199  # it has walked through the whole human video
     # three panels: human demo | robot view | imagined sub-goal
-    assert rollout.frames[-1].shape == (64 + 22, 3 * 64 + 2 * 4, 3)
+    assert {f.shape for f in rollout.frames} == {(64 + 22, 3 * 64 + 2 * 4, 3)}
 
 
 def test_actions_are_valid_and_the_video_is_followed_at_the_human_rate():

@@ -96,8 +96,18 @@ def run_episode(
     def robot_view():
         return view() if view is not None else obs["pixels"]["head"]
 
+    # a policy that pursues sub-goals gets the third panel from the first frame on (blank
+    # until its first sub-goal), so every frame of the video has the same size
+    has_subgoal = hasattr(policy, "subgoal")
+
+    def subgoal_panel():
+        goal = getattr(policy, "subgoal", None)
+        if goal is None and has_subgoal:
+            goal = np.zeros_like(demo[0])
+        return goal
+
     if record:
-        frames.append(side_by_side(demo[0], robot_view(), info, frame_size))
+        frames.append(side_by_side(demo[0], robot_view(), info, frame_size, subgoal_panel()))
     steps, done = 0, False
     while not done:
         obs, _, terminated, truncated, info = env.step(policy.act(obs))
@@ -111,6 +121,5 @@ def run_episode(
             if t is None:
                 t = steps * len(demo) // max(1, env.spec.max_episode_steps or 200)
             t = min(len(demo) - 1, int(t))
-            subgoal = getattr(policy, "subgoal", None)
-            frames.append(side_by_side(demo[t], robot_view(), info, frame_size, subgoal))
+            frames.append(side_by_side(demo[t], robot_view(), info, frame_size, subgoal_panel()))
     return Rollout(infos=infos, frames=frames, steps=steps)
