@@ -1,0 +1,60 @@
+"""A policy's act() latency per env step on the CPU, one torch thread (the budget: 10 ms).
+
+Builds the policy by name (as ``baxter-imitate eval`` does), resets an env of the given
+image size, and times ``act`` over ``--steps`` steps of one episode (the env's own step
+time is excluded and reported beside it).
+
+    python benchmarks/act_latency.py --policy hierarchy --checkpoint runs/gg/best.pt \
+        --checkpoint runs/inv/best.pt --image-size 64
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import baxter_imitate
+from baxter_imitate.doctor import versions
+from baxter_imitate.evaluation.registry import make_policy
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--policy", default="hierarchy")
+    parser.add_argument("--checkpoint", action="append", default=[])
+    parser.add_argument("--task", default="pour")
+    parser.add_argument("--image-size", type=int, default=64)
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--json")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    gym.register_envs(baxter_imitate)
+    env = gym.make(f"BaxterImitate/{args.task.capitalize()}-v1", image_size=args.image_size)
+    policy = make_policy(args.policy, env, args.checkpoint)
+    obs, info = env.reset(seed=0)
+    policy.reset(info.pop("human_demo"), obs)
+    acts, steps = [], []
+    for _ in range(args.steps):
+        start = time.perf_counter()
+        action = policy.act(obs)
+        acts.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        obs, *_ = env.step(action)
+        steps.append(time.perf_counter() - start)
+    env.close()
+    act_ms, step_ms = 1e3 * np.mean(acts[5:]), 1e3 * np.mean(steps[5:])
+    verdict = "meets" if act_ms <= 10.0 else "MISSES"
+    print(f"{args.policy}: act {act_ms:.2f} ms per step ({verdict} the 10 ms budget), "
+          f"env step {step_ms:.2f} ms, one torch thread, {args.image_size} px")  # fmt: skip
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"versions": versions(), "act_ms": act_ms, "env_step_ms": step_ms}, f)
+
+
+if __name__ == "__main__":
+    main()
