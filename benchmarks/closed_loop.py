@@ -10,7 +10,9 @@ mean ``beads_in_target``. Rows:
 * the hierarchy trained on pouring, on pouring, and on placing (the paper's protocol: it
   was trained on pouring only and evaluated on placing);
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
-  ``--place-inverse-model``).
+  ``--place-inverse-model``);
+* with ``--oracle-data FILE``, the inverse model given perfect goals (the test demos' own
+  robot frames) on the file's test demos replayed in the env.
 
 Results are cached in ``--out/<row>/`` (a rerun resumes); the paper's real-robot figures
 stand beside ours.
@@ -38,6 +40,49 @@ PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
 }
 
 
+def oracle_goals(data: str, inverse_model: str, episodes: int) -> dict:
+    """The inverse model given perfect goals: the paper's "given perfect information" row.
+
+    Episodes are the data file's test demos replayed in the env (their configuration and
+    stored human video); the goals are the demo's own robot frames, ``k`` steps ahead of
+    where the policy is in the video, so the goal generator is out of the loop.
+    """
+    import gymnasium as gym
+    import h5py
+    from baxter_imitate.policies.hierarchy import HierarchicalPolicy
+    from baxter_imitate.policies.inverse_model import InverseModel
+
+    import baxter_imitate
+    from baxter_imitate.data.dataset import replay_options
+    from baxter_imitate.evaluation.runner import aggregate
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+
+    gym.register_envs(baxter_imitate)
+    inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
+    with h5py.File(data, "r") as f:
+        task, size = str(f.attrs["task"]), int(f.attrs["image_size"])
+        n = min(episodes, int(f["data/test"].attrs["num_demos"]))
+        robot_videos = [f[f"data/test/demo_{i}/robot/images"][()] for i in range(n)]
+    env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=size, object_set="novel")
+    policy = HierarchicalPolicy(None, inv, task=task)
+    records = []
+    for i in range(n):
+        obs, info = env.reset(options=replay_options(data, "test", i))
+        policy.reset(info["human_demo"], obs, perfect_goals=robot_videos[i])
+        steps, done = 0, False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy.act(obs))
+            steps += 1
+            done = terminated or truncated
+        flags = {
+            k: bool(info[k]) for k in ("reached", "poured", "dropped", "is_success") if k in info
+        }
+        records.append({"flags": flags, "steps": steps,
+                        "beads_in_target": info.get("beads_in_target")})  # fmt: skip
+    env.close()
+    return {"task": task, "aggregate": aggregate(task, records)}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--goal-generator", help="pour-trained goal generator checkpoint")
@@ -52,6 +97,10 @@ def main() -> None:
     parser.add_argument("--policy-arg", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", type=Path, default=Path("results/closed_loop"))
     parser.add_argument("--json")
+    parser.add_argument(
+        "--oracle-data",
+        help="a dataset file: add the inverse model with perfect goals on its test demos",
+    )
     args = parser.parse_args()
     from baxter_imitate.learning.trainer import _key_value
 
@@ -82,6 +131,10 @@ def main() -> None:
             rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip
 
+    if args.oracle_data and args.inverse_model:
+        oracle = oracle_goals(args.oracle_data, args.inverse_model, args.episodes)
+        rows.append({"task": oracle["task"], "method": "inverse model, perfect goals (test demos)",
+                     "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
     print("\n| task | method | reached | poured / dropped | is_success | beads | paper |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
