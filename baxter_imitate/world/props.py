@@ -82,8 +82,9 @@ BEAD_FRICTION = (0.4, 0.005, 0.0001)
 BEAD_CONDIM = 1
 # Beads have priority 1, so their condim, friction and solref win in bead-container
 # contacts (otherwise MuJoCo takes the larger condim and mixes solref). solref (0.004, 1)
-# is 2 timesteps at 2 ms, the stiffest MuJoCo allows there: beads sink less into walls
-# than with the default 0.02 s, at no measurable cost.
+# is 2 timesteps at env v0's 2 ms, the stiffest MuJoCo allows there: beads sink less into
+# walls than with the default 0.02 s, at no measurable cost. At v1's 5 ms step MuJoCo
+# raises it to 0.01 s (twice the step): beads sink up to 6 mm, and still pour (measured).
 BEAD_SOLREF = (0.004, 1.0)
 BEAD_PRIORITY = 1
 BEAD_DENSITY = 1200.0  # plastic beads [kg/m^3]: 1.1 g for a 6 mm radius
