@@ -782,6 +782,17 @@ def demo_names(group: h5py.Group) -> list[str]:
     return names
 
 
+def demo_group(f: h5py.File, split: str, index: int) -> h5py.Group:
+    """Demo ``index`` of a split, checked complete; a :class:`DatasetError` if out of range."""
+    names = demo_names(split_group(f, split))
+    if not 0 <= index < len(names):
+        raise DatasetError(
+            f"the {split} split of {f.filename} has {len(names)} demos; "
+            f"--demo {index} is out of range"
+        )
+    return f["data"][split][names[index]]
+
+
 def read_demo(path: str | Path, split: str = "train", index: int = 0) -> dict:
     """Read one demo fully into memory: ``{path: ndarray}`` plus ``"attrs"`` and ``"config"``.
 
@@ -790,14 +801,7 @@ def read_demo(path: str | Path, split: str = "train", index: int = 0) -> dict:
     from baxter_imitate.tasks.config import TaskConfig
 
     with open_dataset(path) as f:
-        group = split_group(f, split)
-        names = demo_names(group)
-        if not 0 <= index < len(names):
-            raise DatasetError(
-                f"the {split} split of {path} has {len(names)} demos; "
-                f"--demo {index} is out of range"
-            )
-        g = group[names[index]]
+        g = demo_group(f, split, index)
         out: dict = {}
         g.visititems(
             lambda name, obj: (
@@ -817,13 +821,7 @@ def replay_options(path: str | Path, split: str = "test", index: int = 0) -> dic
     The env must have the file's image size.
     """
     with open_dataset(path) as f:
-        group = split_group(f, split)
-        names = demo_names(group)
-        if not 0 <= index < len(names):
-            raise DatasetError(
-                f"the {split} split of {path} has {len(names)} demos; demo {index} is out of range"
-            )
-        g = group[names[index]]
+        g = demo_group(f, split, index)
         return {
             "task_config": str(g.attrs["config"]),
             "demo_seed": int(g.attrs["demo_seed"]),
