@@ -102,7 +102,7 @@ def main() -> None:
             cfg.human_context,
             args.max_samples,
         )
-        method = f"goal generator, {cfg.loss}"
+        method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
         results["rows"].append(
             {"method": method, "checkpoint": path, "paper": PAPER.get(cfg.loss), **row}
         )
