@@ -102,9 +102,9 @@ def main() -> None:
         help="a dataset file: add the inverse model with perfect goals on its test demos",
     )
     args = parser.parse_args()
-    from baxter_imitate.learning.trainer import _key_value
+    from baxter_imitate.learning.trainer import parse_key_value
 
-    options = tuple(sorted(dict(_key_value(o) for o in args.policy_arg).items()))
+    options = tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg).items()))
     rows = []
     for task in args.tasks:
         plan = [("scripted expert (privileged)", "expert", (), "-"),

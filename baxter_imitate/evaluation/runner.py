@@ -281,7 +281,7 @@ def evaluate(
 
 # ---------------------------------------------------------------------------- CLI
 def _cmd_eval(args) -> int:
-    from baxter_imitate.learning.trainer import _key_value
+    from baxter_imitate.learning.trainer import parse_key_value
 
     settings = EvalSettings(
         policy=args.policy,
@@ -289,7 +289,7 @@ def _cmd_eval(args) -> int:
         object_set=args.object_set,
         episodes=args.episodes,
         checkpoints=tuple(str(c) for c in args.checkpoint or ()),
-        options=tuple(sorted(dict(_key_value(o) for o in args.policy_arg or ()).items())),
+        options=tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg or ()).items())),
         env_version=args.env_version,
         image_size=args.image_size,
     )

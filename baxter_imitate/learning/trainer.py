@@ -405,7 +405,8 @@ def _cmd_train(args) -> int:
     return 0
 
 
-def _key_value(text: str) -> tuple[str, object]:
+def parse_key_value(text: str) -> tuple[str, object]:
+    """``"key=value"`` -> ``("key", value)``, the value read as JSON when it parses."""
     if "=" not in text:
         raise ValueError(f"--set takes KEY=VALUE, got {text!r}")
     key, value = text.split("=", 1)
@@ -433,7 +434,7 @@ def add_cli(subparsers) -> None:
         "--set",
         dest="overrides",
         action="append",
-        type=_key_value,
+        type=parse_key_value,
         metavar="KEY=VALUE",
         help="override any configuration field (repeatable), e.g. --set k=2",
     )

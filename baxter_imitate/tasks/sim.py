@@ -26,15 +26,12 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
-from baxter_imitate.tasks.dynamics import CONTROL_HZ, DYNAMICS, dynamics
+from baxter_imitate.tasks.dynamics import CONTROL_HZ, dynamics
 from baxter_imitate.tasks.grasping import initial_state
 from baxter_imitate.tasks.judge import SuccessJudge
 from baxter_imitate.world import robot
 from baxter_imitate.world.scene import Scene, compose_scene
 
-# Version 0's figures, kept for the code that predates versions; use ``TaskSim.substeps``.
-PHYSICS_TIMESTEP = DYNAMICS[0].timestep
-SUBSTEPS = DYNAMICS[0].substeps
 __all__ = ["ACTION_DIM", "CONTROL_HZ", "DEMO_STEPS", "EPISODE_STEPS", "TaskSim", "clip_action"]
 ACTION_DIM = 16
 SPEED_LIMIT_MARGIN = 0.93  # env v1 slews the servo set-points at this fraction of the limits
