@@ -29,16 +29,14 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.doctor import versions
-from baxter_imitate.evaluation.runner import wilson_interval
+from baxter_imitate.evaluation.runner import FLAGS, wilson_interval
 from baxter_imitate.tasks import success
 from baxter_imitate.tasks.config import TASKS, sample_task_config
-from baxter_imitate.tasks.dynamics import DYNAMICS, LATEST_VERSION
 from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert, planned_clearance
 from baxter_imitate.tasks.sim import TaskSim
 from baxter_imitate.world import props
+from baxter_imitate.world.dynamics import DYNAMICS, LATEST_VERSION
 from baxter_imitate.world.props import object_set_names
-
-FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
 
 
 def _robot_bodies(model: mujoco.MjModel) -> set[int]:

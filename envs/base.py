@@ -19,9 +19,9 @@ from gymnasium import spaces
 
 from baxter_imitate.data.demo_cache import DemoCache
 from baxter_imitate.tasks.config import TaskConfig, sample_task_config
-from baxter_imitate.tasks.dynamics import LATEST_VERSION, dynamics
-from baxter_imitate.tasks.sim import CONTROL_HZ, TaskSim
+from baxter_imitate.tasks.sim import CONTROL_HZ, DEMO_STEPS, TaskSim
 from baxter_imitate.world import robot
+from baxter_imitate.world.dynamics import LATEST_VERSION
 from baxter_imitate.world.props import object_set_names
 from baxter_imitate.world.rendering import Renderer
 from baxter_imitate.world.scene import CAMERAS
@@ -132,7 +132,6 @@ class BaxterImitateEnv(gym.Env):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.task = task
-        self.dynamics = dynamics(self.version)
         self.image_size = int(image_size)
         self.cameras = cameras
         self.object_set = object_set
@@ -250,8 +249,6 @@ class BaxterImitateEnv(gym.Env):
 
     # ------------------------------------------------------------------ helpers
     def _check_video(self, video) -> np.ndarray:
-        from baxter_imitate.tasks.sim import DEMO_STEPS
-
         arr = np.asarray(video)
         want = (DEMO_STEPS, self.image_size, self.image_size, 3)
         if arr.dtype != np.uint8 or arr.shape != want:

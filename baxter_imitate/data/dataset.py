@@ -366,7 +366,7 @@ def action_labels(raw_agent_pos: np.ndarray, raw_actions: np.ndarray) -> np.ndar
         raw_actions: (T, 16) actions at 10 Hz.
 
     """
-    from baxter_imitate.tasks.dynamics import CONTROL_HZ
+    from baxter_imitate.world.dynamics import CONTROL_HZ
 
     per_step = ROBOT_RECORD_HZ // CONTROL_HZ
     frames = np.arange(len(raw_agent_pos))

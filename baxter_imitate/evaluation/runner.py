@@ -64,7 +64,7 @@ class EvalSettings:
 
     def env_id(self) -> str:
         """The Gymnasium id the episodes run in."""
-        from baxter_imitate.tasks.dynamics import LATEST_VERSION
+        from baxter_imitate.world.dynamics import LATEST_VERSION
 
         version = LATEST_VERSION if self.env_version is None else self.env_version
         return f"BaxterImitate/{self.task.capitalize()}-v{version}"

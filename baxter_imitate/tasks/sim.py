@@ -11,7 +11,7 @@ Actions: 14 absolute joint-position targets (radians, the order of
 left and right gripper commands in [0, 1] (0 closed, 1 open), clipped to that range.
 
 What the simulation does with them depends on the environment version
-(:mod:`baxter_imitate.tasks.dynamics`): the physics timestep and substeps per 10 Hz control step
+(:mod:`baxter_imitate.world.dynamics`): the physics timestep and substeps per 10 Hz control step
 (:attr:`TaskSim.substeps`; v0: 50 of 2 ms), the solver, and, from v1 on, Baxter's joint speed
 limits: over each control step each servo's set-point moves in a straight line toward the
 action's target, at no more than :data:`SPEED_LIMIT_MARGIN` of
@@ -26,10 +26,10 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
-from baxter_imitate.tasks.dynamics import CONTROL_HZ, dynamics
 from baxter_imitate.tasks.grasping import initial_state
 from baxter_imitate.tasks.judge import SuccessJudge
 from baxter_imitate.world import robot
+from baxter_imitate.world.dynamics import CONTROL_HZ, dynamics
 from baxter_imitate.world.scene import Scene, compose_scene
 
 __all__ = ["ACTION_DIM", "CONTROL_HZ", "DEMO_STEPS", "EPISODE_STEPS", "TaskSim", "clip_action"]
@@ -78,7 +78,7 @@ class TaskSim:
     Args:
         config: the episode's world (its ``actor`` is forced to ``"robot"``).
         version: the environment version whose simulation settings apply
-            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
+            (:mod:`baxter_imitate.world.dynamics`; default the newest).
 
     Attributes:
         dynamics: those settings.

@@ -24,8 +24,8 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
-from baxter_imitate.tasks.dynamics import Dynamics, dynamics
 from baxter_imitate.world import collision, human, props, workspace
+from baxter_imitate.world.dynamics import Dynamics, dynamics
 from baxter_imitate.world.kinematics import look_at_quat, quat_from_yaw
 from baxter_imitate.world.paths import asset_path
 from baxter_imitate.world.robot import Baxter
@@ -259,7 +259,7 @@ def compose_scene(config: TaskConfig, version: int | Dynamics | None = None) -> 
     Args:
         config: the task configuration.
         version: the environment version whose simulation settings the model gets
-            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
+            (:mod:`baxter_imitate.world.dynamics`; default the newest).
 
     """
     dyn = dynamics(version)

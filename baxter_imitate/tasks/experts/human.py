@@ -321,7 +321,7 @@ def record_human_demo(
         renderer: a :class:`~baxter_imitate.world.rendering.Renderer` of ``image_size`` to reuse
             (its model is switched to this scene's); one is made and closed otherwise.
         version: the environment version whose simulation settings the scene gets
-            (:mod:`baxter_imitate.tasks.dynamics`; default the newest).
+            (:mod:`baxter_imitate.world.dynamics`; default the newest).
 
     Returns:
         The :class:`HumanDemo`.
