@@ -18,7 +18,16 @@ import importlib
 
 from baxter_imitate.policy import HoldStill, Policy
 
-BUILTIN = ("expert", "hold_still", "hierarchy")
+
+
+def _expert(env, checkpoints, options):
+    from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
+
+    return ScriptedRobotExpert(env.unwrapped)
+
+
+def _hold_still(env, checkpoints, options):
+    return HoldStill()
 
 
 def _hierarchy(env, checkpoints, options):
@@ -41,6 +50,20 @@ def _hierarchy(env, checkpoints, options):
     )
 
 
+# Built-in policy name -> "module:factory"; a factory is ``f(env, checkpoints, options)``
+# and returns the Policy. Learned policies register here as they land.
+BUILTIN = {
+    "expert": f"{__name__}:_expert",
+    "hold_still": f"{__name__}:_hold_still",
+    "hierarchy": f"{__name__}:_hierarchy",
+}
+
+
+def _factory(spec: str):
+    module_name, attr = spec.split(":")
+    return getattr(importlib.import_module(module_name), attr)
+
+
 def make_policy(name: str, env, checkpoints=(), options: dict | None = None) -> Policy:
     """Build the policy ``name`` for ``env`` (see the module docstring).
 
@@ -51,14 +74,8 @@ def make_policy(name: str, env, checkpoints=(), options: dict | None = None) -> 
     """
     options = dict(options or {})
     checkpoints = [str(c) for c in checkpoints]
-    if name == "expert":
-        from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
-
-        return ScriptedRobotExpert(env.unwrapped)
-    if name == "hold_still":
-        return HoldStill()
-    if name == "hierarchy":
-        return _hierarchy(env, checkpoints, options)
+    if name in BUILTIN:
+        return _factory(BUILTIN[name])(env, checkpoints, options)
     if ":" not in name:
         raise ValueError(
             f"unknown policy {name!r}: the built-in policies are {', '.join(BUILTIN)}; a "
