@@ -421,6 +421,37 @@ def test_settings_are_validated():
         dataset.GenerateSettings("pour", 0, 0, 0)
     with pytest.raises(ValueError, match="task"):
         dataset.GenerateSettings("stir")
+    with pytest.raises(ValueError, match="action-noise"):
+        dataset.GenerateSettings("pour", action_noise=-1.0)
+    # files written before the option have no action_noise key: 0 must still match them
+    assert "action_noise" not in dataset.GenerateSettings("pour").to_dict()
+    assert dataset.GenerateSettings("pour", action_noise=4).to_dict()["action_noise"] == 4.0
+
+
+def test_joint_noise_is_smooth_seeded_and_spares_the_grippers():
+    a = dataset.joint_noise(np.random.default_rng(3), 400, 5.0)
+    assert np.array_equal(a, dataset.joint_noise(np.random.default_rng(3), 400, 5.0))
+    assert np.all(a[:, 14:] == 0.0)
+    assert np.rad2deg(a[:, :14].std()) == pytest.approx(5.0, rel=0.25)
+    # correlated over about a second (10 control steps), not white
+    lag1 = np.corrcoef(a[:-1, :14].ravel(), a[1:, :14].ravel())[0, 1]
+    assert lag1 > 0.8
+
+
+def test_noisy_demo_labels_are_the_joints_reached(tmp_path):
+    clean = dataset.make_demo("pour", "train", 0, 7, SIZE)
+    noisy = dataset.make_demo("pour", "train", 0, 7, SIZE, action_noise=6.0)
+    again = dataset.make_demo("pour", "train", 0, 7, SIZE, action_noise=6.0)
+    c, n = clean["arrays"], noisy["arrays"]
+    assert all(np.array_equal(n[k], again["arrays"][k]) for k in n)  # same seed, same bytes
+    # the same scene and plan, pushed off it: labels stay the joints really reached
+    assert clean["attrs"]["config"] == noisy["attrs"]["config"]
+    np.testing.assert_array_equal(n["robot/actions"][:, :14], n["robot/agent_pos"][:, :14])
+    off = np.rad2deg(np.abs(n["robot/agent_pos"][:, :14] - c["robot/agent_pos"][:, :14]))
+    assert off.max() > 3.0
+    np.testing.assert_array_equal(n["human/images"], c["human/images"])
+    executed = n["robot/raw_actions"] - c["robot/raw_actions"]
+    assert np.all(executed[:, 14:] == 0.0) and np.abs(executed[:, :14]).max() > 0.03
 
 
 def test_seeds_and_subsampling():

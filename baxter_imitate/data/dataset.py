@@ -21,6 +21,12 @@ about 291 frames for pouring and 231 for placing. Only demos whose robot *and* h
 performances succeed are kept; a failure is retried with the next ``attempt`` (new seeds)
 and counted in the file's ``failures`` attribute.
 
+``--action-noise DEG`` makes data for the inverse model off the demonstrated path (the
+paper's future work: self-supervised robot data a simulator can label): the robot expert's
+actions get a smooth joint noise (:func:`joint_noise`), its labels stay the joints it really
+reached, ``robot/raw_actions`` holds the executed (noisy) actions, and its demos are kept
+whether or not they succeed (``robot_success`` says which did).
+
 Seeds: demo ``i`` of split ``s`` at attempt ``a`` draws its configuration from
 ``np.random.default_rng(config_seed)`` and the human's performance from
 ``np.random.default_rng(demo_seed)``, both taken from
@@ -48,7 +54,8 @@ HDF5 layout (format version 2)
         n_steps          200
         seed             the --seed
         settings         JSON: task, n_train, n_val, n_test, image_size, seed, n_steps,
-                         format_version (a rerun must match it exactly)
+                         format_version, env_version, package_version, and
+                         action_noise when not 0 (a rerun must match it exactly)
         splits           JSON: {split: number of demos}
         object_sets      JSON: {split: object set}
         failures         JSON: {split: failed expert attempts that were retried}
@@ -134,6 +141,8 @@ SPLIT_OBJECT_SETS = {"train": "train", "val": "train", "test": "novel"}
 ENV_VERSION = 1  # the environment version the demos are played in
 ENV_IDS = {"pour": "BaxterImitate/Pour-v1", "place": "BaxterImitate/Place-v1"}
 MAX_ATTEMPTS = 20
+MAX_ACTION_NOISE = 20.0  # degrees: beyond it the arm leaves the workspace, not the path
+NOISE_CORRELATION_S = 1.0
 COMPRESSION = {"compression": "gzip", "compression_opts": 4}
 
 
@@ -152,6 +161,7 @@ class GenerateSettings:
     n_test: int = DEFAULT_COUNTS["test"]
     image_size: int = 128
     seed: int = 0
+    action_noise: float = 0.0
 
     def __post_init__(self) -> None:
         if self.task not in ENV_IDS:
@@ -166,6 +176,11 @@ class GenerateSettings:
             raise ValueError(f"--image-size must be an integer in [16, 512], got {self.image_size}")
         if not isinstance(self.seed, int | np.integer) or self.seed < 0:
             raise ValueError(f"--seed must be a non-negative integer, got {self.seed!r}")
+        if not 0.0 <= float(self.action_noise) <= MAX_ACTION_NOISE:
+            raise ValueError(
+                f"--action-noise is a joint noise in degrees in [0, {MAX_ACTION_NOISE:g}], got "
+                f"{self.action_noise!r}"
+            )
 
     def counts(self) -> dict[str, int]:
         """Demos per split."""
@@ -173,7 +188,13 @@ class GenerateSettings:
 
     def to_dict(self) -> dict:
         """The settings as stored in the file (plus the format version and step count)."""
-        d = {k: int(v) if k != "task" else v for k, v in dataclasses.asdict(self).items()}
+        d = {
+            k: v if k == "task" else int(v)
+            for k, v in dataclasses.asdict(self).items()
+            if k != "action_noise"
+        }
+        if self.action_noise:  # absent when 0, so files written before the option still match
+            d["action_noise"] = float(self.action_noise)
         d["n_steps"] = N_STEPS
         d["format_version"] = FORMAT_VERSION
         # a resumed run must not mix demos of another env version or package release
@@ -245,8 +266,35 @@ def _renderer(cache: dict, key: str, model, image_size: int):
     return r
 
 
-def _robot_demo(config, image_size: int, cache: dict) -> dict:
-    """Play the scripted expert on ``config``; raw head frames, states and actions."""
+def joint_noise(rng: np.random.Generator, steps: int, std_deg: float) -> np.ndarray:
+    """``(steps, 16)`` smooth arm-joint offsets: an Ornstein-Uhlenbeck process per joint.
+
+    Stationary standard deviation ``std_deg`` degrees, correlation time
+    :data:`NOISE_CORRELATION_S` (a drift that builds up and decays over about a second, like
+    a policy's error, not jitter); zero on the two gripper commands.
+    """
+    from baxter_imitate.world.dynamics import CONTROL_HZ
+
+    decay = np.exp(-1.0 / (CONTROL_HZ * NOISE_CORRELATION_S))
+    std = np.deg2rad(std_deg)
+    noise = np.zeros((steps, 16))
+    x = rng.normal(0.0, std, 14)
+    for n in range(steps):
+        noise[n, :14] = x
+        x = decay * x + np.sqrt(1.0 - decay**2) * rng.normal(0.0, std, 14)
+    return noise
+
+
+def _robot_demo(
+    config, image_size: int, cache: dict, noise_std: float = 0.0, noise_seed: int = 0
+) -> dict:
+    """Play the scripted expert on ``config``; raw head frames, states and actions.
+
+    With ``noise_std`` > 0, each executed action is the plan's plus that step's offset of
+    :func:`joint_noise` (drawn from ``noise_seed``), and the demo is kept whether or not it
+    succeeds: such demos are data for the inverse model, whose labels are the joints the
+    robot really reached (hindsight).
+    """
     from baxter_imitate.tasks.experts.robot import plan_robot_trajectory
     from baxter_imitate.tasks.sim import CONTROL_HZ, TaskSim
 
@@ -267,10 +315,14 @@ def _robot_demo(config, image_size: int, cache: dict) -> dict:
 
     record()
     every = sim.substeps * CONTROL_HZ // ROBOT_RECORD_HZ
+    noisy = noise_std > 0
+    if noisy:
+        rng = np.random.default_rng(np.random.SeedSequence(noise_seed, spawn_key=(1,)))
+        trajectory = np.asarray(trajectory) + joint_noise(rng, len(trajectory), noise_std)
     for row in trajectory:
         sim.step(row, observer=record, observe_every=every)
     info = _flags(sim.success_info())
-    if not info.get("is_success"):
+    if not noisy and not info.get("is_success"):
         failed = [k for k in ("reached", "poured", "dropped") if k in info and not info[k]]
         raise _AttemptError("robot " + ("not " + "/".join(failed) if failed else "failed"))
     return {
@@ -293,7 +345,13 @@ def _human_demo(config, demo_seed: int, image_size: int, renderer):
 
 
 def make_demo(
-    task: str, split: str, index: int, seed: int, image_size: int, renderers: dict | None = None
+    task: str,
+    split: str,
+    index: int,
+    seed: int,
+    image_size: int,
+    renderers: dict | None = None,
+    action_noise: float = 0.0,
 ) -> dict:
     """Generate demo ``index`` of ``split``: retry attempts until both experts succeed.
 
@@ -305,6 +363,9 @@ def make_demo(
         image_size: side of the images.
         renderers: a dict in which the renderers are cached between calls (a worker keeps
             one), or ``None`` for renderers that are closed at the end.
+        action_noise: standard deviation (degrees) of the joint noise added to the robot
+            expert's actions (:func:`joint_noise`, seeded by the attempt's ``demo_seed``);
+            0 plays the plan as it is. Noisy robot demos are kept even when they fail.
 
     Returns:
         ``{"arrays": {path: ndarray}, "attrs": {name: value}}`` in the file layout.
@@ -325,7 +386,7 @@ def make_demo(
                 task, np.random.default_rng(config_seed), SPLIT_OBJECT_SETS[split]
             ).with_actor("robot")
             try:
-                robot = _robot_demo(config, image_size, cache)
+                robot = _robot_demo(config, image_size, cache, action_noise, demo_seed)
                 renderer = _renderer(cache, "human", robot["model"], image_size)
                 try:
                     human, human_flags = _human_demo(config, demo_seed, image_size, renderer)
@@ -433,10 +494,18 @@ def _part_path(parts: Path, split: str, index: int) -> Path:
     return parts / split / f"demo_{index}.h5"
 
 
-def _work(task: str, split: str, index: int, seed: int, image_size: int, parts: str) -> dict:
+def _work(
+    task: str,
+    split: str,
+    index: int,
+    seed: int,
+    image_size: int,
+    parts: str,
+    action_noise: float = 0.0,
+) -> dict:
     """Worker job: generate one demo and write it atomically as a part file."""
     start, cpu = time.perf_counter(), time.process_time()
-    demo = make_demo(task, split, index, seed, image_size, _WORKER)
+    demo = make_demo(task, split, index, seed, image_size, _WORKER, action_noise)
     final = _part_path(Path(parts), split, index)
     tmp = final.with_name(f"{final.name}.tmp{os.getpid()}")
     with h5py.File(tmp, "w") as f:
@@ -575,6 +644,7 @@ def generate(
     workers: int | None = None,
     progress: bool = True,
     log: Callable[[str], None] | None = print,
+    action_noise: float = 0.0,
 ) -> dict:
     """Generate (or finish, or confirm) the paired dataset file of a task.
 
@@ -589,6 +659,8 @@ def generate(
         workers: worker processes (default: all cores); 1 runs in this process.
         progress: show a progress bar.
         log: where to print one-line messages (``None``: silent).
+        action_noise: joint noise (degrees) on the robot expert's actions, for inverse-model
+            data off the demonstrated path (see :func:`make_demo`); recorded in the settings.
 
     Returns:
         A summary: ``{"out", "status" ("exists" | "generated"), "generated", "resumed",
@@ -611,7 +683,7 @@ def generate(
     """
     from baxter_imitate.data.locking import WriterLock
 
-    settings = GenerateSettings(task, n_train, n_val, n_test, image_size, seed)
+    settings = GenerateSettings(task, n_train, n_val, n_test, image_size, seed, action_noise)
     out = Path(out)
     say = log or (lambda _msg: None)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -646,7 +718,7 @@ def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, s
         bar = tqdm(
             total=total, initial=resumed, desc=f"{task} demos", unit="demo", disable=not progress
         )
-        args = (task, seed, image_size, str(parts))
+        args = (task, seed, image_size, str(parts), settings.action_noise)
         try:
             if workers == 1:
                 for split, i in jobs:
@@ -681,13 +753,14 @@ def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, s
 
 
 def _run_pool(jobs, args, workers: int, bar, parts: Path) -> tuple[float, float]:
-    task, seed, image_size, parts_s = args
+    task, seed, image_size, parts_s, action_noise = args
     ctx = multiprocessing.get_context("spawn")
     busy = cpu = 0.0
     pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
     try:
         futures = [
-            pool.submit(_work, task, split, i, seed, image_size, parts_s) for split, i in jobs
+            pool.submit(_work, task, split, i, seed, image_size, parts_s, action_noise)
+            for split, i in jobs
         ]
         for fut in concurrent.futures.as_completed(futures):
             done = fut.result()
@@ -906,6 +979,7 @@ def _cmd_generate(args) -> int:
         seed=args.seed,
         workers=args.workers,
         progress=not args.no_progress,
+        action_noise=args.action_noise,
     )
     return 0
 
@@ -938,6 +1012,14 @@ def add_cli(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
         "--workers", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    p.add_argument(
+        "--action-noise",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="joint noise (degrees, smooth) on the robot expert's actions: inverse-model "
+        "data off the demonstrated path, kept even when the noisy demo fails (default 0)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_generate)
