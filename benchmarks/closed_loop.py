@@ -40,12 +40,13 @@ PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
 }
 
 
-def oracle_goals(data: str, inverse_model: str, episodes: int) -> dict:
+def oracle_goals(data: str, inverse_model: str, episodes: int, **policy_options) -> dict:
     """The inverse model given perfect goals: the paper's "given perfect information" row.
 
     Episodes are the data file's test demos replayed in the env (their configuration and
     stored human video); the goals are the demo's own robot frames, ``k`` steps ahead of
     where the policy is in the video, so the goal generator is out of the loop.
+    ``policy_options`` go to :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`.
     """
     import gymnasium as gym
     import h5py
@@ -64,7 +65,7 @@ def oracle_goals(data: str, inverse_model: str, episodes: int) -> dict:
         n = min(episodes, int(f["data/test"].attrs["num_demos"]))
         robot_videos = [f[f"data/test/demo_{i}/robot/images"][()] for i in range(n)]
     env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=size, object_set="novel")
-    policy = HierarchicalPolicy(None, inv, task=task)
+    policy = HierarchicalPolicy(None, inv, task=task, **policy_options)
     records = []
     for i in range(n):
         obs, info = env.reset(options=replay_options(data, "test", i))

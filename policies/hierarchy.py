@@ -63,6 +63,9 @@ class HierarchicalPolicy(Policy):
         task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
         human_rate: dataset steps of the human video per env step.
         replan_every: env steps between sub-goals (1: every step).
+        step_fraction: the part of the way to the inverse model's target commanded each
+            env step (default ``min(1, human_rate / k_inv)``, see the module docstring);
+            above it the policy leads the target, which makes up for a servo that lags.
         device: where the networks run.
 
     Attributes:
@@ -80,10 +83,13 @@ class HierarchicalPolicy(Policy):
         task: str = "pour",
         human_rate: float | None = None,
         replan_every: int = 1,
+        step_fraction: float | None = None,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
             raise ValueError(f"replan_every must be at least 1, got {replan_every}")
+        if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:
+            raise ValueError(f"step_fraction must be in (0, 2], got {step_fraction}")
         self.device = torch.device(device)
         self.goal_generator = None if goal_generator is None else goal_generator.eval()
         self.inverse_model = inverse_model.eval().to(self.device)
@@ -97,7 +103,9 @@ class HierarchicalPolicy(Policy):
                 f"the goal generator works on {goal_generator.config.image_size} px images and "
                 f"the inverse model on {self.image_size} px: train both at one size"
             )
-        self.step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
+        if step_fraction is None:
+            step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
+        self.step_fraction = float(step_fraction)
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
