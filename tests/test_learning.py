@@ -159,3 +159,22 @@ def test_checkpoints_of_the_wrong_kind_size_or_bytes_are_refused(data, tmp_path)
         load_checkpoint(torn)
     with pytest.raises(CheckpointError, match="no checkpoint"):
         load_checkpoint(tmp_path / "nothing.pt")
+
+
+def test_a_safetensors_export_loads_as_the_same_model_and_is_checked(data, tmp_path):
+    from baxter_imitate.learning.checkpoint import export_safetensors
+
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
+    ckpt = load_checkpoint(tmp_path / "run" / "best.pt")
+    shipped = export_safetensors(ckpt, tmp_path / "toy.safetensors")
+    loaded = load_checkpoint(shipped, kind="toy", image_size=SIZE)
+    assert loaded.config == ckpt.config and loaded.optimizers == {}
+    a, b = ckpt.build(Toy), loaded.build(Toy)
+    x = torch.zeros(1, 6, SIZE, SIZE)
+    assert torch.equal(a.net(x), b.net(x))
+    with pytest.raises(CheckpointError, match="where a 'inverse_model' one is needed"):
+        load_checkpoint(shipped, kind="inverse_model")
+    torn = tmp_path / "torn.safetensors"
+    torn.write_bytes(shipped.read_bytes()[:300])
+    with pytest.raises(CheckpointError, match="cannot be read as safetensors"):
+        load_checkpoint(torn)

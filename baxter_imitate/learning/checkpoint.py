@@ -20,7 +20,9 @@ pickled classes, nothing executed). Its entries:
 
 Files are written to a temporary name and renamed into place, so a crash leaves the
 previous checkpoint whole. :func:`export_safetensors` writes the weights alone as
-``.safetensors`` with the same metadata, the format to ship weights in.
+``.safetensors`` with the same metadata, the format to ship weights in;
+:func:`load_checkpoint` reads either (a ``.safetensors`` file has no optimizer state, so it
+can be evaluated but not resumed).
 """
 
 from __future__ import annotations
@@ -134,6 +136,8 @@ def load_checkpoint(
     path = Path(path)
     if not path.exists():
         raise CheckpointError(f"no checkpoint at {path}; train one with `baxter-imitate train ...`")
+    if path.suffix == ".safetensors":
+        return _check(_load_safetensors(path), kind, image_size)
     try:
         raw: Any = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:  # torch raises many kinds for a damaged or foreign file
@@ -161,6 +165,41 @@ def load_checkpoint(
         dataset=json.loads(raw["dataset"]),
         versions=json.loads(raw["versions"]),
     )
+    return _check(ckpt, kind, image_size)
+
+
+def _load_safetensors(path: Path) -> Checkpoint:
+    """A checkpoint of the weights and header :func:`export_safetensors` wrote."""
+    from safetensors import SafetensorError
+    from safetensors.torch import load_file, safe_open
+
+    try:
+        with safe_open(str(path), framework="pt") as f:
+            meta = f.metadata() or {}
+        tensors = load_file(str(path))
+    except (SafetensorError, OSError, ValueError) as err:
+        raise CheckpointError(
+            f"{path} cannot be read as safetensors (truncated or corrupt: {str(err)[:200]})"
+        ) from err
+    if meta.get("format") != FORMAT:
+        raise CheckpointError(f"{path} holds no baxter-imitate metadata: not one of our exports")
+    return Checkpoint(
+        path=path,
+        kind=meta["kind"],
+        config=json.loads(meta["config"]),
+        model=tensors,
+        optimizers={},
+        epoch=int(meta.get("epoch", 0)),
+        best=float("nan"),
+        history=[],
+        dataset=json.loads(meta.get("dataset", "{}")),
+        versions=json.loads(meta.get("versions", "{}")),
+    )
+
+
+def _check(ckpt: Checkpoint, kind: str | None, image_size: int | None) -> Checkpoint:
+    """``ckpt`` if it is of ``kind`` and ``image_size`` (when given); else a clear error."""
+    path = ckpt.path
     if kind is not None and ckpt.kind != kind:
         raise CheckpointError(
             f"{path} is a {ckpt.kind!r} checkpoint where a {kind!r} one is needed"
