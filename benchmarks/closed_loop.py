@@ -84,6 +84,28 @@ def oracle_goals(data: str, inverse_model: str, episodes: int, **policy_options)
     return {"task": task, "aggregate": aggregate(task, records)}
 
 
+def table4_markdown(rows: list[dict]) -> str:
+    """Table 4 as Markdown: each flag's count and Wilson 95% interval, the paper's beside.
+
+    A row is ``{"task", "method", "aggregate"`` (:func:`~baxter_imitate.evaluation.runner.
+    aggregate`), ``"paper"`` (reach, pour-or-drop rates, or ``None``)``}``.
+    """
+    lines = ["| task | method | reached | poured / dropped | is_success | beads | paper |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in rows:
+        agg, n = r["aggregate"], r["aggregate"]["episodes"]
+        cells = []
+        for flag in FLAGS[r["task"]]:
+            lo, hi = agg[flag]["wilson95"]
+            cells.append(f"{agg[flag]['count']}/{n} [{lo:.2f}, {hi:.2f}]")
+        beads = agg["mean_beads_in_target"]
+        beads = "-" if beads is None else f"{beads:.2f}"
+        paper = "-" if not r["paper"] else f"{r['paper'][0]:.0%} / {r['paper'][1]:.0%}"
+        lines.append(f"| {r['task']} | {r['method']} | " + " | ".join(cells)
+                     + f" | {beads} | {paper} |")  # fmt: skip
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--goal-generator", help="pour-trained goal generator checkpoint")
@@ -136,18 +158,8 @@ def main() -> None:
         oracle = oracle_goals(args.oracle_data, args.inverse_model, args.episodes)
         rows.append({"task": oracle["task"], "method": "inverse model, perfect goals (test demos)",
                      "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
-    print("\n| task | method | reached | poured / dropped | is_success | beads | paper |")
-    print("|---|---|---|---|---|---|---|")
-    for r in rows:
-        agg, n = r["aggregate"], r["aggregate"]["episodes"]
-        cells = []
-        for flag in FLAGS[r["task"]]:
-            lo, hi = agg[flag]["wilson95"]
-            cells.append(f"{agg[flag]['count']}/{n} [{lo:.2f}, {hi:.2f}]")
-        beads = agg["mean_beads_in_target"]
-        beads = "-" if beads is None else f"{beads:.2f}"
-        paper = "-" if not r["paper"] else f"{r['paper'][0]:.0%} / {r['paper'][1]:.0%}"
-        print(f"| {r['task']} | {r['method']} | " + " | ".join(cells) + f" | {beads} | {paper} |")
+    print()
+    print(table4_markdown(rows))
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"versions": versions(), "rows": rows}, f, indent=1)

@@ -53,6 +53,49 @@ def row(name: str, rmse: np.ndarray, grip: float, extra=None) -> dict:
             "gripper_mae": grip, "demos": len(rmse), **(extra or {})}  # fmt: skip
 
 
+def floor_rows(data, split: str = "test", k: int = 1) -> list[dict]:
+    """The two floors on a split's samples: the train split's mean joints, the current joints."""
+    test = InverseModelDataset(data, split, k=k, crop=1.0, augment=False)
+    train = InverseModelDataset(data, "train", k=k, crop=1.0, augment=False)
+    mean = np.mean([d.actions for d in (train._demo(i) for i in range(len(train.demo_names)))],
+                   axis=(0, 1))  # fmt: skip
+    mean_t = torch.from_numpy(mean.astype(np.float32))
+
+    def repeat(b):
+        return torch.cat([b["agent_pos_t"][:, :14], torch.zeros(len(b["target"]), 2)], 1)
+
+    return [
+        row("mean joint vector (floor)",
+            *per_demo_rmse(test, lambda b: mean_t.expand(len(b["target"]), 16))),
+        row("repeat the current joints (floor)", *per_demo_rmse(test, repeat)),
+    ]  # fmt: skip
+
+
+def checkpoint_row(data, split: str, path, paper=None) -> dict:
+    """Table 2's row of one inverse-model checkpoint (``paper``: the figures beside it)."""
+    model = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
+    cfg = model.config
+    samples = InverseModelDataset(data, split, k=cfg.k, crop=cfg.crop, augment=False)
+    rmse, grip = per_demo_rmse(
+        samples, lambda b: model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
+    )
+    name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
+    return row(name, rmse, grip, {"checkpoint": str(path), "paper": paper})
+
+
+def table2_markdown(rows: list[dict]) -> str:
+    """Table 2 as Markdown, a row's ``paper`` figures (mean, stderr) in the last column."""
+    lines = ["| method | joint RMSE deg (stderr) | rad (stderr) | gripper MAE | demos | "
+             "paper RMSE (stderr) |", "|---|---|---|---|---|---|"]  # fmt: skip
+    for r in rows:
+        deg = f"{r['rmse_deg']:.2f} ({r['stderr_deg']:.2f})"
+        rad = f"{r['rmse_rad']:.4f} ({r['stderr_rad']:.4f})"
+        paper = f"{r['paper'][0]:g} ({r['paper'][1]:g})" if r.get("paper") else "-"
+        lines.append(f"| {r['method']} | {deg} | {rad} | {r['gripper_mae']:.3f} | "
+                     f"{r['demos']} | {paper} |")  # fmt: skip
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", required=True)
@@ -62,51 +105,12 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(2)
 
-    rows = []
     k = 1
-    models = [
-        load_checkpoint(p, kind=InverseModel.kind).build(InverseModel) for p in args.checkpoint
-    ]
-    if models:
-        k = models[0].config.k
-    test = InverseModelDataset(args.data, args.split, k=k, crop=1.0, augment=False)
-    train = InverseModelDataset(args.data, "train", k=k, crop=1.0, augment=False)
-    mean = np.mean([d.actions for d in (train._demo(i) for i in range(len(train.demo_names)))],
-                   axis=(0, 1))  # fmt: skip
-    mean_t = torch.from_numpy(mean.astype(np.float32))
-    rows.append(
-        row(
-            "mean joint vector (floor)",
-            *per_demo_rmse(test, lambda b: mean_t.expand(len(b["target"]), 16)),
-        )
-    )
-    rows.append(
-        row(
-            "repeat the current joints (floor)",
-            *per_demo_rmse(
-                test,
-                lambda b: torch.cat(
-                    [b["agent_pos_t"][:, :14], torch.zeros(len(b["target"]), 2)], 1
-                ),
-            ),
-        )
-    )
-    for path, model in zip(args.checkpoint, models, strict=True):
-        data = InverseModelDataset(args.data, args.split, k=model.config.k, crop=model.config.crop,
-                                   augment=False)  # fmt: skip
-        rmse, grip = per_demo_rmse(
-            data, lambda b, m=model: m.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
-        )
-        cfg = model.config
-        name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
-        rows.append(row(name, rmse, grip, {"checkpoint": path}))
-
-    print("| method | joint RMSE deg (stderr) | rad (stderr) | gripper MAE | demos |")
-    print("|---|---|---|---|---|")
-    for r in rows:
-        deg = f"{r['rmse_deg']:.2f} ({r['stderr_deg']:.2f})"
-        rad = f"{r['rmse_rad']:.4f} ({r['stderr_rad']:.4f})"
-        print(f"| {r['method']} | {deg} | {rad} | {r['gripper_mae']:.3f} | {r['demos']} |")
+    if args.checkpoint:
+        k = load_checkpoint(args.checkpoint[0], kind=InverseModel.kind).config["k"]
+    rows = floor_rows(args.data, args.split, k)
+    rows += [checkpoint_row(args.data, args.split, path) for path in args.checkpoint]
+    print(table2_markdown(rows))
     paper = "; ".join(f"{k} {v[0]}, {v[1]}" for k, v in PAPER.items())
     print(f"\npaper (MIME pouring test, real Baxter; RMSE mean, stderr): {paper}")
     if args.json:
