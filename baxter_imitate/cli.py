@@ -14,6 +14,8 @@ Subcommands:
   (see :mod:`baxter_imitate.learning.trainer`).
 * ``eval``: score a policy on the evaluation protocol's episodes
   (see :mod:`baxter_imitate.evaluation.runner`).
+* ``policies``: list the policy names ``eval --policy`` takes: built-in ones and those
+  installed packages declare (see :mod:`baxter_imitate.evaluation.registry`).
 """
 
 from __future__ import annotations
@@ -116,6 +118,9 @@ def build_parser() -> argparse.ArgumentParser:
     from baxter_imitate.evaluation import runner
 
     runner.add_cli(sub)  # eval
+    from baxter_imitate.evaluation import registry
+
+    registry.add_cli(sub)  # policies
     return parser
 
 

@@ -11,7 +11,8 @@ torch thread), and writes to ``out/``:
   command resumes, keeping the finished episodes);
 * ``eval_info.json``: the settings, versions (package, MuJoCo, torch), protocol version,
   each checkpoint's sha256, every episode, and the aggregate: rates of every flag with
-  Wilson 95% intervals, mean ``beads_in_target``, mean steps;
+  Wilson 95% intervals, mean ``beads_in_target``, mean steps (every key, its type and
+  meaning: the JSON Schema :data:`baxter_imitate.evaluation.schema.EVAL_INFO_SCHEMA`);
 * ``videos/episode_<i>.mp4`` for the first ``videos`` episodes (H.264: human demo | robot
   view | the policy's sub-goal when it has one).
 
@@ -177,6 +178,7 @@ def evaluate(
     import torch
 
     import baxter_imitate
+    from baxter_imitate.evaluation.registry import resolve_policy
 
     say = log or (lambda _m: None)
     out = Path(out)
@@ -186,6 +188,7 @@ def evaluate(
     missing = [c for c in settings.checkpoints if not Path(c).exists()]
     if missing:
         raise ValueError(f"no checkpoint at {', '.join(missing)}")
+    resolve_policy(settings.policy)  # a wrong name fails before anything is written
     out.mkdir(parents=True, exist_ok=True)
     marker = out / "settings.json"
     wanted = settings.to_dict()

@@ -1,0 +1,209 @@
+"""The documented schema of ``eval_info.json``, the result file of ``baxter-imitate eval``.
+
+:data:`EVAL_INFO_SCHEMA` is a JSON Schema (draft 2020-12) whose ``description`` fields are
+the documentation of every key; ``python -m baxter_imitate.evaluation.schema`` prints it,
+for validating result files with any JSON Schema tool (for example
+``jsonschema.validate(json.load(f), EVAL_INFO_SCHEMA)``). A test holds a real evaluation's
+file to it, so the schema and the runner cannot drift apart: a key added to the result
+is added here, with its description.
+"""
+
+from __future__ import annotations
+
+import json
+
+_NUMBER = {"type": "number"}
+_RATE = {
+    "type": "object",
+    "description": "one success flag over the episodes",
+    "properties": {
+        "count": {"type": "integer", "minimum": 0, "description": "episodes with the flag"},
+        "rate": {"type": "number", "minimum": 0, "maximum": 1, "description": "count / episodes"},
+        "wilson95": {
+            "type": "array",
+            "items": {"type": "number", "minimum": 0, "maximum": 1},
+            "minItems": 2,
+            "maxItems": 2,
+            "description": "the rate's Wilson score 95% interval [low, high]",
+        },
+    },
+    "required": ["count", "rate", "wilson95"],
+    "additionalProperties": False,
+}
+_FLAG_DOCS = {
+    "reached": "the held object came within 5 cm over the target (latched)",
+    "poured": "pour: the cup tilted past 90 degrees over the target cup (latched)",
+    "dropped": "place: the released object came to rest inside the box (latched)",
+    "is_success": "the task's success flag: poured (pour), dropped (place)",
+}
+
+EVAL_INFO_SCHEMA = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "baxter-imitate eval_info.json",
+    "description": "One evaluation of a policy on the protocol's episodes of a task and "
+    "object set (baxter_imitate.evaluation.runner.evaluate).",
+    "type": "object",
+    "properties": {
+        "settings": {
+            "type": "object",
+            "description": "what was asked (settings.json holds the same; a rerun into the "
+            "same folder must ask for the same)",
+            "properties": {
+                "policy": {"type": "string", "description": "the --policy name"},
+                "task": {"enum": ["pour", "place"]},
+                "object_set": {"enum": ["train", "novel"]},
+                "episodes": {
+                    "type": "integer",
+                    "minimum": 1,
+                    "description": "the first N protocol seeds",
+                },
+                "checkpoints": {"type": "array", "items": {"type": "string"}},
+                "options": {"type": "object", "description": "the --policy-arg options"},
+                "env_version": {
+                    "type": ["integer", "null"],
+                    "description": "the -v<N> asked for (null: the newest, see env_id)",
+                },
+                "image_size": {"type": "integer", "minimum": 16},
+                "protocol_version": {"type": "integer", "minimum": 0},
+                "env_id": {"type": "string", "description": "the Gymnasium id run"},
+            },
+            "required": [
+                "policy",
+                "task",
+                "object_set",
+                "episodes",
+                "checkpoints",
+                "options",
+                "env_version",
+                "image_size",
+                "protocol_version",
+                "env_id",
+            ],
+            "additionalProperties": False,
+        },
+        "protocol_version": {
+            "type": "integer",
+            "minimum": 0,
+            "description": "the evaluation protocol whose seeds were run",
+        },
+        "versions": {
+            "type": "object",
+            "description": "the versions that produced the result",
+            "properties": {k: {"type": "string"} for k in ("baxter_imitate", "mujoco", "torch")},
+            "required": ["baxter_imitate", "mujoco", "torch"],
+            "additionalProperties": False,
+        },
+        "checkpoints": {
+            "type": "array",
+            "description": "each checkpoint file and the sha256 of its bytes",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "path": {"type": "string"},
+                    "sha256": {"type": "string", "pattern": "^[0-9a-f]{64}$"},
+                },
+                "required": ["path", "sha256"],
+                "additionalProperties": False,
+            },
+        },
+        "aggregate": {
+            "type": "object",
+            "description": "over every finished episode",
+            "properties": {
+                "episodes": {"type": "integer", "minimum": 0},
+                **{flag: {**_RATE, "description": doc} for flag, doc in _FLAG_DOCS.items()},
+                "mean_beads_in_target": {
+                    "type": ["number", "null"],
+                    "description": "pour: mean fraction of beads in the target cup (null "
+                    "for place)",
+                },
+                "mean_steps": _NUMBER,
+            },
+            "required": [
+                "episodes",
+                "reached",
+                "is_success",
+                "mean_beads_in_target",
+                "mean_steps",
+            ],
+            "additionalProperties": False,
+        },
+        "episodes": {
+            "type": "array",
+            "description": "one record per episode, sorted by index (episodes.jsonl holds "
+            "the same records in the order they finished)",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "index": {
+                        "type": "integer",
+                        "minimum": 0,
+                        "description": "position in the protocol's seed list",
+                    },
+                    "seed": {"type": "integer", "minimum": 0, "description": "env.reset(seed=)"},
+                    "task_config": {
+                        "type": "string",
+                        "description": "the episode's TaskConfig.to_json() (replays it exactly)",
+                    },
+                    "flags": {
+                        "type": "object",
+                        "description": "the success flags at the episode's end",
+                        "properties": {flag: {"type": "boolean"} for flag in _FLAG_DOCS},
+                        "required": ["reached", "is_success"],
+                        "additionalProperties": False,
+                    },
+                    "beads_in_target": {"type": ["number", "null"], "minimum": 0, "maximum": 1},
+                    "steps": {"type": "integer", "minimum": 0},
+                    "wall_s": {"type": "number", "minimum": 0, "description": "seconds"},
+                    "video": {
+                        "type": ["string", "null"],
+                        "description": "its MP4's file name under videos/ (null: none)",
+                    },
+                },
+                "required": [
+                    "index",
+                    "seed",
+                    "task_config",
+                    "flags",
+                    "beads_in_target",
+                    "steps",
+                    "wall_s",
+                    "video",
+                ],
+                "additionalProperties": False,
+            },
+        },
+        "wall_s_this_run": {
+            "type": "number",
+            "minimum": 0,
+            "description": "seconds this invocation ran (a resumed run counts only its part)",
+        },
+    },
+    "required": [
+        "settings",
+        "protocol_version",
+        "versions",
+        "checkpoints",
+        "aggregate",
+        "episodes",
+        "wall_s_this_run",
+    ],
+    "additionalProperties": False,
+    # the task's own flag: pour results carry "poured", place results "dropped"
+    "allOf": [
+        {
+            "if": {"properties": {"settings": {"properties": {"task": {"const": task}}}}},
+            "then": {
+                "properties": {
+                    "aggregate": {"required": [flag]},
+                    "episodes": {"items": {"properties": {"flags": {"required": [flag]}}}},
+                }
+            },
+        }
+        for task, flag in (("pour", "poured"), ("place", "dropped"))
+    ],
+}
+
+
+if __name__ == "__main__":
+    print(json.dumps(EVAL_INFO_SCHEMA, indent=1))
