@@ -13,6 +13,7 @@ import importlib
 TRAINABLE = {
     "goal-generator": "baxter_imitate.policies.goal_generator:GoalGenerator",
     "inverse-model": "baxter_imitate.policies.inverse_model:InverseModel",
+    "daml": "baxter_imitate.policies.daml:DAML",
 }
 
 

@@ -79,6 +79,7 @@ BUILTIN = {
     "expert": f"{__name__}:_expert",
     "hold_still": f"{__name__}:_hold_still",
     "hierarchy": f"{__name__}:_hierarchy",
+    "daml": "baxter_imitate.policies.daml:make_policy",
 }
 
 
