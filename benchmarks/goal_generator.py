@@ -22,13 +22,12 @@ import json
 import numpy as np
 import torch
 from baxter_imitate.policies.cycle_gan import CycleGAN
-from baxter_imitate.policies.goal_generator import GoalGenerator
+from baxter_imitate.policies.hierarchy import load_goal_generator
 from skimage.metrics import peak_signal_noise_ratio, structural_similarity
 from torch.utils.data import DataLoader
 
 from baxter_imitate.data.loaders import GoalGeneratorDataset, to_images
 from baxter_imitate.doctor import versions
-from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 
 PAPER = {  # Table 1, pouring test: L2, L1, PSNR, SSIM (as printed)
     "l1": (60.24, 72.57, 2.92, 0.15),
@@ -78,24 +77,32 @@ def score(data, split: str, predict, k: int, context: int, limit: int | None) ->
 
 
 def checkpoint_row(data, split: str, path, limit: int | None = None) -> dict:
-    """Table 1's row of one goal-generator checkpoint (its configuration names the loss)."""
-    model = load_checkpoint(path, kind=GoalGenerator.kind).build(GoalGenerator)
+    """Table 1's row of one goal-generator checkpoint, pix2pix's or a CycleGAN's.
+
+    A pix2pix row is named by its configuration's loss; a ``cycle_gan`` checkpoint is the
+    paper's CycleGAN row, which imagines ``s_{t+k}`` from ``h_{t+k}`` alone.
+    """
+    model = load_goal_generator(path)
     cfg = model.config
     row = score(data, split, lambda b: model.generate(b["input"]), cfg.k, cfg.human_context, limit)
-    method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
-    return {"method": method, "checkpoint": str(path), "paper": PAPER.get(cfg.loss), **row}
+    if isinstance(model, CycleGAN):
+        method, paper = "CycleGAN (unpaired)", PAPER["cyclegan"]
+    else:
+        method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
+        paper = PAPER.get(cfg.loss)
+    return {"method": method, "checkpoint": str(path), "paper": paper, **row}
 
 
 def table1_rows(data, checkpoints, split: str = "test", limit: int | None = None) -> list[dict]:
-    """The "copy s_t" floor, then one row per goal-generator checkpoint.
+    """The "copy s_t" floor, then one row per goal-generator checkpoint (either kind).
 
     The floor is scored with the first checkpoint's ``k`` and human context (10 and 0
-    without one), so it covers the same samples as the models.
+    without one; a CycleGAN has none), so it covers the same samples as the models.
     """
     k, context = 10, 0
     if checkpoints:
-        cfg = load_checkpoint(checkpoints[0], kind=GoalGenerator.kind).config
-        k, context = cfg["k"], cfg["human_context"]
+        cfg = load_goal_generator(checkpoints[0]).config
+        k, context = cfg.k, cfg.human_context
     floor = score(data, split, lambda b: b["robot_t"], k, context, limit)
     rows = [{"method": "copy s_t (floor)", "paper": None, **floor}]
     return rows + [checkpoint_row(data, split, path, limit) for path in checkpoints]
@@ -113,57 +120,6 @@ def table1_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def load_generator(path):
-    """The goal generator of a checkpoint: pix2pix's or the CycleGAN ablation's (its kind says).
-
-    Raises:
-        CheckpointError: a checkpoint of any other kind.
-
-    """
-    ckpt = load_checkpoint(path)
-    for model_class in (GoalGenerator, CycleGAN):
-        if ckpt.kind == model_class.kind:
-            return ckpt.build(model_class)
-    raise CheckpointError(
-        f"{path} is a {ckpt.kind!r} checkpoint; Table 1 scores goal generators "
-        f"({GoalGenerator.kind!r} or {CycleGAN.kind!r} checkpoints)"
-    )
-
-
-def method_row(model) -> tuple[str, str]:
-    """The row's name and its key in :data:`PAPER` for a loaded goal generator."""
-    if isinstance(model, CycleGAN):
-        return "CycleGAN (unpaired)", "cyclegan"
-    cfg = model.config
-    return f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else ""), cfg.loss
-
-
-def table(data, checkpoints, split: str = "test", max_samples: int | None = None) -> dict:
-    """Table 1: the "copy s_t" floor and one row per goal-generator checkpoint."""
-    results = {"versions": versions(), "data": str(data), "split": split, "rows": []}
-    models = [(path, load_generator(path)) for path in checkpoints]
-    k, context = 10, 0
-    if models:
-        k, context = models[-1][1].config.k, models[-1][1].config.human_context
-    floor = score(data, split, lambda b: b["robot_t"], k, context, max_samples)
-    results["rows"].append({"method": "copy s_t (floor)", **floor})
-    for path, model in models:
-        cfg = model.config
-        row = score(
-            data,
-            split,
-            lambda b, m=model: m.generate(b["input"]),
-            cfg.k,
-            cfg.human_context,
-            max_samples,
-        )
-        method, paper = method_row(model)
-        results["rows"].append(
-            {"method": method, "checkpoint": str(path), "paper": PAPER.get(paper), **row}
-        )
-    return results
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", required=True)
@@ -174,15 +130,10 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(2)
 
-    results = table(args.data, args.checkpoint, args.split, args.max_samples)
-    columns = ["method", "L1 (0-255)", "L2 (RMSE, 0-255)", "PSNR dB", "SSIM", "samples"]
-    print("| " + " | ".join([*columns, "paper (L2, L1, PSNR, SSIM)"]) + " |")
-    print("|---|---|---|---|---|---|---|")
-    for r in results["rows"]:
-        paper = ", ".join(f"{v:g}" for v in r["paper"]) if r.get("paper") else "-"
-        print(f"| {r['method']} | {r['l1']:.2f} | {r['l2']:.2f} | {r['psnr']:.2f} | "
-              f"{r['ssim']:.3f} | {r['samples']} | {paper} |")  # fmt: skip
+    rows = table1_rows(args.data, args.checkpoint, args.split, args.max_samples)
+    print(table1_markdown(rows))
     if args.json:
+        results = {"versions": versions(), "data": args.data, "split": args.split, "rows": rows}
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)
 

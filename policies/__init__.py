@@ -14,6 +14,7 @@ TRAINABLE = {
     "goal-generator": "baxter_imitate.policies.goal_generator:GoalGenerator",
     "inverse-model": "baxter_imitate.policies.inverse_model:InverseModel",
     "daml": "baxter_imitate.policies.daml:DAML",
+    "cycle-gan": "baxter_imitate.policies.cycle_gan:CycleGAN",
 }
 
 

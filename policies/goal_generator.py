@@ -349,15 +349,29 @@ class PatchDiscriminator(nn.Module):
 
 
 class GANLoss(nn.Module):
-    """The vanilla GAN loss: binary cross-entropy on logits against all-real or all-fake.
+    """A GAN loss against all-real or all-fake targets, as pix2pix's ``GANLoss(gan_mode)``.
 
-    The target tensors are made on the fly, shaped like the prediction, on its device (no
-    buffers, so nothing of this module is checkpointed).
+    ``"vanilla"`` (pix2pix): binary cross-entropy on logits. ``"lsgan"`` (CycleGAN): the
+    least-squares loss, mean squared error of the raw output against 1 or 0. The target
+    tensors are made on the fly, shaped like the prediction, on its device (no buffers,
+    so nothing of this module is checkpointed).
+
+    Args:
+        mode: ``"vanilla"`` or ``"lsgan"``.
+
     """
 
+    def __init__(self, mode: str = "vanilla") -> None:
+        super().__init__()
+        if mode not in ("vanilla", "lsgan"):
+            raise ValueError(f"GAN loss mode must be 'vanilla' or 'lsgan', got {mode!r}")
+        self.mode = mode
+
     def forward(self, prediction: torch.Tensor, target_is_real: bool) -> torch.Tensor:
-        """Mean BCE of ``prediction`` (logits) against 1 (real) or 0 (fake)."""
+        """The mean loss of ``prediction`` (the discriminator's map) against 1 or 0."""
         fill = torch.ones_like if target_is_real else torch.zeros_like
+        if self.mode == "lsgan":
+            return F.mse_loss(prediction, fill(prediction))
         return F.binary_cross_entropy_with_logits(prediction, fill(prediction))
 
 

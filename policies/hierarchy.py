@@ -38,7 +38,7 @@ import numpy as np
 import torch
 
 from baxter_imitate.data.loaders import to_array, to_images
-from baxter_imitate.learning.checkpoint import load_checkpoint
+from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 from baxter_imitate.policy import Policy
 
 # Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
@@ -53,12 +53,37 @@ def _resize(frames: np.ndarray, size: int) -> np.ndarray:
     return out.reshape(*frames.shape[:-3], size, size, 3)
 
 
+def load_goal_generator(path):
+    """The goal generator of a checkpoint, in eval mode: the paper's or a CycleGAN's.
+
+    A ``goal_generator`` checkpoint is the paper's pix2pix model; a ``cycle_gan`` one is
+    Table 1's unpaired ablation, which imagines ``s_{t+k}`` from ``h_{t+k}`` alone through
+    the same :meth:`generate` call.
+
+    Raises:
+        CheckpointError: a missing or unreadable file, or a checkpoint of another kind.
+
+    """
+    from baxter_imitate.policies.cycle_gan import CycleGAN
+    from baxter_imitate.policies.goal_generator import GoalGenerator
+
+    ckpt = load_checkpoint(path)
+    for model_class in (GoalGenerator, CycleGAN):
+        if ckpt.kind == model_class.kind:
+            return ckpt.build(model_class)
+    raise CheckpointError(
+        f"{path} is a {ckpt.kind!r} checkpoint where a goal generator is needed (a "
+        f"{GoalGenerator.kind!r} or {CycleGAN.kind!r} checkpoint)"
+    )
+
+
 class HierarchicalPolicy(Policy):
     """Goal generator + inverse model (see the module docstring).
 
     Args:
         goal_generator: a trained :class:`~baxter_imitate.policies.goal_generator.GoalGenerator`
-            (or ``None`` with ``perfect_goals`` given at every reset).
+            or :class:`~baxter_imitate.policies.cycle_gan.CycleGAN` (or ``None`` with
+            ``perfect_goals`` given at every reset).
         inverse_model: a trained :class:`~baxter_imitate.policies.inverse_model.InverseModel`.
         task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
         human_rate: dataset steps of the human video per env step.
@@ -112,11 +137,10 @@ class HierarchicalPolicy(Policy):
 
     @classmethod
     def from_checkpoints(cls, goal_generator: str, inverse_model: str, **kwargs):
-        """Build the policy from the two checkpoint files."""
-        from baxter_imitate.policies.goal_generator import GoalGenerator
+        """Build the policy from the two checkpoint files (see :func:`load_goal_generator`)."""
         from baxter_imitate.policies.inverse_model import InverseModel
 
-        gg = load_checkpoint(goal_generator, kind=GoalGenerator.kind).build(GoalGenerator)
+        gg = load_goal_generator(goal_generator)
         inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
         return cls(gg, inv, **kwargs)
 

@@ -12,6 +12,10 @@ split whose targets exist (``t + k <= 199``):
 * :class:`EndToEndDataset`: human frames ``h_{t-c} .. h_{t+c}`` and ``s_t`` -> ``r_{t+1}``;
   the inverse model's crop.
 
+and, for the unpaired CycleGAN ablation of Table 1, :class:`UnpairedImageDataset`: one human
+frame and a robot frame of another demo, drawn at random (no pairs), the goal generator's
+jitter drawn for each.
+
 Every item is a dict of tensors. Images are float32, channels first, in **[-1, 1]**
 (``x / 127.5 - 1``, the generator's tanh range), several frames of one input stacked on the
 channel axis (frame-major: ``[f0 RGB, f1 RGB, ...]``). Two kinds of 16-value vectors, never
@@ -219,6 +223,17 @@ class _PairedDataset(Dataset):
         y, x = (_randint(slack), _randint(slack)) if self.augment else (slack // 2, slack // 2)
         return images[:, y : y + side, x : x + side]
 
+    def _jitter(self, images: np.ndarray) -> np.ndarray:
+        """The paper's jitter: resize to 140/128 of the side, the same random crop back."""
+        size = self.image_size
+        big = int(round(size * GOAL_JITTER))
+        resized = np.stack(
+            [cv2.resize(im, (big, big), interpolation=cv2.INTER_LINEAR) for im in images]
+        )
+        slack = big - size
+        y, x = _randint(slack), _randint(slack)
+        return resized[:, y : y + size, x : x + size]
+
 
 class GoalGeneratorDataset(_PairedDataset):
     """Samples for the goal generator: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``.
@@ -284,15 +299,63 @@ class GoalGeneratorDataset(_PairedDataset):
             "t": torch.tensor(t),
         }
 
-    def _jitter(self, images: np.ndarray) -> np.ndarray:
-        size = self.image_size
-        big = int(round(size * GOAL_JITTER))
-        resized = np.stack(
-            [cv2.resize(im, (big, big), interpolation=cv2.INTER_LINEAR) for im in images]
-        )
-        slack = big - size
-        y, x = _randint(slack), _randint(slack)
-        return resized[:, y : y + size, x : x + size]
+
+class UnpairedImageDataset(_PairedDataset):
+    """Unpaired single frames for CycleGAN: a human frame and an unrelated robot frame.
+
+    One item per human frame ``(demo, t)`` of the split (every step, ``t = 0 .. 199``).
+    Its robot frame is drawn afresh for every item, uniformly from the split's *other*
+    demos at any step (the same demo at another step when the split has one demo), so
+    no item holds a true human/robot pair: the translation must be learnt without pairs,
+    as CycleGAN's unaligned dataset does (which also draws its B image at random). The
+    draw comes from torch's generator, like the jitter: ``torch.manual_seed`` (the
+    trainer seeds every epoch) makes it repeatable, and DataLoader workers draw
+    differently.
+
+    Items: ``human`` and ``robot`` ``(3, S, S)`` in [-1, 1]; ``demo`` and ``t`` say where
+    the human frame comes from, ``robot_demo`` and ``robot_step`` where the robot frame
+    does.
+
+    Args:
+        path: the dataset file.
+        split: ``"train"``, ``"val"`` or ``"test"``.
+        augment: jitter each image (resize to 140/128 of the side and a random crop back,
+            drawn independently for the two, as they are unrelated); default on for
+            ``train`` only. CycleGAN also flips images; we do not, since a mirrored
+            scene swaps the arms.
+
+    """
+
+    def __init__(self, path: str | Path, split: str = "train", augment: bool | None = None) -> None:
+        super().__init__(path, split, augment)
+        # every step is a sample: a single frame needs no future step
+        n_demos, steps = len(self.demo_names), self.n_steps
+        self.index = np.stack(np.divmod(np.arange(n_demos * steps), steps), axis=-1)
+
+    def partner(self, demo: int, t: int) -> tuple[int, int]:
+        """Draw the robot frame ``(demo, step)`` of an item whose human frame is ``(demo, t)``."""
+        steps, n_demos = self.n_steps, len(self.demo_names)
+        if n_demos > 1:  # any step of another demo: skip this demo's block of steps
+            r = _randint((n_demos - 1) * steps - 1)
+            r += steps if r >= demo * steps else 0
+            return divmod(r, steps)
+        r = _randint(steps - 2)  # one demo: another step of it
+        return demo, r + (r >= t)
+
+    def _sample(self, d: _Demo, demo: int, t: int) -> dict:
+        robot_demo, robot_step = self.partner(demo, t)
+        human = d.human[t][None]
+        robot = self._demo(robot_demo).robot[robot_step][None]
+        if self.augment:
+            human, robot = self._jitter(human), self._jitter(robot)
+        return {
+            "human": to_tensor(human),
+            "robot": to_tensor(robot),
+            "demo": torch.tensor(demo),
+            "t": torch.tensor(t),
+            "robot_demo": torch.tensor(robot_demo),
+            "robot_step": torch.tensor(robot_step),
+        }
 
 
 class _CroppedDataset(_PairedDataset):
@@ -403,6 +466,7 @@ __all__ = [
     "EndToEndDataset",
     "GoalGeneratorDataset",
     "InverseModelDataset",
+    "UnpairedImageDataset",
     "to_array",
     "to_images",
     "to_tensor",
