@@ -297,10 +297,12 @@ class InverseModel(TrainableModel):
     config_class = InverseModelConfig
     val_metric = "joint_rmse"
 
-    def __init__(self, config: InverseModelConfig) -> None:
+    def __init__(self, config: InverseModelConfig, images: int = 2) -> None:
+        # images: how many images of a sample share the trunk (2: s_t and s_{t+k}); the
+        # end-to-end baseline reuses this model with its human frames and s_t
         super().__init__(config)
         self.trunk = ResNetTrunk(config.width, config.blocks, config.stem)
-        n_in = 2 * self.trunk.out_features + (N_ACTION if config.use_state else 0)
+        n_in = images * self.trunk.out_features + (N_ACTION if config.use_state else 0)
         layers: list[nn.Module] = []
         for n in config.head:
             layers += [nn.Linear(n_in, n), nn.ReLU(inplace=True)]
@@ -323,39 +325,54 @@ class InverseModel(TrainableModel):
             ValueError: if the file's image size is not ``config.image_size``.
 
         """
-        data = InverseModelDataset(path, split, k=self.config.k, crop=self.config.crop)
-        if data.image_size != self.config.image_size:
-            raise ValueError(
-                f"{path} has {data.image_size} px images but this inverse model is configured "
-                f"for image_size {self.config.image_size}: use a dataset of "
-                f"{self.config.image_size} px images or set image_size={data.image_size}"
-            )
-        if split == "train" and self.config.normalize_targets and not self.normalizer_fitted:
-            self.fit_normalizer(data)
-        return data
+        return self.make_datasets([path], split)
 
-    def fit_normalizer(self, dataset: InverseModelDataset) -> None:
+    def make_datasets(self, paths, split: str) -> torch.utils.data.Dataset:
+        """:meth:`make_dataset` over several files, concatenated; the normaliser sees them all."""
+        parts = []
+        for path in paths:
+            data = self._dataset(path, split)
+            if data.image_size != self.config.image_size:
+                raise ValueError(
+                    f"{path} has {data.image_size} px images but this {self._label} is "
+                    f"configured for image_size {self.config.image_size}: use a dataset of "
+                    f"{self.config.image_size} px images or set image_size={data.image_size}"
+                )
+            parts.append(data)
+        if split == "train" and self.config.normalize_targets and not self.normalizer_fitted:
+            self.fit_normalizer(parts)
+        return parts[0] if len(parts) == 1 else torch.utils.data.ConcatDataset(parts)
+
+    def _dataset(self, path, split: str) -> InverseModelDataset:
+        """One file's dataset of this model's samples (a subclass with other inputs overrides)."""
+        return InverseModelDataset(path, split, k=self.config.k, crop=self.config.crop)
+
+    def fit_normalizer(self, dataset) -> None:
         """Set the normalisation buffers from every sample's labels (no images are read).
 
-        Uses ``dataset``'s split, demos and ``k`` (its ``horizon``); a no-op apart from the
-        ``normalizer_fitted`` flag when ``normalize_targets`` is off.
+        ``dataset`` is one dataset or a list of them (several files); uses their split, demos
+        and ``horizon`` (``k``); a no-op apart from the ``normalizer_fitted`` flag when
+        ``normalize_targets`` is off.
         """
         if not self.config.normalize_targets:
             self.normalizer_fitted.fill_(True)
             return
+        datasets = dataset if isinstance(dataset, list | tuple) else [dataset]
         targets, states = [], []
-        with h5py.File(Path(dataset.path), "r") as f:
-            group = ds.split_group(f, dataset.split)
-            for d, name in enumerate(dataset.demo_names):
-                t = dataset.index[dataset.index[:, 0] == d, 1]
-                if len(t) == 0:
-                    continue
-                actions = group[name]["robot/actions"][()]
-                agent_pos = group[name]["robot/agent_pos"][()]
-                targets.append(actions[t + dataset.horizon])
-                states.append(agent_pos[t])
+        for dataset in datasets:
+            with h5py.File(Path(dataset.path), "r") as f:
+                group = ds.split_group(f, dataset.split)
+                for d, name in enumerate(dataset.demo_names):
+                    t = dataset.index[dataset.index[:, 0] == d, 1]
+                    if len(t) == 0:
+                        continue
+                    actions = group[name]["robot/actions"][()]
+                    agent_pos = group[name]["robot/agent_pos"][()]
+                    targets.append(actions[t + dataset.horizon])
+                    states.append(agent_pos[t])
         if not targets:
-            raise ValueError(f"{dataset.path} split {dataset.split!r} has no samples")
+            names = ", ".join(str(d.path) for d in datasets)
+            raise ValueError(f"{names} split {datasets[0].split!r} has no samples")
         target = np.concatenate(targets).astype(np.float64)
         state = np.concatenate(states).astype(np.float64)
         joints = target[:, :N_JOINTS]
@@ -388,14 +405,26 @@ class InverseModel(TrainableModel):
                 f"robot_t and goal images differ in shape: {tuple(robot_t.shape)} vs "
                 f"{tuple(goal.shape)}"
             )
-        n = robot_t.shape[0]
-        features = self.trunk(torch.cat([robot_t, goal], 0))  # one shared pass for both
-        x = torch.cat([features[:n], features[n:]], 1)
+        return self._head_on([robot_t, goal], agent_pos)
+
+    def _head_on(self, images: list[torch.Tensor], agent_pos: torch.Tensor | None):
+        """Raw outputs from same-shape images that share the trunk, features concatenated."""
+        n = images[0].shape[0]
+        features = self.trunk(torch.cat(images, 0))  # one shared pass for all of them
+        x = torch.cat(features.split(n), 1)
         if self.config.use_state:
             if agent_pos is None:
-                raise ValueError("this inverse model has use_state: it needs agent_pos")
+                raise ValueError(f"this {self._label} has use_state: it needs agent_pos")
             x = torch.cat([x, (agent_pos.to(x.dtype) - self.state_mean) / self.state_std], 1)
         return self.head(x)
+
+    def _raw(self, batch: dict, agent_pos: torch.Tensor) -> torch.Tensor:
+        """The raw outputs of a training batch (a subclass with other inputs overrides)."""
+        return self(batch["robot_t"], batch["robot_tk"], agent_pos)
+
+    @property
+    def _label(self) -> str:
+        return self.kind.replace("_", " ")  # "inverse model", in messages
 
     def _needs_pos(self) -> bool:
         return self.config.use_state or self.config.predict_delta
@@ -417,7 +446,7 @@ class InverseModel(TrainableModel):
     def _losses(self, batch: dict) -> tuple[torch.Tensor, dict]:
         agent_pos = batch["agent_pos_t"].float()
         target = batch["target"].float()
-        raw = self(batch["robot_t"], batch["robot_tk"], agent_pos)
+        raw = self._raw(batch, agent_pos)
         joint_loss = F.mse_loss(raw[:, :N_JOINTS], self._encode_joints(target, agent_pos))
         logits = raw[:, N_JOINTS:]
         grip_target = target[:, N_JOINTS:].clamp(0, 1)
@@ -478,7 +507,7 @@ class InverseModel(TrainableModel):
             o = (size - side) // 2  # the dataset's evaluation (centre) crop
             return images[:, :, o : o + side, o : o + side]
         raise ValueError(
-            f"{name} is {h}x{w} px: this inverse model takes {size}x{size} images (centre-"
+            f"{name} is {h}x{w} px: this {self._label} takes {size}x{size} images (centre-"
             f"cropped to {side}x{side}) or {side}x{side} crops"
         )
 
@@ -501,12 +530,16 @@ class InverseModel(TrainableModel):
 
         """
         robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
+        return self._act([robot_t, goal], agent_pos)
+
+    def _act(self, images: list[torch.Tensor], agent_pos) -> torch.Tensor:
+        """:meth:`predict` on cropped images that share the trunk (see :meth:`_head_on`)."""
         if agent_pos is None and self._needs_pos():
             raise ValueError(
-                "this inverse model has use_state or predict_delta: predict needs agent_pos"
+                f"this {self._label} has use_state or predict_delta: predict needs agent_pos"
             )
         device = self.target_mean.device
-        robot_t, goal = robot_t.to(device, torch.float32), goal.to(device, torch.float32)
+        images = [x.to(device, torch.float32) for x in images]
         if agent_pos is not None:
             agent_pos = torch.as_tensor(agent_pos, dtype=torch.float32, device=device)
             agent_pos = agent_pos.reshape(-1, N_ACTION)
@@ -514,7 +547,7 @@ class InverseModel(TrainableModel):
         self.eval()
         try:
             with torch.no_grad():
-                raw = self(robot_t, goal, agent_pos)
+                raw = self._head_on(images, agent_pos)
                 joints = self._decode_joints(raw, agent_pos)
                 return torch.cat([joints, torch.sigmoid(raw[:, N_JOINTS:])], 1)
         finally:

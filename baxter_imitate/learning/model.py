@@ -52,6 +52,15 @@ class TrainableModel(nn.Module, abc.ABC):
     def make_dataset(self, path, split: str) -> torch.utils.data.Dataset:
         """The dataset of this model's samples from a paired dataset file's split."""
 
+    def make_datasets(self, paths, split: str) -> torch.utils.data.Dataset:
+        """The split over several files: :meth:`make_dataset` of each, concatenated.
+
+        A model that fits something on the train split (a normaliser) overrides this to fit
+        it on every file; one file gives :meth:`make_dataset`'s dataset itself.
+        """
+        parts = [self.make_dataset(path, split) for path in paths]
+        return parts[0] if len(parts) == 1 else torch.utils.data.ConcatDataset(parts)
+
     @abc.abstractmethod
     def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
         """The optimizers, by name (their state is checkpointed under these names)."""

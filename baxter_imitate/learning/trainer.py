@@ -6,6 +6,9 @@ losses; this loop owns the rest:
 * **Checks before any work**: the dataset file exists, is complete and readable, has
   samples in the train and val splits, and its image size is the model's; a resumed run's
   checkpoint is of the same kind, configuration, task and image size.
+* **Several files** (``data`` a list; ``--data`` repeated): each split is the
+  concatenation of the files' splits (the paper's "all tasks" models); the files must
+  have one image size, and the run's task is their tasks joined by ``+`` (``pour+place``).
 * **Seeding**: the weights are initialised from ``seed``; every epoch's shuffling,
   augmentation and dropout are drawn from generators seeded by ``(seed, epoch)``, so a
   run resumed from its ``last`` checkpoint ends exactly where an uninterrupted run would
@@ -52,7 +55,7 @@ class TrainOptions:
     """How to run a training (what to train is the model's configuration).
 
     Attributes:
-        data: the paired dataset file.
+        data: the paired dataset file, or a list of them (their splits are concatenated).
         out: the run folder (created; a folder with a ``last.pt`` is resumed).
         seed: seeds the weights and every epoch's draws.
         device: ``"auto"``, ``"cpu"``, ``"cuda"`` or ``"cuda:N"``.
@@ -65,7 +68,7 @@ class TrainOptions:
 
     """
 
-    data: Path
+    data: Path | list[Path]
     out: Path
     seed: int = 0
     device: str = "auto"
@@ -108,6 +111,43 @@ def _dataset_info(path: Path) -> dict:
             "format_version": int(a["format_version"]),
             "env_id": str(a.get("env_id", "")),
         }
+
+
+def data_paths(data) -> list[Path]:
+    """:attr:`TrainOptions.data` as a list of paths (one file or several)."""
+    paths = [Path(p) for p in (data if isinstance(data, list | tuple) else [data])]
+    if not paths:
+        raise ValueError("no dataset file given: pass --data FILE (repeatable)")
+    return paths
+
+
+def _datasets_info(paths: list[Path]) -> dict:
+    """One file's :func:`_dataset_info`; for several, their common image size and joined tasks.
+
+    Raises:
+        ValueError: for a file given twice or files of different image sizes.
+
+    """
+    infos = [_dataset_info(p) for p in paths]  # each file is checked before any work
+    if len(infos) == 1:
+        return infos[0]
+    resolved = [p.resolve() for p in paths]
+    twice = sorted({str(p) for p in paths if resolved.count(p.resolve()) > 1})
+    if twice:
+        raise ValueError(f"--data {', '.join(twice)} is given twice: give each file once")
+    sizes = {i["image_size"] for i in infos}
+    if len(sizes) > 1:
+        listed = ", ".join(f"{i['path']} ({i['image_size']} px)" for i in infos)
+        raise ValueError(
+            f"the dataset files have different image sizes: {listed}; train on files of one "
+            "size (generate them with the same --image-size)"
+        )
+    return {
+        "path": [i["path"] for i in infos],
+        "task": "+".join(i["task"] for i in infos),
+        "image_size": infos[0]["image_size"],
+        "files": infos,
+    }
 
 
 def _to_device(batch: dict, device: torch.device) -> dict:
@@ -190,12 +230,10 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
             f"{ckpt.path} is a {ckpt.kind!r} run; this command trains a {model.kind!r}: "
             "choose another --out"
         )
-    if ckpt.config != model.config_dict():
-        diff = {
-            k: (ckpt.config.get(k), v)
-            for k, v in model.config_dict().items()
-            if ckpt.config.get(k) != v
-        }
+    # compared as the checkpoint stores it: JSON turns the config's tuples into lists
+    asked = json.loads(json.dumps(model.config_dict()))
+    if ckpt.config != asked:
+        diff = {k: (ckpt.config.get(k), v) for k, v in asked.items() if ckpt.config.get(k) != v}
         raise CheckpointError(
             f"{ckpt.path} was trained with another configuration ("
             + ", ".join(f"{k}: run {a!r}, asked {b!r}" for k, (a, b) in diff.items())
@@ -228,8 +266,9 @@ def train(model_class, config, options: TrainOptions) -> dict:
 
     """
     say = options.log or (lambda _m: None)
-    data, out = Path(options.data), Path(options.out)
-    dataset = _dataset_info(data)  # raises before any work on a bad file
+    paths, out = data_paths(options.data), Path(options.out)
+    dataset = _datasets_info(paths)  # raises before any work on a bad file
+    data = " + ".join(str(p) for p in paths)  # for messages
     if dataset["image_size"] != config.image_size:
         raise ValueError(
             f"{data} holds {dataset['image_size']}x{dataset['image_size']} images but the "
@@ -242,7 +281,7 @@ def train(model_class, config, options: TrainOptions) -> dict:
     model = model_class(config)
     loaders = {}
     for split in ("train", "val"):
-        part = model.make_dataset(data, split)
+        part = model.make_datasets(paths, split)
         if len(part) == 0:
             raise ValueError(
                 f"the {split} split of {data} has no samples: generate it with --n-{split} > 0"
@@ -387,7 +426,7 @@ def _cmd_train(args) -> int:
             overrides[key] = value
     config = preset(args.preset, **overrides)
     options = TrainOptions(
-        data=args.data,
+        data=args.data if len(args.data) > 1 else args.data[0],
         out=args.out,
         seed=args.seed,
         device=args.device,
@@ -419,7 +458,14 @@ def add_cli(subparsers) -> None:
 
     p = subparsers.add_parser("train", help="train a model on a paired dataset file")
     p.add_argument("model", choices=sorted(TRAINABLE), help="what to train")
-    p.add_argument("--data", type=Path, required=True, help="the paired dataset (HDF5)")
+    p.add_argument(
+        "--data",
+        type=Path,
+        required=True,
+        action="append",
+        help="the paired dataset (HDF5); repeat it to train on several files (e.g. pour and "
+        "place) of one image size",
+    )
     p.add_argument("--out", type=Path, required=True, help="the run folder (resumed if present)")
     p.add_argument("--preset", default="cpu", help="hyperparameter preset: cpu (default), paper")
     p.add_argument("--epochs", type=int, default=None)
