@@ -13,6 +13,7 @@ import importlib
 TRAINABLE = {
     "goal-generator": "baxter_imitate.policies.goal_generator:GoalGenerator",
     "inverse-model": "baxter_imitate.policies.inverse_model:InverseModel",
+    "end-to-end": "baxter_imitate.policies.end_to_end:EndToEnd",
     "daml": "baxter_imitate.policies.daml:DAML",
     "cycle-gan": "baxter_imitate.policies.cycle_gan:CycleGAN",
 }

@@ -79,6 +79,8 @@ BUILTIN = {
     "expert": f"{__name__}:_expert",
     "hold_still": f"{__name__}:_hold_still",
     "hierarchy": f"{__name__}:_hierarchy",
+    "end_to_end": "baxter_imitate.policies.end_to_end:policy_factory",
+    "nearest": "baxter_imitate.policies.nearest:policy_factory",
     "daml": "baxter_imitate.policies.daml:make_policy",
 }
 
