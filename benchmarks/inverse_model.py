@@ -9,7 +9,14 @@ with the gripper commands' mean absolute error. Two floors from the same samples
 model given the current state must beat). The paper's figures (MIME, real Baxter, degrees
 presumably; as printed) stand beside ours.
 
+An ``end_to_end`` checkpoint (MIME's baseline, :mod:`baxter_imitate.policies.end_to_end`)
+gets its row the same way from the human frames around ``h_t`` and ``s_t`` (its target is
+``a_{t+1}``): trained on the pour file alone it is the paper's "single task" row, on pour and
+place (``train end-to-end --data pour.h5 --data place.h5``) its "all" row. Checkpoints say
+what they are; the floors are computed for each target horizon ``k`` among them.
+
     python benchmarks/inverse_model.py --data data/pour.h5 --checkpoint runs/inv/best.pt
+        --checkpoint runs/e2e/best.pt --checkpoint runs/e2e_all/best.pt   (one line)
 """
 
 from __future__ import annotations
@@ -19,15 +26,17 @@ import json
 
 import numpy as np
 import torch
+from baxter_imitate.policies.end_to_end import EndToEnd
 from baxter_imitate.policies.inverse_model import InverseModel
 from torch.utils.data import DataLoader
 
-from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.data.loaders import EndToEndDataset, InverseModelDataset
 from baxter_imitate.doctor import versions
 from baxter_imitate.learning.checkpoint import load_checkpoint
 
 PAPER = {"ours, single task": (8.1, 1.6), "end-to-end, single task": (8.9, 1.7),
-         "DAML, single task": (11.84, 2.1)}  # fmt: skip
+         "DAML, single task": (11.84, 2.1), "ours, all tasks": (14.4, 2.2),
+         "end-to-end, all tasks": (14.7, 2.3)}  # fmt: skip
 
 
 def per_demo_rmse(dataset, predict) -> tuple[np.ndarray, float]:
@@ -72,7 +81,18 @@ def floor_rows(data, split: str = "test", k: int = 1) -> list[dict]:
 
 
 def checkpoint_row(data, split: str, path, paper=None) -> dict:
-    """Table 2's row of one inverse-model checkpoint (``paper``: the figures beside it)."""
+    """Table 2's row of an inverse-model or end-to-end checkpoint, ``paper`` figures beside it.
+
+    An end-to-end row without ``paper`` gets the paper's end-to-end figures of its training
+    data (single task or all).
+
+    Raises:
+        CheckpointError: for a checkpoint of another kind.
+
+    """
+    ckpt = load_checkpoint(path)
+    if ckpt.kind == EndToEnd.kind:
+        return _end_to_end_row(data, split, ckpt, paper)
     model = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
     cfg = model.config
     samples = InverseModelDataset(data, split, k=cfg.k, crop=cfg.crop, augment=False)
@@ -81,6 +101,29 @@ def checkpoint_row(data, split: str, path, paper=None) -> dict:
     )
     name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
     return row(name, rmse, grip, {"checkpoint": str(path), "paper": paper})
+
+
+def _end_to_end_row(data, split: str, ckpt, paper=None) -> dict:
+    model = ckpt.build(EndToEnd)
+    cfg = model.config
+    samples = EndToEndDataset(
+        data, split, human_context=cfg.human_context, crop=cfg.crop, augment=False
+    )
+    rmse, grip = per_demo_rmse(
+        samples, lambda b: model.predict(b["human"], b["robot_t"], b["agent_pos_t"])
+    )
+    task = str(ckpt.dataset.get("task"))
+    trained = f"all: {task}" if "+" in task else f"single task: {task}"
+    if paper is None:
+        paper = PAPER["end-to-end, all tasks" if "+" in task else "end-to-end, single task"]
+    name = f"end-to-end ({trained}, state={cfg.use_state}, delta={cfg.predict_delta})"
+    return row(name, rmse, grip, {"checkpoint": str(ckpt.path), "paper": paper})
+
+
+def _horizon(path) -> int:
+    """The target horizon ``k`` of a checkpoint's samples (1 for the end-to-end model's)."""
+    ckpt = load_checkpoint(path)
+    return int(ckpt.config["k"]) if ckpt.kind == InverseModel.kind else 1
 
 
 def table2_markdown(rows: list[dict]) -> str:
@@ -105,10 +148,14 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(2)
 
-    k = 1
-    if args.checkpoint:
-        k = load_checkpoint(args.checkpoint[0], kind=InverseModel.kind).config["k"]
-    rows = floor_rows(args.data, args.split, k)
+    horizons = sorted({_horizon(path) for path in args.checkpoint}) or [1]
+    rows = []
+    for k in horizons:  # a floor is of the targets k steps ahead: one set per horizon
+        floors = floor_rows(args.data, args.split, k)
+        if len(horizons) > 1:
+            for r in floors:
+                r["method"] = r["method"].replace("(floor)", f"(floor, k={k})")
+        rows += floors
     rows += [checkpoint_row(args.data, args.split, path) for path in args.checkpoint]
     print(table2_markdown(rows))
     paper = "; ".join(f"{k} {v[0]}, {v[1]}" for k, v in PAPER.items())

@@ -6,7 +6,9 @@ Tiny networks (width 4, 32 px) on the synthetic fixture files of ``tests/synthet
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 from types import SimpleNamespace
 
 import gymnasium as gym
@@ -213,6 +215,29 @@ def test_several_files_of_other_sizes_or_twice_are_refused(pour, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+def test_table2_rows_of_end_to_end_checkpoints(pour, place, tmp_path):
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "inverse_model.py"
+    spec = importlib.util.spec_from_file_location("table2_benchmark", path)
+    table2 = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(table2)
+    model = EndToEnd(tiny(use_state=True))
+    model.make_dataset(pour, "train")
+    rows = []
+    for task in ("pour", "pour+place"):
+        save_checkpoint(tmp_path / f"{task}.pt", model, {}, 1, 0.0, [], {"task": task})
+        rows.append(table2.checkpoint_row(pour, "test", tmp_path / f"{task}.pt"))
+    assert rows[0]["method"] == "end-to-end (single task: pour, state=True, delta=False)"
+    assert rows[1]["method"].startswith("end-to-end (all: pour+place")
+    assert rows[0]["paper"] == (8.9, 1.7) and rows[1]["paper"] == (14.7, 2.3)
+    # the row is the model's joint RMSE on the test demo's samples, in radians and degrees
+    samples = EndToEndDataset(pour, "test", augment=False)
+    batch = torch.utils.data.default_collate([samples[i] for i in range(len(samples))])
+    pred = model.predict(batch["human"], batch["robot_t"], batch["agent_pos_t"])
+    rmse = float(((pred[:, :14] - batch["target"][:, :14]) ** 2).mean().sqrt())
+    assert rows[0]["rmse_rad"] == pytest.approx(rmse, rel=1e-5) and rows[0]["demos"] == 1
+    assert rows[0]["rmse_deg"] == pytest.approx(math.degrees(rmse), rel=1e-5)
+
+
 # ---------------------------------------------------------------------------- policy
 def test_the_policy_runs_a_full_episode_built_by_name(tmp_path):
     model = EndToEnd(tiny(use_state=True, predict_delta=True))
@@ -220,17 +245,22 @@ def test_the_policy_runs_a_full_episode_built_by_name(tmp_path):
     env = gym.make("BaxterImitate/Place-v1", image_size=48)  # resized to the model's 32 px
     policy = make_policy("end_to_end", env, [tmp_path / "e2e.pt"])
     assert isinstance(policy, EndToEndPolicy) and policy.human_rate == HUMAN_RATE["place"]
+    seen = []
+    act = policy.act
+
+    def recording_act(observation):
+        action = act(observation)
+        seen.append((policy.human_index, action))
+        return action
+
+    policy.act = recording_act
     rollout = run_episode(env, policy, seed=1)
-    assert rollout.steps == 200 and "is_success" in rollout.final
-    assert policy.human_index == 199  # it has walked through the whole human video
-    obs, info = env.reset(seed=2)
-    policy.reset(info["human_demo"], obs)
-    for step in range(3):
-        action = policy.act(obs)
-        assert action.shape == (16,) and action.dtype == np.float32
-        assert policy.human_index == round(step * HUMAN_RATE["place"])
-        obs, *_ = env.step(action)
     env.close()
+    assert rollout.steps == 200 and "is_success" in rollout.final
+    assert [i for i, _ in seen] == [min(199, round(n * HUMAN_RATE["place"])) for n in range(200)]
+    actions = np.stack([a for _, a in seen])
+    assert actions.shape == (200, 16) and actions.dtype == np.float32
+    assert np.isfinite(actions).all() and ((actions[:, 14:] >= 0) & (actions[:, 14:] <= 1)).all()
     with pytest.raises(ValueError, match="takes one end_to_end checkpoint"):
         make_policy("end_to_end", env, [])
 
