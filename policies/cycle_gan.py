@@ -59,10 +59,21 @@ class CycleGANConfig:
 
     The ``cpu`` preset trains on the 46,000 human frames of pour64's 230 train demos at
     64 px in under an hour on this project's 2-core machine: ngf 12 and ndf 16 (half the
-    pix2pix ``cpu`` widths), batch 8, no identity terms (they cost two more generator passes
-    a step and ask a view-changing translation to leave an image of the other domain
-    alone), 2 epochs at a constant lr; see its entry in :data:`PRESETS` for the measured
-    speed.
+    pix2pix ``cpu`` widths), batch 16, no identity terms, 3 epochs (8,625 steps, about the
+    pix2pix ``cpu`` preset's 8,200) at a constant lr, one loader worker. Measured (torch
+    2.13 CPU, one ``train_step`` on pour64 batches, the minimum CPU time of 11 steps, which
+    does not depend on other jobs on the cores): batch 16 0.28 s of one core a step, ~57
+    samples/s on one thread, so an epoch is <= 13.5 min and 3 epochs <= 41 min before the
+    second thread helps (validation, ~5,500 samples forward only, adds ~1 min an epoch);
+    batch 8 runs ~43 samples/s (small convolutions are overhead-bound), and the identity
+    terms cost ~40 % more a step (41 samples/s at batch 16), which is why they are left
+    out here (CycleGAN's own option; they would also ask a translation that changes the
+    viewpoint to leave an image of the other domain alone).
+
+    What the ``cpu`` preset trades away against CycleGAN's settings: a quarter of the
+    pixels, ~1/40 of each generator's weights (1.0 M vs 41.8 M: ngf 12 vs 64), a quarter
+    of the discriminators' width (1/16 of their weights), batch 16 instead of 1 and 3
+    epochs instead of 100 + 100: expect blurrier translations than a full CycleGAN's.
 
     Attributes:
         image_size: side of the (square) images; a power of two >= 16.
@@ -163,8 +174,8 @@ PRESETS: dict[str, CycleGANConfig] = {
         base_filters=12,
         disc_filters=16,
         lambda_identity=0.0,
-        batch_size=8,
-        epochs=2,
+        batch_size=16,
+        epochs=3,
         decay_epochs=0,
         num_workers=1,
     ),

@@ -12,6 +12,7 @@ import importlib.util
 import json
 from pathlib import Path
 
+import gymnasium as gym
 import h5py
 import numpy as np
 import pytest
@@ -26,10 +27,11 @@ from baxter_imitate.policies.cycle_gan import (
     preset,
 )
 from baxter_imitate.policies.goal_generator import GoalGenerator, GoalGeneratorConfig
-from baxter_imitate.policies.hierarchy import load_goal_generator
+from baxter_imitate.policies.hierarchy import HierarchicalPolicy, load_goal_generator
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
 from synthetic import write_synthetic
 
+import baxter_imitate
 from baxter_imitate.data.loaders import (
     GoalGeneratorDataset,
     UnpairedImageDataset,
@@ -41,6 +43,7 @@ from baxter_imitate.learning.trainer import TrainOptions, train
 
 SIZE = 32
 N_DEMOS = {"train": 3, "val": 1, "test": 1}
+gym.register_envs(baxter_imitate)
 BENCHMARK = Path(__file__).resolve().parents[1] / "benchmarks" / "goal_generator.py"
 
 
@@ -340,6 +343,24 @@ def test_load_goal_generator_refuses_other_kinds(tmp_path):
     target = save_checkpoint(tmp_path / "inv.pt", inverse, {}, 1, 0.0, [], {})
     with pytest.raises(CheckpointError, match="'inverse_model' checkpoint where a goal generator"):
         load_goal_generator(target)
+
+
+def test_the_hierarchy_runs_with_a_cycle_gan_goal_generator(run):
+    out, _ = run
+    inverse = InverseModel(InverseModelConfig(image_size=SIZE, width=4, head=(16,), epochs=1))
+    policy = HierarchicalPolicy(load_goal_generator(out / "best.pt"), inverse, task="place")
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    obs, info = env.reset(seed=3)
+    policy.reset(info["human_demo"], obs)
+    for _ in range(3):
+        action = policy.act(obs)
+        assert action.shape == (16,) and np.all(np.isfinite(action))
+        obs, *_ = env.step(action)
+    env.close()
+    # the sub-goal is G(h_{t+k}) of the human frame k = 5 steps ahead (the run's k)
+    human = policy.human[min(199, policy.human_index + 5)]
+    expected = policy.goal_generator.translate(to_tensor(human[None])[None])[0]
+    np.testing.assert_array_equal(policy.subgoal, to_images(expected)[0])
 
 
 def _benchmark():
