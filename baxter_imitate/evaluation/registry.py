@@ -34,6 +34,8 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import importlib.metadata
+import os
+import sys
 
 from baxter_imitate.policy import HoldStill, Policy
 
@@ -162,11 +164,16 @@ def _check_policy_class(label: str, cls) -> None:
 
 def _import_class(name: str):
     module_name, class_name = name.split(":", 1)
+    # as `python -m` does, a module in the current folder is found (a console script's
+    # sys.path lacks it), but after the installed packages, so it shadows none of them
+    if os.getcwd() not in sys.path:
+        sys.path.append(os.getcwd())
     try:
         module = importlib.import_module(module_name)
     except Exception as err:  # a plug-in's module may fail in any way its code can
         raise ValueError(
-            f"policy {name!r}: importing {module_name} failed ({type(err).__name__}: {err})"
+            f"policy {name!r}: importing {module_name} failed ({type(err).__name__}: {err}); "
+            "the module is looked for on sys.path, then in the current folder"
         ) from err
     cls = getattr(module, class_name, None)
     if cls is None:
