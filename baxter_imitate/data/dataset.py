@@ -110,14 +110,16 @@ nothing of the unfinished ones. When all demos exist, the parent copies them int
 dataset file is either complete or absent. Rerunning the same command resumes from the
 parts; a rerun that finds a complete file with the same settings does nothing, and one with
 different settings is refused.
+
+Workers run on a :mod:`baxter_imitate.parallel` backend: local processes (``spawn``) or Ray
+tasks (``--backend ray``), whose part files travel back to this machine; the file is the same
+on either, and a run interrupted on one resumes on the other.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import dataclasses
 import json
-import multiprocessing
 import os
 import shutil
 import sys
@@ -128,6 +130,9 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+
+from baxter_imitate import parallel
+from baxter_imitate.parallel import Backend
 
 FORMAT_VERSION = 2
 N_STEPS = 200  # = baxter_imitate.tasks.sim.DEMO_STEPS; literal so reading a file loads no simulator
@@ -495,18 +500,19 @@ def _part_path(parts: Path, split: str, index: int) -> Path:
 
 
 def _work(
+    parts: str,
     task: str,
     split: str,
     index: int,
     seed: int,
     image_size: int,
-    parts: str,
     action_noise: float = 0.0,
 ) -> dict:
-    """Worker job: generate one demo and write it atomically as a part file."""
+    """Worker job: generate one demo and write it atomically as a part file under ``parts``."""
     start, cpu = time.perf_counter(), time.process_time()
     demo = make_demo(task, split, index, seed, image_size, _WORKER, action_noise)
     final = _part_path(Path(parts), split, index)
+    final.parent.mkdir(parents=True, exist_ok=True)  # a Ray task's scratch folder is empty
     tmp = final.with_name(f"{final.name}.tmp{os.getpid()}")
     with h5py.File(tmp, "w") as f:
         write_demo_group(f.create_group("demo"), demo)
@@ -518,14 +524,6 @@ def _work(
         "seconds": time.perf_counter() - start,
         "cpu_seconds": time.process_time() - cpu,
     }
-
-
-def default_workers() -> int:
-    """All the cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        return os.cpu_count() or 1
 
 
 # ---------------------------------------------------------------------------- generate
@@ -645,6 +643,7 @@ def generate(
     progress: bool = True,
     log: Callable[[str], None] | None = print,
     action_noise: float = 0.0,
+    backend: Backend | str = "local",
 ) -> dict:
     """Generate (or finish, or confirm) the paired dataset file of a task.
 
@@ -656,15 +655,20 @@ def generate(
         n_test: demos of the test split (``novel`` object set, fresh positions).
         image_size: side of every image.
         seed: the dataset's seed (see the module docstring).
-        workers: worker processes (default: all cores); 1 runs in this process.
+        workers: demos generated at a time (default: all cores, or all CPUs of the Ray
+            cluster at ``backend.ray_address``); 1 with the local backend runs in this
+            process.
         progress: show a progress bar.
         log: where to print one-line messages (``None``: silent).
         action_noise: joint noise (degrees) on the robot expert's actions, for inverse-model
             data off the demonstrated path (see :func:`make_demo`); recorded in the settings.
+        backend: where the workers run (:class:`~baxter_imitate.parallel.Backend`:
+            ``"local"`` processes or ``"ray"`` tasks). The file does not depend on it, and a
+            run interrupted on one backend resumes on the other.
 
     Returns:
         A summary: ``{"out", "status" ("exists" | "generated"), "generated", "resumed",
-        "seconds", "workers", "demos_per_minute_per_worker", "cpu_seconds_per_demo",
+        "seconds", "workers", "backend", "demos_per_minute_per_worker", "cpu_seconds_per_demo",
         "failures", "bytes"}`` (only ``out``, ``status``, ``generated`` and ``bytes`` when
         the file was already complete).
 
@@ -684,14 +688,17 @@ def generate(
     from baxter_imitate.data.locking import WriterLock
 
     settings = GenerateSettings(task, n_train, n_val, n_test, image_size, seed, action_noise)
+    backend = Backend(backend) if isinstance(backend, str) else backend
     out = Path(out)
     say = log or (lambda _msg: None)
     out.parent.mkdir(parents=True, exist_ok=True)
     with WriterLock(out, log=say):
-        return _generate_locked(settings, out, workers, progress, say)
+        return _generate_locked(settings, out, workers, progress, say, backend)
 
 
-def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, say) -> dict:
+def _generate_locked(
+    settings: GenerateSettings, out: Path, workers, progress, say, backend: Backend
+) -> dict:
     """:func:`generate`'s work, done while holding the writer lock of ``out``."""
     task, seed, image_size = settings.task, settings.seed, settings.image_size
     if out.exists() and _check_existing(out, settings):
@@ -709,24 +716,30 @@ def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, s
     resumed = total - len(jobs)
     if resumed:
         say(f"resuming: {resumed} of {total} demos already in {parts}")
-    workers = max(1, min(int(workers or default_workers()), max(len(jobs), 1)))
     start = time.perf_counter()
     busy = cpu = 0.0
+    workers_used = 0
     if jobs:
         from tqdm import tqdm
 
         bar = tqdm(
             total=total, initial=resumed, desc=f"{task} demos", unit="demo", disable=not progress
         )
-        args = (task, seed, image_size, str(parts), settings.action_noise)
+
+        def finished(done: dict) -> None:  # in this process, as each demo's part file lands
+            nonlocal busy, cpu
+            busy, cpu = busy + done["seconds"], cpu + done["cpu_seconds"]
+            bar.update()
+
+        demo_jobs = [(task, split, i, seed, image_size, settings.action_noise) for split, i in jobs]
         try:
-            if workers == 1:
-                for split, i in jobs:
-                    done = _work(task, split, i, *args[1:])
-                    busy, cpu = busy + done["seconds"], cpu + done["cpu_seconds"]
-                    bar.update()
-            else:
-                busy, cpu = _run_pool(jobs, args, workers, bar, parts)
+            workers_used = parallel.run(_work, demo_jobs, finished, parts, workers, backend)
+        except parallel.WorkerError as err:
+            kept = sum(1 for _ in parts.glob("*/demo_*.h5"))
+            raise RuntimeError(
+                f"{err}; the {kept} demos finished so far are kept in {parts}; rerun the same "
+                "command to generate the rest"
+            ) from err
         finally:
             bar.close()
     elapsed = time.perf_counter() - start
@@ -734,8 +747,9 @@ def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, s
     size = out.stat().st_size
     rate = len(jobs) / busy * 60 if busy > 0 else float("nan")
     say(
-        f"wrote {out}: {total} demos ({len(jobs)} generated in {elapsed:.0f} s with {workers} "
-        f"worker(s), {rate:.1f} demos/min/worker; {size / 1e6 / total:.2f} MB/demo; "
+        f"wrote {out}: {total} demos ({len(jobs)} generated in {elapsed:.0f} s with "
+        f"{workers_used} worker(s), {backend.describe()}, {rate:.1f} demos/min/worker; "
+        f"{size / 1e6 / total:.2f} MB/demo; "
         f"retried failures {failures})"
     )
     return {
@@ -744,37 +758,13 @@ def _generate_locked(settings: GenerateSettings, out: Path, workers, progress, s
         "generated": len(jobs),
         "resumed": resumed,
         "seconds": elapsed,
-        "workers": workers,
+        "workers": workers_used,
+        "backend": backend.describe(),
         "demos_per_minute_per_worker": rate,
         "cpu_seconds_per_demo": cpu / len(jobs) if jobs else float("nan"),
         "failures": failures,
         "bytes": size,
     }
-
-
-def _run_pool(jobs, args, workers: int, bar, parts: Path) -> tuple[float, float]:
-    task, seed, image_size, parts_s, action_noise = args
-    ctx = multiprocessing.get_context("spawn")
-    busy = cpu = 0.0
-    pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
-    try:
-        futures = [
-            pool.submit(_work, task, split, i, seed, image_size, parts_s, action_noise)
-            for split, i in jobs
-        ]
-        for fut in concurrent.futures.as_completed(futures):
-            done = fut.result()
-            busy, cpu = busy + done["seconds"], cpu + done["cpu_seconds"]
-            bar.update()
-    except concurrent.futures.process.BrokenProcessPool as err:
-        done = sum(1 for _ in parts.glob("*/demo_*.h5"))
-        raise RuntimeError(
-            f"a worker process died ({err}); the {done} demos finished so far are kept in "
-            f"{parts}; rerun the same command to generate the rest"
-        ) from err
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-    return busy, cpu
 
 
 # ---------------------------------------------------------------------------- reading
@@ -980,6 +970,7 @@ def _cmd_generate(args) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         action_noise=args.action_noise,
+        backend=parallel.backend_from_args(args),
     )
     return 0
 
@@ -1011,7 +1002,11 @@ def add_cli(subparsers) -> None:
     p.add_argument("--image-size", type=int, default=128)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
-        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+        "--workers",
+        type=int,
+        default=None,
+        help="demos generated at a time (default: all cores, or all CPUs of the Ray cluster "
+        "at --ray-address)",
     )
     p.add_argument(
         "--action-noise",
@@ -1022,6 +1017,7 @@ def add_cli(subparsers) -> None:
         "data off the demonstrated path, kept even when the noisy demo fails (default 0)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parallel.add_cli_arguments(p)
     p.set_defaults(func=_cmd_generate)
 
     p = subparsers.add_parser("dataset", help="inspect a generated dataset file")

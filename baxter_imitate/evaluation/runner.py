@@ -16,24 +16,26 @@ torch thread), and writes to ``out/``:
 * ``videos/episode_<i>.mp4`` for the first ``videos`` episodes (H.264: human demo | robot
   view | the policy's sub-goal when it has one).
 
-The result does not depend on the number of workers: an episode is fixed by its seed, and
-the records are sorted by index.
+The result does not depend on the number of workers or on the backend they run on
+(:mod:`baxter_imitate.parallel`: local processes, or Ray tasks with ``--backend ray``): an
+episode is fixed by its seed, and the records are sorted by index. A run interrupted on one
+backend resumes on the other.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import dataclasses
 import hashlib
 import json
 import math
-import multiprocessing
 import os
 import time
 from collections.abc import Callable
 from pathlib import Path
 
+from baxter_imitate import parallel
 from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
+from baxter_imitate.parallel import Backend
 
 FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
 
@@ -83,13 +85,15 @@ _WORKER: dict = {}
 
 
 def _init_worker(settings: EvalSettings) -> None:
+    """Build this process's env and policy (once per worker process)."""
     import gymnasium as gym
     import torch
 
     import baxter_imitate
     from baxter_imitate.evaluation.registry import make_policy
 
-    torch.set_num_threads(1)
+    torch.set_num_threads(1)  # also when the episodes run in this process (one local worker)
+    _close_worker()
     gym.register_envs(baxter_imitate)
     env = gym.make(
         settings.env_id(), image_size=settings.image_size, object_set=settings.object_set
@@ -100,11 +104,21 @@ def _init_worker(settings: EvalSettings) -> None:
     )
 
 
-def _episode(index: int, seed: int, video: str | None) -> dict:
+def _close_worker() -> None:
+    env = _WORKER.pop("env", None)
+    _WORKER.pop("policy", None)
+    if env is not None:
+        env.close()
+
+
+def _episode(out: str, index: int, seed: int, video: str | None) -> dict:
+    """Worker job: run one episode; write its video (``video``: a name) under ``out``."""
     from baxter_imitate.evaluation.rollout import run_episode
     from baxter_imitate.evaluation.video import write_mp4
 
     env, policy = _WORKER["env"], _WORKER["policy"]
+    if video is not None:
+        video = str(Path(out) / "videos" / video)
     start = time.perf_counter()
     rollout = run_episode(env, policy, seed=seed, record=video is not None)
     if video is not None:
@@ -166,8 +180,13 @@ def evaluate(
     videos: int = 0,
     progress: bool = True,
     log: Callable[[str], None] | None = print,
+    backend: Backend | str = "local",
 ) -> dict:
     """Run (or finish) an evaluation; returns the content of ``eval_info.json``.
+
+    ``workers`` episodes run at a time on ``backend`` (a
+    :class:`~baxter_imitate.parallel.Backend`: ``"local"`` processes, 1 runs in this process;
+    or ``"ray"`` tasks). Neither changes the result nor the settings it is stored under.
 
     Raises:
         ValueError: if ``out`` holds an evaluation with other settings, or for bad settings
@@ -214,8 +233,8 @@ def evaluate(
         bar = tqdm(total=len(seeds), initial=len(done), desc=f"{settings.policy} {settings.task}",
                    unit="ep", disable=not progress)  # fmt: skip
 
-        def video_path(i: int) -> str | None:
-            return str(out / "videos" / f"episode_{i:03d}.mp4") if i < videos else None
+        def video_name(i: int) -> str | None:
+            return f"episode_{i:03d}.mp4" if i < videos else None
 
         def record(result: dict) -> None:
             done[result["index"]] = result
@@ -227,26 +246,13 @@ def evaluate(
             bar.set_postfix(success=f"{wins}/{len(done)}", refresh=False)
             bar.update()
 
+        jobs = [(i, s, video_name(i)) for i, s in todo]
         try:
-            if workers <= 1:
-                _init_worker(settings)
-                try:
-                    for i, s in todo:
-                        record(_episode(i, s, video_path(i)))
-                finally:
-                    _WORKER.pop("env").close()
-            else:
-                ctx = multiprocessing.get_context("spawn")
-                with concurrent.futures.ProcessPoolExecutor(
-                    max_workers=min(workers, len(todo)),
-                    mp_context=ctx,
-                    initializer=_init_worker,
-                    initargs=(settings,),
-                ) as pool:
-                    futures = [pool.submit(_episode, i, s, video_path(i)) for i, s in todo]
-                    for fut in concurrent.futures.as_completed(futures):
-                        record(fut.result())
+            parallel.run(
+                _episode, jobs, record, out, max(1, workers), backend, _init_worker, (settings,)
+            )
         finally:
+            _close_worker()  # the env of a run in this process (one local worker)
             bar.close()
     records = [done[i] for i in sorted(done)]
     info = {
@@ -297,7 +303,12 @@ def _cmd_eval(args) -> int:
         image_size=args.image_size,
     )
     evaluate(
-        settings, args.out, workers=args.workers, videos=args.videos, progress=not args.no_progress
+        settings,
+        args.out,
+        workers=args.workers,
+        videos=args.videos,
+        progress=not args.no_progress,
+        backend=parallel.backend_from_args(args),
     )
     print(f"wrote {Path(args.out) / 'eval_info.json'}")
     return 0
@@ -311,11 +322,12 @@ def add_cli(subparsers) -> None:
     p.add_argument("--task", choices=tuple(FLAGS), default="pour")
     p.add_argument("--object-set", choices=("train", "novel"), default="novel")
     p.add_argument("--episodes", type=int, default=50, help="the protocol's first N seeds")
-    p.add_argument("--workers", type=int, default=1, help="worker processes")
+    p.add_argument("--workers", type=int, default=1, help="episodes run at a time")
     p.add_argument("--videos", type=int, default=0, help="MP4s of the first K episodes")
     p.add_argument("--env-version", type=int, default=None, help="default: the newest")
     p.add_argument("--image-size", type=int, default=128)
     p.add_argument("--policy-arg", action="append", metavar="KEY=VALUE", help="policy option")
     p.add_argument("--out", type=Path, required=True, help="the results folder")
     p.add_argument("--no-progress", action="store_true")
+    parallel.add_cli_arguments(p)
     p.set_defaults(func=_cmd_eval)
