@@ -338,6 +338,36 @@ def test_checkpoint_round_trip_and_refusals(run, path):
               TrainOptions(data=path, out=out, threads=1, progress=False, log=None))  # fmt: skip
 
 
+def test_a_resumed_run_ends_where_an_uninterrupted_one_does(path, tmp_path, monkeypatch):
+    # the image pools are state too: they travel in the checkpoint, so a resumed run
+    # shows its discriminators the same older fakes
+    config = tiny(epochs=2, pool_size=10)
+
+    def run_to(out):
+        options = TrainOptions(data=path, out=out, threads=1, steps_per_epoch=2,
+                               val_batches=1, progress=False, log=None)  # fmt: skip
+        train(CycleGAN, config, options)
+        return load_checkpoint(out / "last.pt").model
+
+    whole = run_to(tmp_path / "whole")
+    calls, original = {"n": 0}, CycleGAN.train_step
+
+    def dies_in_epoch_two(self, batch, optimizers):
+        calls["n"] += 1
+        if calls["n"] == 3:  # the first step of epoch 2
+            raise KeyboardInterrupt
+        return original(self, batch, optimizers)
+
+    with monkeypatch.context() as patch:
+        patch.setattr(CycleGAN, "train_step", dies_in_epoch_two)
+        with pytest.raises(KeyboardInterrupt):
+            run_to(tmp_path / "cut")
+    resumed = run_to(tmp_path / "cut")
+    assert int(whole["pool_s.count"]) == 10
+    for key, value in whole.items():
+        assert torch.equal(value, resumed[key]), key
+
+
 def test_load_goal_generator_refuses_other_kinds(tmp_path):
     inverse = InverseModel(InverseModelConfig(image_size=SIZE, width=4, head=(16,), epochs=1))
     target = save_checkpoint(tmp_path / "inv.pt", inverse, {}, 1, 0.0, [], {})
