@@ -168,6 +168,12 @@ def test_learned_policies_explain_wrong_checkpoints(name, tiny, env, tmp_path):
         evaluate(settings, tmp_path / "out", progress=False, log=None)
 
 
+def test_the_hierarchy_points_perfect_goals_to_their_benchmark(tiny, env):
+    checkpoints, _ = RECIPES["hierarchy"](tiny)
+    with pytest.raises(ValueError, match="closed_loop.py --oracle-data"):
+        make_policy("hierarchy", env, checkpoints[1:], {"oracle": True})
+
+
 # ------------------------------------------------------------------ entry points
 PLUGIN = '''
 import numpy as np

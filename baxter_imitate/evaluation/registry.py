@@ -62,16 +62,19 @@ def _hierarchy(env, checkpoints, options):
     by_kind = {}
     for path in checkpoints:
         by_kind[load_checkpoint(path).kind] = str(path)
-    missing = {"goal_generator", "inverse_model"} - set(by_kind)
-    if "inverse_model" in missing or ("goal_generator" in missing and not options.get("oracle")):
+    if "oracle" in options:  # perfect goals are a dataset demo's robot video: no env has one
+        raise ValueError(
+            "the hierarchy with perfect goals runs on a dataset's test demos, not on protocol "
+            "episodes: use benchmarks/closed_loop.py --oracle-data FILE"
+        )
+    if {"goal_generator", "inverse_model"} - set(by_kind):
         raise ValueError(
             "the hierarchy needs a goal_generator and an inverse_model checkpoint "
             f"(--checkpoint twice); got {sorted(by_kind) or 'none'}"
         )
-    options = {k: v for k, v in options.items() if k != "oracle"}
     options.setdefault("task", env.unwrapped.task)
     return HierarchicalPolicy.from_checkpoints(
-        by_kind.get("goal_generator"), by_kind["inverse_model"], **options
+        by_kind["goal_generator"], by_kind["inverse_model"], **options
     )
 
 
@@ -95,7 +98,7 @@ def _factory(spec: str):
 def _summary(obj) -> str:
     """The first line of an object's own docstring (a class's is not inherited)."""
     doc = (getattr(obj, "__doc__", None) or "").strip()
-    return doc.splitlines()[0].strip() if doc else ""
+    return doc.splitlines()[0].strip().replace("``", "`") if doc else ""  # reST to plain
 
 
 @dataclasses.dataclass(frozen=True)
