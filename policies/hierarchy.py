@@ -140,7 +140,8 @@ class HierarchicalPolicy(Policy):
         """Build the policy from the two checkpoint files (see :func:`load_goal_generator`)."""
         from baxter_imitate.policies.inverse_model import InverseModel
 
-        gg = load_goal_generator(goal_generator)
+        # no goal generator: the oracle ablation, whose goals come with each reset
+        gg = None if goal_generator is None else load_goal_generator(goal_generator)
         inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
         return cls(gg, inv, **kwargs)
 

@@ -373,6 +373,8 @@ def test_load_goal_generator_refuses_other_kinds(tmp_path):
     target = save_checkpoint(tmp_path / "inv.pt", inverse, {}, 1, 0.0, [], {})
     with pytest.raises(CheckpointError, match="'inverse_model' checkpoint where a goal generator"):
         load_goal_generator(target)
+    # the oracle ablation has no goal generator checkpoint at all
+    assert HierarchicalPolicy.from_checkpoints(None, target).goal_generator is None
 
 
 def test_the_hierarchy_runs_with_a_cycle_gan_goal_generator(run):
