@@ -126,6 +126,23 @@ def _horizon(path) -> int:
     return int(ckpt.config["k"]) if ckpt.kind == InverseModel.kind else 1
 
 
+def horizon_floor_rows(data, split: str, checkpoints) -> list[dict]:
+    """The floors for every target horizon ``k`` of the checkpoints (``k = 1`` without any).
+
+    A floor is of the targets ``k`` steps ahead, so each horizon gets its own pair, named
+    with its ``k`` when there are several.
+    """
+    horizons = sorted({_horizon(path) for path in checkpoints}) or [1]
+    rows = []
+    for k in horizons:
+        floors = floor_rows(data, split, k)
+        if len(horizons) > 1:
+            for r in floors:
+                r["method"] = r["method"].replace("(floor)", f"(floor, k={k})")
+        rows += floors
+    return rows
+
+
 def table2_markdown(rows: list[dict]) -> str:
     """Table 2 as Markdown, a row's ``paper`` figures (mean, stderr) in the last column."""
     lines = ["| method | joint RMSE deg (stderr) | rad (stderr) | gripper MAE | demos | "
@@ -148,14 +165,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(2)
 
-    horizons = sorted({_horizon(path) for path in args.checkpoint}) or [1]
-    rows = []
-    for k in horizons:  # a floor is of the targets k steps ahead: one set per horizon
-        floors = floor_rows(args.data, args.split, k)
-        if len(horizons) > 1:
-            for r in floors:
-                r["method"] = r["method"].replace("(floor)", f"(floor, k={k})")
-        rows += floors
+    rows = horizon_floor_rows(args.data, args.split, args.checkpoint)
     rows += [checkpoint_row(args.data, args.split, path) for path in args.checkpoint]
     print(table2_markdown(rows))
     paper = "; ".join(f"{k} {v[0]}, {v[1]}" for k, v in PAPER.items())

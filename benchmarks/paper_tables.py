@@ -417,8 +417,7 @@ def build_tables(
         if _kind(c) != "goal_generator"
     ]
     if pour and t2:
-        k = next((_config(c)["k"] for _, c in t2 if _kind(c) == "inverse_model"), 1)
-        rows = inverse_model.floor_rows(pour, "test", k)
+        rows = []
         for method, ckpt in t2:
             paper = inverse_model.PAPER.get(method.paper_key(2))
             _try_row(
@@ -427,6 +426,8 @@ def build_tables(
                 method.label,
                 lambda c=ckpt, p=paper: inverse_model.checkpoint_row(pour, "test", c, p),
             )
+        scored = [r["checkpoint"] for r in rows]
+        rows = inverse_model.horizon_floor_rows(pour, "test", scored) + rows
         tables[2] = {"rows": rows, "markdown": inverse_model.table2_markdown(rows)}
     if evals:
         rows = sorted(evals, key=lambda e: TASKS.index(e["task"]))  # by task, methods in order
@@ -575,12 +576,6 @@ def _kind(path: str) -> str:
     from baxter_imitate.learning.checkpoint import load_checkpoint
 
     return load_checkpoint(path).kind
-
-
-def _config(path: str) -> dict:
-    from baxter_imitate.learning.checkpoint import load_checkpoint
-
-    return load_checkpoint(path).config
 
 
 def _check_profile(out: Path, profile: Profile) -> None:
