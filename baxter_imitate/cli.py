@@ -4,8 +4,10 @@ Subcommands:
 
 * ``sheet``: render a PNG contact sheet of a sampled scene from both cameras, with the
   robot acting and with the human acting.
-* ``demo``: run the scripted expert on one episode and write a side-by-side MP4 (the human
-  demonstration | the robot's first-person view, with the success flags drawn).
+* ``demo``: run a policy (the scripted expert by default, or any ``--policy`` with its
+  ``--checkpoint``) on one episode and write a side-by-side MP4 (the human demonstration |
+  the robot's first-person view | the policy's imagined sub-goal when it has one, with the
+  success flags drawn).
 * ``doctor``: check headless rendering; print the backend, versions and a frame's checksum.
 * ``generate``: write the paired human/robot dataset of a task
   (see :mod:`baxter_imitate.data.dataset`).
@@ -46,17 +48,26 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     import baxter_imitate
+    from baxter_imitate.evaluation.registry import make_policy
     from baxter_imitate.evaluation.rollout import run_episode
     from baxter_imitate.evaluation.video import write_mp4
-    from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert
+    from baxter_imitate.learning.trainer import parse_key_value
 
     gym.register_envs(baxter_imitate)
     from baxter_imitate.envs import LATEST_IDS
 
     env_id = LATEST_IDS[args.task]
-    env = gym.make(env_id, object_set=args.object_set, render_mode="rgb_array")
+    options = dict(parse_key_value(o) for o in args.policy_arg)
+    limit = {} if args.max_steps is None else {"max_episode_steps": args.max_steps}
+    env = gym.make(
+        env_id,
+        object_set=args.object_set,
+        image_size=args.image_size,
+        render_mode="rgb_array",
+        **limit,
+    )
     try:
-        policy = ScriptedRobotExpert(env.unwrapped)
+        policy = make_policy(args.policy, env, args.checkpoint, options)
         rollout = run_episode(env, policy, seed=args.seed, record=True, frame_size=args.size)
     finally:
         env.close()
@@ -99,9 +110,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_sheet)
     p = episode_parser(
         "demo",
-        "run the scripted expert and write a rollout video",
-        "side of each half of the video",
+        "run a policy (default: the scripted expert) and write a rollout video",
+        "side of each panel of the video",
         "rollout.mp4",
+    )
+    p.add_argument("--policy", default="expert", help="a policy name or package.module:Class")
+    p.add_argument(
+        "--checkpoint", action="append", default=[], help="the policy's checkpoint (repeatable)"
+    )
+    p.add_argument("--policy-arg", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument(
+        "--image-size", type=int, default=128, help="side of the camera images the policy sees"
+    )
+    p.add_argument(
+        "--max-steps", type=int, default=None, help="end the episode early (default: 200 steps)"
     )
     p.set_defaults(func=_cmd_demo)
 

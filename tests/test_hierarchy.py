@@ -90,3 +90,27 @@ def test_built_by_name_from_checkpoints_in_any_order(tmp_path):
     with pytest.raises(ValueError, match="needs a goal_generator and an inverse_model"):
         make_policy("hierarchy", env, [tmp_path / "inv.pt"])
     env.close()
+
+
+def test_demo_writes_the_three_panel_video_of_a_checkpointed_policy(tmp_path, capsys):
+    import cv2
+
+    from baxter_imitate.cli import main
+
+    gg, inv = _models()
+    data = {"task": "place", "image_size": SIZE}
+    save_checkpoint(tmp_path / "gg.pt", gg, {}, 1, 0.0, [], data)
+    save_checkpoint(tmp_path / "inv.pt", inv, {}, 1, 0.0, [], data)
+    out = tmp_path / "rollout.mp4"
+    args = ["demo", "--task", "place", "--policy", "hierarchy", "--size", "64", "--out", str(out)]
+    args += ["--image-size", str(SIZE), "--max-steps", "12"]
+    args += ["--checkpoint", str(tmp_path / "gg.pt"), "--checkpoint", str(tmp_path / "inv.pt")]
+    assert main([*args, "--policy-arg", "step_fraction=0.5"]) == 0
+    assert "is_success=" in capsys.readouterr().out
+    video = cv2.VideoCapture(str(out))
+    ok, frame = video.read()
+    assert ok and frame.shape[1] == 3 * 64 + 2 * 4  # human | robot | imagined sub-goal
+    assert int(video.get(cv2.CAP_PROP_FRAME_COUNT)) == 13  # the first frame and 12 steps
+    video.release()
+    assert main([*args, "--policy-arg", "step_fraction=3"]) == 2
+    assert "step_fraction must be in (0, 2]" in capsys.readouterr().err
