@@ -393,6 +393,12 @@ def test_the_hierarchy_runs_with_a_cycle_gan_goal_generator(run):
     human = policy.human[min(199, policy.human_index + 5)]
     expected = policy.goal_generator.translate(to_tensor(human[None])[None])[0]
     np.testing.assert_array_equal(policy.subgoal, to_images(expected)[0])
+    # by name, a cycle_gan checkpoint takes the goal generator's place
+    from baxter_imitate.evaluation.registry import make_policy
+
+    save_checkpoint(out / "inv.pt", inverse, {}, 1, 0.0, [], {"task": "place"})
+    by_name = make_policy("hierarchy", env, [out / "inv.pt", out / "best.pt"])
+    assert by_name.goal_generator.kind == "cycle_gan"
 
 
 def _benchmark():

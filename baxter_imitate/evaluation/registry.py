@@ -61,7 +61,9 @@ def _hierarchy(env, checkpoints, options):
 
     by_kind = {}
     for path in checkpoints:
-        by_kind[load_checkpoint(path).kind] = str(path)
+        kind = load_checkpoint(path).kind
+        # a CycleGAN translates h_t+k into the sub-goal: it fills the goal generator's slot
+        by_kind["goal_generator" if kind == "cycle_gan" else kind] = str(path)
     if "oracle" in options:  # perfect goals are a dataset demo's robot video: no env has one
         raise ValueError(
             "the hierarchy with perfect goals runs on a dataset's test demos, not on protocol "
