@@ -137,6 +137,9 @@ def build_parser() -> argparse.ArgumentParser:
     from baxter_imitate.learning import trainer
 
     trainer.add_cli(sub)  # train <model>
+    from baxter_imitate.learning import shipped
+
+    shipped.add_cli(sub)  # export-weights
     from baxter_imitate.evaluation import runner
 
     runner.add_cli(sub)  # eval

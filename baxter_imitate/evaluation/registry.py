@@ -271,8 +271,10 @@ def make_policy(name: str, env, checkpoints=(), options: dict | None = None) -> 
             take or checkpoints the policy cannot use.
 
     """
+    from baxter_imitate.learning.shipped import expand_checkpoints
+
     options = dict(options or {})
-    checkpoints = [str(c) for c in checkpoints]
+    checkpoints = expand_checkpoints(checkpoints)  # shipped:<name> -> its files
     target = resolve_policy(name)
     if name in BUILTIN:
         return target(env, checkpoints, options)

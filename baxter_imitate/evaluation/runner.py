@@ -204,7 +204,11 @@ def evaluate(
     seeds = episode_seeds(
         settings.task, settings.object_set, settings.episodes, settings.protocol_version
     )
-    missing = [c for c in settings.checkpoints if not Path(c).exists()]
+    from baxter_imitate.learning.shipped import expand_checkpoints
+
+    # settings keep shipped:<name> as given; the files behind it are hashed below
+    checkpoint_files = expand_checkpoints(settings.checkpoints)
+    missing = [c for c in checkpoint_files if not Path(c).exists()]
     if missing:
         raise ValueError(f"no checkpoint at {', '.join(missing)}")
     resolve_policy(settings.policy)  # a wrong name fails before anything is written
@@ -263,7 +267,7 @@ def evaluate(
             "mujoco": mujoco.__version__,
             "torch": torch.__version__,
         },
-        "checkpoints": [{"path": c, "sha256": _sha256(c)} for c in settings.checkpoints],
+        "checkpoints": [{"path": c, "sha256": _sha256(c)} for c in checkpoint_files],
         "aggregate": aggregate(settings.task, records),
         "episodes": records,
         "wall_s_this_run": time.perf_counter() - start,

@@ -1,0 +1,177 @@
+"""Weights shipped with the package, and the command that makes a shipped set from runs.
+
+A shipped set is a folder under the package's ``assets/weights/<name>/``: one
+``<kind>.safetensors`` per model (weights and configuration, no optimizer state; see
+:func:`~baxter_imitate.learning.checkpoint.export_safetensors`) and ``manifest.json``, which
+records for every file its sha256, size, the exact ``baxter-imitate train`` command that
+made it, the training data (path, task, seed, image size) and the package, MuJoCo and torch
+versions. Wherever a checkpoint path is taken (``eval``, ``demo``, the benchmark scripts),
+``shipped:<name>`` stands for every file of the set, so
+
+    baxter-imitate eval --policy hierarchy --checkpoint shipped:hierarchy-pour-cpu --task pour
+
+evaluates the shipped hierarchy without any training. ``baxter-imitate export-weights``
+writes a set from training run folders (``best.pt`` of each).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from pathlib import Path
+
+from baxter_imitate.learning.checkpoint import (
+    CheckpointError,
+    export_safetensors,
+    load_checkpoint,
+)
+
+PREFIX = "shipped:"
+MANIFEST = "manifest.json"
+
+
+def weights_root() -> Path:
+    """The folder of the shipped sets (inside the installed package's assets)."""
+    from importlib import resources
+
+    return Path(str(resources.files("baxter_imitate.assets").joinpath("weights")))
+
+
+def shipped_sets() -> list[str]:
+    """The names of the shipped weight sets."""
+    root = weights_root()
+    if not root.is_dir():
+        return []
+    return sorted(p.name for p in root.iterdir() if (p / MANIFEST).is_file())
+
+
+def expand_checkpoints(specs) -> list[str]:
+    """Checkpoint paths with every ``shipped:<name>`` replaced by the files of that set.
+
+    Raises:
+        CheckpointError: for a shipped name that does not exist (the message lists them).
+
+    """
+    out: list[str] = []
+    for spec in specs:
+        spec = str(spec)
+        if not spec.startswith(PREFIX):
+            out.append(spec)
+            continue
+        name = spec[len(PREFIX) :]
+        folder = weights_root() / name
+        if not (folder / MANIFEST).is_file():
+            raise CheckpointError(
+                f"no shipped weights {name!r}; the package ships {shipped_sets() or 'none'}"
+            )
+        manifest = json.loads((folder / MANIFEST).read_text())
+        out.extend(str(folder / entry["file"]) for entry in manifest["files"])
+    return out
+
+
+def train_command(run_config: dict) -> str:
+    """The ``baxter-imitate train`` command line that reproduces a run (from its run.json).
+
+    Fields that differ from the run's preset become ``--set key=value``; the preset is the
+    one (``cpu`` or ``paper``) the configuration differs least from.
+    """
+    from baxter_imitate.policies import TRAINABLE, trainable
+
+    kind = run_config["kind"]
+    for cli_name in TRAINABLE:
+        model_class, preset = trainable(cli_name)
+        if model_class.kind == kind:
+            break
+    else:
+        raise ValueError(f"no trainable model of kind {kind!r}")
+    config = run_config["config"]
+
+    def differences(preset_name: str) -> dict:
+        base = json.loads(json.dumps(dataclasses.asdict(preset(preset_name))))
+        return {k: v for k, v in config.items() if base.get(k) != v}
+
+    chosen = min(("cpu", "paper"), key=lambda name: len(differences(name)))
+    data = run_config["dataset"]
+    paths = data["path"] if isinstance(data["path"], list) else [data["path"]]
+    words = ["baxter-imitate", "train", cli_name]
+    for path in paths:
+        words += ["--data", str(path)]
+    words += ["--out", "RUN", "--preset", chosen, "--seed", str(run_config.get("seed", 0))]
+    if run_config.get("threads"):  # one thread: the same weights, bit for bit
+        words += ["--threads", str(run_config["threads"])]
+    if run_config.get("steps_per_epoch"):
+        words += ["--steps-per-epoch", str(run_config["steps_per_epoch"])]
+    for key, value in sorted(differences(chosen).items()):
+        text = json.dumps(value) if isinstance(value, list | bool) else str(value)
+        words += ["--set", f"{key}={text.replace(' ', '')}"]
+    return " ".join(words)
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
+    """Write a shipped set from training run folders (their ``best.pt``) into ``out``.
+
+    Raises:
+        CheckpointError: if a run has no ``best.pt``, two runs are of one kind, or the set
+            would exceed ``max_megabytes`` (git keeps every copy: ship small).
+
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files, kinds = [], set()
+    for run in map(Path, runs):
+        ckpt = load_checkpoint(run / "best.pt")
+        if ckpt.kind in kinds:
+            raise CheckpointError(f"two runs of kind {ckpt.kind!r}: a set holds one of each")
+        kinds.add(ckpt.kind)
+        run_config = json.loads((run / "run.json").read_text())
+        target = export_safetensors(ckpt, out / f"{ckpt.kind}.safetensors")
+        files.append({
+            "file": target.name,
+            "kind": ckpt.kind,
+            "sha256": _sha256(target),
+            "bytes": target.stat().st_size,
+            "epochs": ckpt.epoch,
+            "best_val": ckpt.best,
+            "train_command": train_command(run_config),
+            "dataset": ckpt.dataset,
+            "versions": ckpt.versions,
+        })  # fmt: skip
+    total = sum(f["bytes"] for f in files)
+    if total > max_megabytes * 1e6:
+        for f in files:
+            (out / f["file"]).unlink()
+        raise CheckpointError(
+            f"the set would be {total / 1e6:.1f} MB, over the {max_megabytes:g} MB limit: "
+            "train smaller models or ship fewer"
+        )
+    manifest = {"files": files, "megabytes": round(total / 1e6, 2)}
+    (out / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+    return manifest
+
+
+def _cmd_export(args) -> int:
+    manifest = export_set(args.runs, args.out, args.max_megabytes)
+    for f in manifest["files"]:
+        print(f"{args.out}/{f['file']}: {f['kind']}, {f['bytes'] / 1e6:.1f} MB, {f['sha256'][:12]}")
+    print(f"wrote {args.out}/{MANIFEST} ({manifest['megabytes']} MB in all)")
+    return 0
+
+
+def add_cli(subparsers) -> None:
+    """Register ``export-weights`` on the CLI's subparsers."""
+    p = subparsers.add_parser(
+        "export-weights", help="write a shipped weight set (safetensors + manifest) from runs"
+    )
+    p.add_argument("runs", nargs="+", type=Path, help="training run folders (their best.pt)")
+    p.add_argument("--out", type=Path, required=True, help="the set's folder")
+    p.add_argument("--max-megabytes", type=float, default=25.0)
+    p.set_defaults(func=_cmd_export)

@@ -1,0 +1,73 @@
+"""Shipped weight sets: export, manifest, the recorded training command, ``shipped:`` names."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import torch
+from synthetic import write_synthetic
+
+from baxter_imitate.cli import main
+from baxter_imitate.learning import shipped
+from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
+
+SIZE = 32
+TINY = ["--set", "width=4", "--set", "head=[16]", "--set", "k=2", "--set", "use_state=true"]
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("shipped")
+    data = write_synthetic(root, {"train": 2, "val": 1, "test": 0}, SIZE)
+    out = root / "inv"
+    args = ["train", "inverse-model", "--data", str(data), "--out", str(out), "--epochs", "1",
+            "--image-size", str(SIZE), "--threads", "1", "--steps-per-epoch", "2",
+            "--no-progress", *TINY]  # fmt: skip
+    assert main(args) == 0
+    return out
+
+
+def test_export_writes_safetensors_and_a_manifest_that_names_the_command(run, tmp_path):
+    manifest = shipped.export_set([run], tmp_path / "set")
+    (entry,) = manifest["files"]
+    target = tmp_path / "set" / entry["file"]
+    assert entry["kind"] == "inverse_model" and entry["sha256"] == shipped._sha256(target)
+    assert json.loads((tmp_path / "set" / shipped.MANIFEST).read_text()) == manifest
+    assert entry["versions"]["baxter_imitate"] and entry["dataset"]["task"] == "pour"
+    # the shipped file is the run's best model, weights equal
+    a = load_checkpoint(run / "best.pt").model
+    b = load_checkpoint(target, kind="inverse_model", image_size=SIZE).model
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_the_recorded_command_retrains_the_same_weights(run, tmp_path):
+    manifest = shipped.export_set([run], tmp_path / "set")
+    command = manifest["files"][0]["train_command"]
+    assert command.startswith("baxter-imitate train inverse-model --data ")
+    words = command.split()[1:]
+    words[words.index("RUN")] = str(tmp_path / "again")
+    assert main([*words, "--no-progress"]) == 0
+    a, b = load_checkpoint(run / "best.pt").model, load_checkpoint(tmp_path / "again" / "best.pt")
+    assert all(torch.equal(a[k], b.model[k]) for k in a)
+
+
+def test_shipped_names_expand_to_the_files_of_the_set(run, tmp_path, monkeypatch):
+    shipped.export_set([run], tmp_path / "weights" / "tiny-set")
+    monkeypatch.setattr(shipped, "weights_root", lambda: tmp_path / "weights")
+    assert shipped.shipped_sets() == ["tiny-set"]
+    files = shipped.expand_checkpoints(["shipped:tiny-set", "other.pt"])
+    assert files == [
+        str(tmp_path / "weights" / "tiny-set" / "inverse_model.safetensors"),
+        "other.pt",
+    ]
+    with pytest.raises(CheckpointError, match=r"no shipped weights 'nope'.*\['tiny-set'\]"):
+        shipped.expand_checkpoints(["shipped:nope"])
+
+
+def test_a_set_over_the_size_limit_is_refused_and_leaves_nothing(run, tmp_path):
+    with pytest.raises(CheckpointError, match="over the 0.001 MB limit"):
+        shipped.export_set([run], tmp_path / "set", max_megabytes=0.001)
+    assert not list((tmp_path / "set").iterdir())
+    with pytest.raises(CheckpointError, match="two runs of kind 'inverse_model'"):
+        shipped.export_set([run, run], tmp_path / "twice")
