@@ -8,7 +8,10 @@ mean ``beads_in_target``. Rows:
 
 * the scripted expert (privileged: the ceiling) and ``hold_still`` (the floor);
 * the hierarchy trained on pouring, on pouring, and on placing (the paper's protocol: it
-  was trained on pouring only and evaluated on placing);
+  was trained on pouring only and evaluated on placing): ``--goal-generator`` and
+  ``--inverse-model``, or ``--hierarchy`` with checkpoint specs; with neither, the weights
+  the package ships (``shipped:hierarchy-pour-cpu``), so the README's first command
+  scores the paper's method with no training;
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
   ``--place-inverse-model``);
 * with ``--oracle-data FILE``, the inverse model given perfect goals (the test demos' own
@@ -24,11 +27,15 @@ stand beside ours.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 from pathlib import Path
 
 from baxter_imitate.doctor import versions
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
+from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
+
+SHIPPED_HIERARCHY = "hierarchy-pour-cpu"  # the weights the package ships (assets/weights/)
 
 PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
     ("hierarchy", "pour"): (0.75, 0.60),
@@ -106,10 +113,27 @@ def table4_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _inverse_model_of(checkpoints) -> str | None:
+    """The inverse-model file among checkpoint specs (``shipped:`` names expanded)."""
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+
+    for path in expand_checkpoints(checkpoints):
+        if load_checkpoint(path).kind == "inverse_model":
+            return path
+    return None
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--goal-generator", help="pour-trained goal generator checkpoint")
     parser.add_argument("--inverse-model", help="pour-trained inverse model checkpoint")
+    parser.add_argument(
+        "--hierarchy",
+        nargs="+",
+        metavar="CKPT",
+        help="the pour-trained hierarchy's checkpoints in one go, e.g. shipped:"
+        f"{SHIPPED_HIERARCHY} (the default when no --goal-generator/--inverse-model is given)",
+    )
     parser.add_argument("--place-goal-generator")
     parser.add_argument("--place-inverse-model")
     parser.add_argument("--tasks", nargs="+", default=["pour", "place"], choices=tuple(FLAGS))
@@ -128,13 +152,29 @@ def main() -> None:
     from baxter_imitate.learning.trainer import parse_key_value
 
     options = tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg).items()))
+    pour_hierarchy, tag = (), "pour"
+    if args.goal_generator and args.inverse_model:
+        pour_hierarchy = (args.goal_generator, args.inverse_model)
+    elif args.goal_generator or args.inverse_model:
+        parser.error("give both --goal-generator and --inverse-model (or --hierarchy)")
+    else:
+        specs = args.hierarchy or (
+            [f"shipped:{SHIPPED_HIERARCHY}"] if SHIPPED_HIERARCHY in shipped_sets() else []
+        )
+        pour_hierarchy = tuple(specs)
+        if specs and all(s.startswith("shipped:") for s in specs):
+            tag = "-".join(s.split(":", 1)[1] for s in specs)
+        elif specs:
+            tag = "pour-" + hashlib.sha256(" ".join(specs).encode()).hexdigest()[:8]
     rows = []
     for task in args.tasks:
         plan = [("scripted expert (privileged)", "expert", (), "-"),
                 ("hold still (floor)", "hold_still", (), "-")]  # fmt: skip
-        if args.goal_generator and args.inverse_model:
+        if pour_hierarchy:
             label = "hierarchy, trained on pour" + (" (paper protocol)" if task == "place" else "")
-            plan.append((label, "hierarchy", (args.goal_generator, args.inverse_model), "pour"))
+            if tag != "pour":
+                label += f" [{tag}]"
+            plan.append((label, "hierarchy", pour_hierarchy, tag))
         if task == "place" and args.place_goal_generator and args.place_inverse_model:
             ckpts = (args.place_goal_generator, args.place_inverse_model)
             plan.append(("hierarchy, trained on place", "hierarchy", ckpts, "place"))
@@ -154,8 +194,9 @@ def main() -> None:
             rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip
 
-    if args.oracle_data and args.inverse_model:
-        oracle = oracle_goals(args.oracle_data, args.inverse_model, args.episodes)
+    inverse = args.inverse_model or _inverse_model_of(pour_hierarchy)
+    if args.oracle_data and inverse:
+        oracle = oracle_goals(args.oracle_data, inverse, args.episodes)
         rows.append({"task": oracle["task"], "method": "inverse model, perfect goals (test demos)",
                      "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
     print()
