@@ -14,6 +14,9 @@ mean ``beads_in_target``. Rows:
   scores the paper's method with no training;
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
   ``--place-inverse-model``);
+* ``--baseline NAME=CKPT`` (repeatable): any registered policy with its checkpoint, e.g.
+  ``end_to_end=runs/pour_e2e/best.pt``, ``daml=runs/pour_daml/best.pt``,
+  ``nearest=data/pour64.h5`` (trained on pouring: on placing it is the paper's protocol);
 * with ``--oracle-data FILE``, the inverse model given perfect goals (the test demos' own
   robot frames) on the file's test demos replayed in the env.
 
@@ -45,6 +48,8 @@ PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
     ("DAML", "pour"): (0.25, 0.15),
     ("DAML", "place"): (0.20, 0.10),
 }
+# a baseline's policy name -> its key in PAPER
+PAPER_NAMES = {"end_to_end": "end-to-end", "daml": "DAML", "hierarchy": "hierarchy"}
 
 
 def oracle_goals(data: str, inverse_model: str, episodes: int, **policy_options) -> dict:
@@ -134,6 +139,13 @@ def main() -> None:
         help="the pour-trained hierarchy's checkpoints in one go, e.g. shipped:"
         f"{SHIPPED_HIERARCHY} (the default when no --goal-generator/--inverse-model is given)",
     )
+    parser.add_argument(
+        "--baseline",
+        action="append",
+        default=[],
+        metavar="NAME=CKPT",
+        help="a registered policy and its checkpoint, scored in the same run (repeatable)",
+    )
     parser.add_argument("--place-goal-generator")
     parser.add_argument("--place-inverse-model")
     parser.add_argument("--tasks", nargs="+", default=["pour", "place"], choices=tuple(FLAGS))
@@ -175,6 +187,12 @@ def main() -> None:
             if tag != "pour":
                 label += f" [{tag}]"
             plan.append((label, "hierarchy", pour_hierarchy, tag))
+        for spec in args.baseline:
+            name, _, ckpt = spec.partition("=")
+            if not ckpt:
+                parser.error(f"--baseline {spec!r}: give NAME=CHECKPOINT")
+            label = f"{name}, trained on pour" + (" (paper protocol)" if task == "place" else "")
+            plan.append((label, name, (ckpt,), "pour"))
         if task == "place" and args.place_goal_generator and args.place_inverse_model:
             ckpts = (args.place_goal_generator, args.place_inverse_model)
             plan.append(("hierarchy, trained on place", "hierarchy", ckpts, "place"))
@@ -188,9 +206,9 @@ def main() -> None:
                 options=options if policy == "hierarchy" else (),
                 image_size=args.image_size,
             )
-            name = f"{task}-{policy}" + (f"-{trained}" if policy == "hierarchy" else "")
+            name = f"{task}-{policy}" + (f"-{trained}" if trained != "-" else "")
             info = evaluate(settings, args.out / name, workers=args.workers, videos=args.videos)
-            paper = PAPER.get((policy, task)) if policy == "hierarchy" else None
+            paper = PAPER.get((PAPER_NAMES.get(policy, policy), task)) if trained != "-" else None
             rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip
 
