@@ -12,7 +12,9 @@ presumably; as printed) stand beside ours.
 An ``end_to_end`` checkpoint (MIME's baseline, :mod:`baxter_imitate.policies.end_to_end`)
 gets its row the same way from the human frames around ``h_t`` and ``s_t`` (its target is
 ``a_{t+1}``): trained on the pour file alone it is the paper's "single task" row, on pour and
-place (``train end-to-end --data pour.h5 --data place.h5``) its "all" row. Checkpoints say
+place (``train end-to-end --data pour.h5 --data place.h5``) its "all" row. A ``daml``
+checkpoint is adapted on each test demo's human video (its inner step, as the policy does in
+``reset``), then predicts ``a_{t+k}`` from ``s_t`` and ``agent_pos_t``. Checkpoints say
 what they are; the floors are computed for each target horizon ``k`` among them.
 
     python benchmarks/inverse_model.py --data data/pour.h5 --checkpoint runs/inv/best.pt
@@ -26,6 +28,7 @@ import json
 
 import numpy as np
 import torch
+from baxter_imitate.policies.daml import DAML, DAMLDataset
 from baxter_imitate.policies.end_to_end import EndToEnd
 from baxter_imitate.policies.inverse_model import InverseModel
 from torch.utils.data import DataLoader
@@ -93,6 +96,8 @@ def checkpoint_row(data, split: str, path, paper=None) -> dict:
     ckpt = load_checkpoint(path)
     if ckpt.kind == EndToEnd.kind:
         return _end_to_end_row(data, split, ckpt, paper)
+    if ckpt.kind == DAML.kind:
+        return _daml_row(data, split, ckpt, paper)
     model = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
     cfg = model.config
     samples = InverseModelDataset(data, split, k=cfg.k, crop=cfg.crop, augment=False)
@@ -120,10 +125,34 @@ def _end_to_end_row(data, split: str, ckpt, paper=None) -> dict:
     return row(name, rmse, grip, {"checkpoint": str(ckpt.path), "paper": paper})
 
 
+def _daml_row(data, split: str, ckpt, paper=None) -> dict:
+    """DAML's row: per demo, adapt on its human video, then predict every robot step."""
+    model = ckpt.build(DAML)
+    cfg = model.config
+    n_steps = DAMLDataset(data, split, k=cfg.k).n_steps
+    demos = DAMLDataset(
+        data, split, cfg.human_frames, n_steps - cfg.k, cfg.k, augment=False
+    )  # every step with a target, the human frames as the policy takes them
+    rmse, grip = [], []
+    for i in range(len(demos)):
+        item = demos[i]
+        params, _ = model.adapt(item["human"], create_graph=False)
+        with torch.no_grad():
+            raw, _ = model.run_policy(params, item["robot"], item["agent_pos"])
+            pred = model.decode(raw, item["agent_pos"])
+        target = item["target"]
+        rmse.append(float(torch.sqrt(torch.mean((pred[:, :14] - target[:, :14]) ** 2))))
+        grip.append((pred[:, 14:] - target[:, 14:]).abs().mean().item())
+    name = f"DAML (k={cfg.k}, adapted on the demo's human video)"
+    paper = PAPER["DAML, single task"] if paper is None else paper
+    return row(name, np.array(rmse), float(np.mean(grip)),
+               {"checkpoint": str(ckpt.path), "paper": paper})  # fmt: skip
+
+
 def _horizon(path) -> int:
     """The target horizon ``k`` of a checkpoint's samples (1 for the end-to-end model's)."""
     ckpt = load_checkpoint(path)
-    return int(ckpt.config["k"]) if ckpt.kind == InverseModel.kind else 1
+    return int(ckpt.config["k"]) if ckpt.kind in (InverseModel.kind, DAML.kind) else 1
 
 
 def horizon_floor_rows(data, split: str, checkpoints) -> list[dict]:
