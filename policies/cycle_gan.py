@@ -46,7 +46,7 @@ from baxter_imitate.policies.goal_generator import (
 from torch import nn
 
 from baxter_imitate.data.loaders import GoalGeneratorDataset, UnpairedImageDataset, to_images
-from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.model import TrainableModel, choose_preset
 
 
 @dataclasses.dataclass(frozen=True)
@@ -193,15 +193,7 @@ def preset(name: str, **overrides) -> CycleGANConfig:
         ValueError: an unknown preset or field, or an invalid resulting configuration.
 
     """
-    if name not in PRESETS:
-        raise ValueError(f"unknown CycleGAN preset {name!r}; presets: {sorted(PRESETS)}")
-    fields = {f.name for f in dataclasses.fields(CycleGANConfig)}
-    unknown = set(overrides) - fields
-    if unknown:
-        raise ValueError(
-            f"unknown CycleGAN config fields {sorted(unknown)}; fields: {sorted(fields)}"
-        )
-    return dataclasses.replace(PRESETS[name], **overrides)
+    return choose_preset(PRESETS, name, overrides, "CycleGAN")
 
 
 class ImagePool(nn.Module):

@@ -65,7 +65,7 @@ from torch.func import functional_call
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import _frames, _PairedDataset, to_array
 from baxter_imitate.learning.checkpoint import load_checkpoint
-from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.model import TrainableModel, choose_preset
 from baxter_imitate.policy import Policy
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
@@ -216,13 +216,7 @@ def preset(name: str, **overrides: Any) -> DAMLConfig:
             or an invalid value.
 
     """
-    if name not in PRESETS:
-        raise ValueError(f"unknown daml preset {name!r}; presets: {sorted(PRESETS)}")
-    fields = [f.name for f in dataclasses.fields(DAMLConfig)]
-    unknown = sorted(set(overrides) - set(fields))
-    if unknown:
-        raise ValueError(f"unknown daml config fields {unknown}; fields: {fields}")
-    return dataclasses.replace(PRESETS[name], **overrides)
+    return choose_preset(PRESETS, name, overrides, "daml")
 
 
 # ---------------------------------------------------------------------------- data

@@ -54,6 +54,7 @@ from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConf
 
 from baxter_imitate.data.loaders import EndToEndDataset, to_array
 from baxter_imitate.learning.checkpoint import load_checkpoint
+from baxter_imitate.learning.model import choose_preset
 from baxter_imitate.policy import Policy
 
 
@@ -109,13 +110,7 @@ def preset(name: str, **overrides: Any) -> EndToEndConfig:
             or an invalid value.
 
     """
-    if name not in PRESETS:
-        raise ValueError(f"unknown end-to-end preset {name!r}; presets: {sorted(PRESETS)}")
-    fields = [f.name for f in dataclasses.fields(EndToEndConfig)]
-    unknown = sorted(set(overrides) - set(fields))
-    if unknown:
-        raise ValueError(f"unknown end-to-end config fields {unknown}; fields: {fields}")
-    return dataclasses.replace(PRESETS[name], **overrides)
+    return choose_preset(PRESETS, name, overrides, "end-to-end")
 
 
 class EndToEnd(InverseModel):

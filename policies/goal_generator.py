@@ -26,7 +26,7 @@ import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
 from baxter_imitate.data.loaders import GoalGeneratorDataset, to_images
-from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.model import TrainableModel, choose_preset
 
 LOSSES = ("gan+l1", "l1", "l2")  # Table 1: Goal-Gen (ours), L1 only, L2 only
 
@@ -195,15 +195,7 @@ def preset(name: str, **overrides) -> GoalGeneratorConfig:
         ValueError: an unknown preset or field, or an invalid resulting configuration.
 
     """
-    if name not in PRESETS:
-        raise ValueError(f"unknown goal generator preset {name!r}; presets: {sorted(PRESETS)}")
-    fields = {f.name for f in dataclasses.fields(GoalGeneratorConfig)}
-    unknown = set(overrides) - fields
-    if unknown:
-        raise ValueError(
-            f"unknown goal generator config fields {sorted(unknown)}; fields: {sorted(fields)}"
-        )
-    return dataclasses.replace(PRESETS[name], **overrides)
+    return choose_preset(PRESETS, name, overrides, "goal generator")
 
 
 # ------------------------------------------------------------------------------------ layers

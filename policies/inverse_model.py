@@ -78,7 +78,7 @@ from torch import nn
 
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import InverseModelDataset
-from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.model import TrainableModel, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
 N_ACTION = 16
@@ -190,13 +190,7 @@ def preset(name: str, **overrides: Any) -> InverseModelConfig:
             or an invalid value.
 
     """
-    if name not in PRESETS:
-        raise ValueError(f"unknown inverse-model preset {name!r}; presets: {sorted(PRESETS)}")
-    fields = [f.name for f in dataclasses.fields(InverseModelConfig)]
-    unknown = sorted(set(overrides) - set(fields))
-    if unknown:
-        raise ValueError(f"unknown inverse-model config fields {unknown}; fields: {fields}")
-    return dataclasses.replace(PRESETS[name], **overrides)
+    return choose_preset(PRESETS, name, overrides, "inverse-model")
 
 
 # ---------------------------------------------------------------------------- network

@@ -52,13 +52,7 @@ def place(tmp_path_factory):
     return write_synthetic(root, {"train": 2, "val": 1, "test": 1}, SIZE, task="place", seed=2)
 
 
-@pytest.fixture(autouse=True)
-def _seed_and_one_thread():
-    threads = torch.get_num_threads()  # one thread: tiny networks run faster on a busy machine
-    torch.set_num_threads(1)
-    torch.manual_seed(0)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("torch_one_thread_seeded")
 
 
 def tiny(**overrides) -> EndToEndConfig:

@@ -47,14 +47,7 @@ gym.register_envs(baxter_imitate)
 BENCHMARK = Path(__file__).resolve().parents[1] / "benchmarks" / "goal_generator.py"
 
 
-@pytest.fixture(autouse=True)
-def _seed_and_one_thread():
-    # one thread: on the shared 2-core machine two OpenMP threads wait on each other
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    torch.manual_seed(0)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("torch_one_thread_seeded")
 
 
 @pytest.fixture(scope="module")

@@ -43,14 +43,7 @@ def path(tmp_path_factory):
     return write_synthetic(tmp_path_factory.mktemp("data"), N_DEMOS, SIZE)
 
 
-@pytest.fixture(autouse=True)
-def _seed_and_one_thread():
-    # One thread: on a shared 2-core machine two OpenMP threads wait on each other.
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    torch.manual_seed(0)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("torch_one_thread_seeded")
 
 
 def tiny(**overrides) -> DAMLConfig:

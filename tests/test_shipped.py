@@ -10,7 +10,7 @@ from synthetic import write_synthetic
 
 from baxter_imitate.cli import main
 from baxter_imitate.learning import shipped
-from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
+from baxter_imitate.learning.checkpoint import CheckpointError, file_sha256, load_checkpoint
 
 SIZE = 32
 TINY = ["--set", "width=4", "--set", "head=[16]", "--set", "k=2", "--set", "use_state=true"]
@@ -32,7 +32,7 @@ def test_export_writes_safetensors_and_a_manifest_that_names_the_command(run, tm
     manifest = shipped.export_set([run], tmp_path / "set")
     (entry,) = manifest["files"]
     target = tmp_path / "set" / entry["file"]
-    assert entry["kind"] == "inverse_model" and entry["sha256"] == shipped._sha256(target)
+    assert entry["kind"] == "inverse_model" and entry["sha256"] == file_sha256(target)
     assert json.loads((tmp_path / "set" / shipped.MANIFEST).read_text()) == manifest
     assert entry["versions"]["baxter_imitate"] and entry["dataset"]["task"] == "pour"
     # the shipped file is the run's best model, weights equal

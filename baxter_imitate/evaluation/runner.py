@@ -25,7 +25,6 @@ backend resumes on the other.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import os
@@ -139,14 +138,6 @@ def _episode(out: str, index: int, seed: int, video: str | None) -> dict:
     }
 
 
-def _sha256(path: str) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def aggregate(task: str, records: list[dict]) -> dict:
     """Rates with Wilson 95% intervals, mean beads and steps of a list of episode records."""
     n = len(records)
@@ -204,6 +195,7 @@ def evaluate(
     seeds = episode_seeds(
         settings.task, settings.object_set, settings.episodes, settings.protocol_version
     )
+    from baxter_imitate.learning.checkpoint import file_sha256
     from baxter_imitate.learning.shipped import expand_checkpoints
 
     # settings keep shipped:<name> as given; the files behind it are hashed below
@@ -267,7 +259,7 @@ def evaluate(
             "mujoco": mujoco.__version__,
             "torch": torch.__version__,
         },
-        "checkpoints": [{"path": c, "sha256": _sha256(c)} for c in checkpoint_files],
+        "checkpoints": [{"path": c, "sha256": file_sha256(c)} for c in checkpoint_files],
         "aggregate": aggregate(settings.task, records),
         "episodes": records,
         "wall_s_this_run": time.perf_counter() - start,

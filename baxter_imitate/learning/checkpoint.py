@@ -74,6 +74,17 @@ class Checkpoint:
         return model.eval()
 
 
+def file_sha256(path: str | Path) -> str:
+    """The sha256 hex digest of a file (what result files and shipped manifests record)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
 def versions() -> dict:
     """The package, MuJoCo and torch versions (recorded in every checkpoint)."""
     import mujoco

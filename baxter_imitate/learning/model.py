@@ -95,3 +95,21 @@ class TrainableModel(nn.Module, abc.ABC):
                 "written by another version of the model"
             )
         return cls(cls.config_class(**data))
+
+
+def choose_preset(presets: dict, name: str, overrides: dict, what: str):
+    """``presets[name]`` with ``overrides`` replaced: every model module's ``preset``.
+
+    Raises:
+        ValueError: for an unknown preset or field name (the message lists the valid ones,
+            naming the model as ``what``), or an invalid value (the config's own check).
+
+    """
+    if name not in presets:
+        raise ValueError(f"unknown {what} preset {name!r}; presets: {sorted(presets)}")
+    base = presets[name]
+    fields = [f.name for f in dataclasses.fields(base)]
+    unknown = sorted(set(overrides) - set(fields))
+    if unknown:
+        raise ValueError(f"unknown {what} config fields {unknown}; fields: {sorted(fields)}")
+    return dataclasses.replace(base, **overrides)

@@ -17,13 +17,13 @@ writes a set from training run folders (``best.pt`` of each).
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 from pathlib import Path
 
 from baxter_imitate.learning.checkpoint import (
     CheckpointError,
     export_safetensors,
+    file_sha256,
     load_checkpoint,
 )
 
@@ -108,14 +108,6 @@ def train_command(run_config: dict) -> str:
     return " ".join(words)
 
 
-def _sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
 def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
     """Write a shipped set from training run folders (their ``best.pt``) into ``out``.
 
@@ -137,7 +129,7 @@ def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
         files.append({
             "file": target.name,
             "kind": ckpt.kind,
-            "sha256": _sha256(target),
+            "sha256": file_sha256(target),
             "bytes": target.stat().st_size,
             "epochs": ckpt.epoch,
             "best_val": ckpt.best,
