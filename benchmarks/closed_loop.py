@@ -105,6 +105,9 @@ def table4_markdown(rows: list[dict]) -> str:
     lines = ["| task | method | reached | poured / dropped | is_success | beads | paper |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows:
+        if r.get("skipped"):  # a policy that cannot run this task: said, never given numbers
+            lines.append(f"| {r['task']} | {r['method']} | not run: {r['skipped']} | | | | |")
+            continue
         agg, n = r["aggregate"], r["aggregate"]["episodes"]
         cells = []
         for flag in FLAGS[r["task"]]:
@@ -207,7 +210,15 @@ def main() -> None:
                 image_size=args.image_size,
             )
             name = f"{task}-{policy}" + (f"-{trained}" if trained != "-" else "")
-            info = evaluate(settings, args.out / name, workers=args.workers, videos=args.videos)
+            try:
+                info = evaluate(settings, args.out / name, workers=args.workers, videos=args.videos)
+            except ValueError as err:
+                if policy in ("expert", "hold_still"):
+                    raise
+                # e.g. nearest-neighbour replay of pouring demos has nothing to replay on placing
+                print(f"{label} on {task}: not run ({err})")
+                rows.append({"task": task, "method": label, "skipped": str(err).split(":")[0]})
+                continue
             paper = PAPER.get((PAPER_NAMES.get(policy, policy), task)) if trained != "-" else None
             rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip

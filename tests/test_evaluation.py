@@ -104,3 +104,15 @@ def test_a_rerun_keeps_finished_episodes_and_refuses_other_settings(serial, tmp_
     other = EvalSettings(policy="hold_still", task="place", episodes=2, image_size=32)
     with pytest.raises(ValueError, match="other settings \\(episodes\\)"):
         evaluate(other, resumed, progress=False, log=None)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_policy_that_refuses_its_env_fails_with_its_own_message(tmp_path, workers):
+    from synthetic import write_synthetic
+
+    pour_file = write_synthetic(tmp_path / "d", {"train": 2, "val": 0, "test": 0}, 32)
+    settings = EvalSettings(policy="nearest", task="place", object_set="novel", episodes=2,
+                            checkpoints=(str(pour_file),), image_size=32)  # fmt: skip
+    # built in a worker process, the policy's refusal must not read "a worker process died"
+    with pytest.raises(ValueError, match="holds 'pour' demos but the env's task is 'place'"):
+        evaluate(settings, tmp_path / "out", workers=workers, progress=False, log=None)

@@ -98,14 +98,20 @@ def _init_worker(settings: EvalSettings) -> None:
         settings.env_id(), image_size=settings.image_size, object_set=settings.object_set
     )
     _WORKER["env"] = env
-    _WORKER["policy"] = make_policy(
-        settings.policy, env, settings.checkpoints, dict(settings.options)
-    )
+    try:
+        _WORKER["policy"] = make_policy(
+            settings.policy, env, settings.checkpoints, dict(settings.options)
+        )
+    except Exception as err:  # noqa: BLE001 - raised by the first episode, with its message
+        # an exception in a pool's initializer only says "a worker process died": keep it
+        # for the first job, whose failure carries the policy's own message back
+        _WORKER["error"] = err
 
 
 def _close_worker() -> None:
     env = _WORKER.pop("env", None)
     _WORKER.pop("policy", None)
+    _WORKER.pop("error", None)
     if env is not None:
         env.close()
 
@@ -115,6 +121,8 @@ def _episode(out: str, index: int, seed: int, video: str | None) -> dict:
     from baxter_imitate.evaluation.rollout import run_episode
     from baxter_imitate.evaluation.video import write_mp4
 
+    if "error" in _WORKER:
+        raise _WORKER["error"]
     env, policy = _WORKER["env"], _WORKER["policy"]
     if video is not None:
         video = str(Path(out) / "videos" / video)
