@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -104,7 +105,11 @@ def checkpoint_row(data, split: str, path, paper=None) -> dict:
     rmse, grip = per_demo_rmse(
         samples, lambda b: model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"])
     )
-    name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
+    name = f"inverse model (k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta}"
+    trained_on = ckpt.dataset.get("path")
+    if isinstance(trained_on, list):  # several files, e.g. with off-path (--action-noise) data
+        name += ", data: " + " + ".join(Path(f).stem for f in trained_on)
+    name += ")"
     return row(name, rmse, grip, {"checkpoint": str(path), "paper": paper})
 
 
