@@ -71,3 +71,27 @@ def test_a_set_over_the_size_limit_is_refused_and_leaves_nothing(run, tmp_path):
     assert not list((tmp_path / "set").iterdir())
     with pytest.raises(CheckpointError, match="two runs of kind 'inverse_model'"):
         shipped.export_set([run, run], tmp_path / "twice")
+
+
+def test_the_shipped_hierarchy_is_whole_small_and_runs():
+    import gymnasium as gym
+
+    import baxter_imitate
+    from baxter_imitate.evaluation.registry import make_policy
+
+    assert "hierarchy-pour-cpu" in shipped.shipped_sets()
+    folder = shipped.weights_root() / "hierarchy-pour-cpu"
+    manifest = json.loads((folder / shipped.MANIFEST).read_text())
+    assert sum(f["bytes"] for f in manifest["files"]) <= 25e6
+    for entry in manifest["files"]:  # the files are the ones the manifest describes
+        assert file_sha256(folder / entry["file"]) == entry["sha256"], entry["file"]
+        assert entry["train_command"].startswith("baxter-imitate train ")
+    gym.register_envs(baxter_imitate)
+    env = gym.make("BaxterImitate/Pour-v1", image_size=64)
+    policy = make_policy("hierarchy", env, ["shipped:hierarchy-pour-cpu"])
+    obs, info = env.reset(seed=0)
+    policy.reset(info["human_demo"], obs)
+    for _ in range(3):
+        obs, *_ = env.step(policy.act(obs))
+    assert policy.subgoal.shape == (64, 64, 3)
+    env.close()
