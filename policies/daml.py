@@ -674,11 +674,8 @@ def make_policy(env, checkpoints, options) -> DAMLPolicy:
     The registry's factory for ``--policy daml`` (one ``daml`` checkpoint); options
     ``human_rate`` and ``device``; ``task`` defaults to the env's.
     """
-    if len(checkpoints) != 1:
-        raise ValueError(
-            f"the daml policy takes one --checkpoint (a `baxter-imitate train daml` run's "
-            f"best.pt); got {len(checkpoints)}"
-        )
-    options = dict(options)
-    options.setdefault("task", env.unwrapped.task)
-    return DAMLPolicy.from_checkpoint(checkpoints[0], **options)
+    from baxter_imitate.evaluation.registry import one_checkpoint
+
+    what = "daml checkpoint (a `baxter-imitate train daml` run's best.pt)"
+    path, options = one_checkpoint("daml", env, checkpoints, options, what)
+    return DAMLPolicy.from_checkpoint(path, **options)

@@ -273,11 +273,7 @@ def policy_factory(env, checkpoints, options) -> EndToEndPolicy:
         ValueError: unless exactly one checkpoint is given.
 
     """
-    if len(checkpoints) != 1:
-        raise ValueError(
-            f"the end_to_end policy takes one end_to_end checkpoint (--checkpoint once); got "
-            f"{len(checkpoints)}"
-        )
-    options = dict(options)
-    options.setdefault("task", env.unwrapped.task)
-    return EndToEndPolicy.from_checkpoint(checkpoints[0], **options)
+    from baxter_imitate.evaluation.registry import one_checkpoint
+
+    path, options = one_checkpoint("end_to_end", env, checkpoints, options, "end_to_end checkpoint")
+    return EndToEndPolicy.from_checkpoint(path, **options)

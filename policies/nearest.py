@@ -235,12 +235,9 @@ def policy_factory(env, checkpoints, options) -> NearestNeighbourPolicy:
         ValueError: unless exactly one file is given, or for a file of another task or size.
 
     """
-    if len(checkpoints) != 1:
-        raise ValueError(
-            "the nearest policy replays the demos of one dataset file: give it as "
-            f"--checkpoint data/pour.h5 (once); got {len(checkpoints)} checkpoints"
-        )
-    options = dict(options)
-    options.setdefault("task", env.unwrapped.task)
+    from baxter_imitate.evaluation.registry import one_checkpoint
+
+    what = "dataset file whose demos it replays, e.g. data/pour.h5"
+    path, options = one_checkpoint("nearest", env, checkpoints, options, what)
     options.setdefault("image_size", env.unwrapped.image_size)
-    return NearestNeighbourPolicy(checkpoints[0], **options)
+    return NearestNeighbourPolicy(path, **options)

@@ -80,6 +80,24 @@ def _hierarchy(env, checkpoints, options):
     )
 
 
+def one_checkpoint(policy: str, env, checkpoints, options, what: str) -> tuple[str, dict]:
+    """The one checkpoint of a single-checkpoint policy, and its options with the env's task.
+
+    Every learned built-in's factory starts here; ``what`` names what the file must be.
+
+    Raises:
+        ValueError: unless exactly one checkpoint is given.
+
+    """
+    if len(checkpoints) != 1:
+        raise ValueError(
+            f"the {policy} policy takes one {what} (one --checkpoint); got {len(checkpoints)}"
+        )
+    options = dict(options)
+    options.setdefault("task", env.unwrapped.task)
+    return str(checkpoints[0]), options
+
+
 # Built-in policy name -> "module:factory"; a factory is ``f(env, checkpoints, options)``
 # and returns the Policy. Learned policies register here as they land.
 BUILTIN = {
