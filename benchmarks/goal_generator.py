@@ -9,7 +9,15 @@ scikit-image. The "copy s_t" row predicts that nothing changes: in this scene mo
 do not move over k steps, so it is a strong floor, and a generator has to beat it to be
 useful. The paper's real-robot figures (MIME, 128 px, units as printed) stand beside ours.
 
-    python benchmarks/goal_generator.py --data data/pour.h5 --checkpoint runs/gg/best.pt
+Pixel scores do not say whether a goal shows the motion the low level must make (a blurred
+copy of ``s_t`` scores well and moves nothing). With ``--inverse-model CKPT`` every row
+also gets the joint RMSE (degrees, mean over test demos, as Table 2) of that inverse
+model's actions read from ``(s_t, imagined s_{t+k})`` against the labels ``a_{t+k}``, and
+a "true s_{t+k} (perfect goals)" row: a goal generator is of use to the hierarchy only if
+its row beats "copy s_t" there.
+
+    python benchmarks/goal_generator.py --data data/pour.h5 --checkpoint runs/gg/best.pt \
+        --inverse-model runs/inv/best.pt
 
 (``--checkpoint`` again for each further row, e.g. ``runs/cyclegan/best.pt``).
 """
@@ -23,11 +31,13 @@ import numpy as np
 import torch
 from baxter_imitate.policies.cycle_gan import CycleGAN
 from baxter_imitate.policies.hierarchy import load_goal_generator
+from baxter_imitate.policies.inverse_model import InverseModel
 from skimage.metrics import peak_signal_noise_ratio, structural_similarity
 from torch.utils.data import DataLoader
 
 from baxter_imitate.data.loaders import GoalGeneratorDataset, to_images
 from baxter_imitate.doctor import versions
+from baxter_imitate.learning.checkpoint import load_checkpoint
 
 PAPER = {  # Table 1, pouring test: L2, L1, PSNR, SSIM (as printed)
     "l1": (60.24, 72.57, 2.92, 0.15),
@@ -53,15 +63,25 @@ def image_metrics(pred: np.ndarray, true: np.ndarray) -> dict:
     }
 
 
-def score(data, split: str, predict, k: int, context: int, limit: int | None) -> dict:
-    """Mean metrics of ``predict(batch) -> (N, 3, S, S)`` over a split's samples."""
+def score(data, split: str, predict, k: int, context: int, limit: int | None, reader=None):
+    """Mean metrics of ``predict(batch) -> (N, 3, S, S)`` over a split's samples.
+
+    With ``reader`` (an inverse model of the same ``k``) also ``goal_rmse_deg``: the joint
+    RMSE of its actions on ``(s_t, imagined goal)`` against ``a_{t+k}``, per demo, then
+    the mean over demos.
+    """
     dataset = GoalGeneratorDataset(data, split, k=k, human_context=context, augment=False)
-    rows, seen = [], 0
+    rows, seen, squared = [], 0, {}
     for batch in DataLoader(dataset, batch_size=64):
         with torch.no_grad():
             imagined = predict(batch)
-        for pred, true in zip(imagined, batch["target"], strict=True):
+            if reader is not None:
+                actions = reader.predict(batch["robot_t"], imagined, batch["agent_pos_t"])
+                errors = ((actions[:, :14] - batch["action_tk"][:, :14]) ** 2).numpy()
+        for i, (pred, true) in enumerate(zip(imagined, batch["target"], strict=True)):
             rows.append(image_metrics(to_images(pred)[0], to_images(true)[0]))
+            if reader is not None:
+                squared.setdefault(int(batch["demo"][i]), []).append(errors[i])
             seen += 1
             if limit is not None and seen >= limit:
                 break
@@ -73,10 +93,30 @@ def score(data, split: str, predict, k: int, context: int, limit: int | None) ->
         values = values[np.isfinite(values)]  # PSNR of an exact copy is infinite
         out[key] = float(values.mean()) if values.size else float("inf")
     out["samples"] = len(rows)
+    if reader is not None:
+        per_demo = [np.sqrt(np.mean(v)) for v in squared.values()]
+        out["goal_rmse_deg"] = float(np.rad2deg(np.mean(per_demo)))
     return out
 
 
-def checkpoint_row(data, split: str, path, limit: int | None = None) -> dict:
+def load_reader(path, k: int):
+    """The inverse model that scores goals (``--inverse-model``), checked against ``k``.
+
+    Raises:
+        CheckpointError: not an inverse-model checkpoint.
+        ValueError: its goals lie another number of steps ahead than the generators'.
+
+    """
+    reader = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
+    if reader.config.k != k:
+        raise ValueError(
+            f"--inverse-model {path} reads goals k={reader.config.k} steps ahead; the goal "
+            f"generators imagine them k={k} ahead: pass an inverse model trained with k={k}"
+        )
+    return reader
+
+
+def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None) -> dict:
     """Table 1's row of one goal-generator checkpoint, pix2pix's or a CycleGAN's.
 
     A pix2pix row is named by its configuration's loss; a ``cycle_gan`` checkpoint is the
@@ -84,39 +124,56 @@ def checkpoint_row(data, split: str, path, limit: int | None = None) -> dict:
     """
     model = load_goal_generator(path)
     cfg = model.config
-    row = score(data, split, lambda b: model.generate(b["input"]), cfg.k, cfg.human_context, limit)
+    row = score(
+        data, split, lambda b: model.generate(b["input"]), cfg.k, cfg.human_context, limit, reader
+    )
     if isinstance(model, CycleGAN):
         method, paper = "CycleGAN (unpaired)", PAPER["cyclegan"]
     else:
         method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
+        if cfg.inverse_weight:
+            method += f", + {cfg.inverse_weight:g} x inverse-model loss"
         paper = PAPER.get(cfg.loss)
     return {"method": method, "checkpoint": str(path), "paper": paper, **row}
 
 
-def table1_rows(data, checkpoints, split: str = "test", limit: int | None = None) -> list[dict]:
+def table1_rows(
+    data, checkpoints, split: str = "test", limit: int | None = None, inverse_model=None
+) -> list[dict]:
     """The "copy s_t" floor, then one row per goal-generator checkpoint (either kind).
 
     The floor is scored with the first checkpoint's ``k`` and human context (10 and 0
-    without one; a CycleGAN has none), so it covers the same samples as the models.
+    without one; a CycleGAN has none), so it covers the same samples as the models. With
+    ``inverse_model`` (a checkpoint path) every row gets ``goal_rmse_deg`` and a "true
+    s_{t+k}" row comes first (see the module docstring).
     """
     k, context = 10, 0
     if checkpoints:
         cfg = load_goal_generator(checkpoints[0]).config
         k, context = cfg.k, cfg.human_context
-    floor = score(data, split, lambda b: b["robot_t"], k, context, limit)
-    rows = [{"method": "copy s_t (floor)", "paper": None, **floor}]
-    return rows + [checkpoint_row(data, split, path, limit) for path in checkpoints]
+    reader = None if inverse_model is None else load_reader(inverse_model, k)
+    rows = []
+    if reader is not None:
+        true = score(data, split, lambda b: b["target"], k, context, limit, reader)
+        rows.append({"method": "true s_t+k (perfect goals)", "paper": None, **true})
+    floor = score(data, split, lambda b: b["robot_t"], k, context, limit, reader)
+    rows.append({"method": "copy s_t (floor)", "paper": None, **floor})
+    return rows + [checkpoint_row(data, split, path, limit, reader) for path in checkpoints]
 
 
 def table1_markdown(rows: list[dict]) -> str:
     """Table 1 as Markdown, the paper's figures (MIME pouring test) in the last column."""
     columns = ["method", "L1 (0-255)", "L2 (RMSE, 0-255)", "PSNR dB", "SSIM", "samples"]
-    lines = ["| " + " | ".join([*columns, "paper (L2, L1, PSNR, SSIM)"]) + " |",
-             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    read = any("goal_rmse_deg" in r for r in rows)
+    if read:
+        columns.append("inverse model's joint RMSE deg with these goals")
+    columns.append("paper (L2, L1, PSNR, SSIM)")
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     for r in rows:
         paper = ", ".join(f"{v:g}" for v in r["paper"]) if r.get("paper") else "-"
+        goal = f" {r['goal_rmse_deg']:.2f} |" if read else ""
         lines.append(f"| {r['method']} | {r['l1']:.2f} | {r['l2']:.2f} | {r['psnr']:.2f} | "
-                     f"{r['ssim']:.3f} | {r['samples']} | {paper} |")  # fmt: skip
+                     f"{r['ssim']:.3f} | {r['samples']} |{goal} {paper} |")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -126,11 +183,15 @@ def main() -> None:
     parser.add_argument("--checkpoint", action="append", default=[], help="repeatable")
     parser.add_argument("--split", default="test")
     parser.add_argument("--max-samples", type=int, default=None)
+    parser.add_argument(
+        "--inverse-model",
+        help="an inverse-model checkpoint: score how well it acts on each row's goals",
+    )
     parser.add_argument("--json")
     args = parser.parse_args()
     torch.set_num_threads(2)
 
-    rows = table1_rows(args.data, args.checkpoint, args.split, args.max_samples)
+    rows = table1_rows(args.data, args.checkpoint, args.split, args.max_samples, args.inverse_model)
     print(table1_markdown(rows))
     if args.json:
         results = {"versions": versions(), "data": args.data, "split": args.split, "rows": rows}

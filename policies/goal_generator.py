@@ -79,6 +79,14 @@ class GoalGeneratorConfig:
         dropout: dropout probability in the inner 8ngf decoder blocks (0 disables it).
         init_gain: standard deviation of the N(0, gain) weight initialisation.
         num_workers: DataLoader worker processes the trainer starts.
+        residual: the U-Net outputs a change added to ``s_t`` (our departure).
+        inverse_model: an inverse-model checkpoint (same ``k`` and image size), frozen
+            during training: how well *it* reads the actions ``a_{t+k}`` from
+            ``(s_t, imagined s_{t+k})`` is added to the generator's loss (our departure:
+            pixel losses weigh the few pixels of the moving arm no more than the static
+            table, so a goal can score well on L1 and still show no motion; this term
+            asks the goal to carry what the low level needs). Read only for training.
+        inverse_weight: the weight of that term (0: the paper's losses alone).
 
     """
 
@@ -100,6 +108,8 @@ class GoalGeneratorConfig:
     init_gain: float = 0.02  # pix2pix: N(0, 0.02)
     num_workers: int = 4  # pix2pix --num_threads: 4 loader workers
     residual: bool = False  # paper False; True: predict the change from s_t (our departure)
+    inverse_model: str = ""  # paper: none; a frozen inverse model that reads goals (ours)
+    inverse_weight: float = 0.0  # paper: 0; weight of that model's loss on the imagined goal
 
     def __post_init__(self) -> None:
         size = self.image_size
@@ -143,6 +153,14 @@ class GoalGeneratorConfig:
                 raise ValueError(f"{name} must be in [0, 1), got {getattr(self, name)!r}")
         if not 0 <= self.dropout < 1:
             raise ValueError(f"dropout must be in [0, 1), got {self.dropout!r}")
+        if not self.inverse_weight >= 0:
+            raise ValueError(f"inverse_weight must be >= 0, got {self.inverse_weight!r}")
+        if (self.inverse_weight > 0) != bool(self.inverse_model):
+            raise ValueError(
+                "inverse_weight > 0 and inverse_model go together: set both (--set "
+                "inverse_model=runs/inv/best.pt --set inverse_weight=10) or neither, got "
+                f"inverse_model={self.inverse_model!r}, inverse_weight={self.inverse_weight!r}"
+            )
 
     @property
     def in_channels(self) -> int:
@@ -443,6 +461,47 @@ class GoalGenerator(TrainableModel):
         )
         self.gan_loss = GANLoss()
         init_weights(self, c.init_gain)
+        # the frozen goal reader of the inverse_weight term: kept out of the module tree so
+        # it is neither trained, moved with .to() nor saved in this model's checkpoints
+        self.__dict__["_goal_reader"] = None
+
+    def goal_reader(self):
+        """The frozen inverse model of ``config.inverse_model`` (loaded once), or ``None``.
+
+        Raises:
+            CheckpointError: a missing file or a checkpoint of another kind.
+            ValueError: an inverse model of another ``k`` or image size.
+
+        """
+        c = self.config
+        if c.inverse_weight == 0:
+            return None
+        reader = self.__dict__["_goal_reader"]
+        if reader is None:
+            from baxter_imitate.policies.inverse_model import InverseModel
+
+            from baxter_imitate.learning.checkpoint import load_checkpoint
+
+            reader = load_checkpoint(c.inverse_model, kind=InverseModel.kind).build(InverseModel)
+            rc = reader.config
+            if (rc.k, rc.image_size) != (c.k, c.image_size):
+                raise ValueError(
+                    f"inverse_model {c.inverse_model} reads goals k={rc.k} steps ahead at "
+                    f"{rc.image_size} px; this goal generator imagines them k={c.k} ahead at "
+                    f"{c.image_size} px: use an inverse model trained with the same k and size"
+                )
+            reader.eval()  # running batch-norm statistics: the reader as the policy runs it
+            reader.requires_grad_(False)
+            self.__dict__["_goal_reader"] = reader
+        device = next(self.generator.parameters()).device
+        return reader.to(device)
+
+    def _inverse_term(self, batch: dict, fake: torch.Tensor) -> torch.Tensor | None:
+        """The goal reader's loss on the imagined goals (``None`` without one)."""
+        reader = self.goal_reader()
+        if reader is None:
+            return None
+        return reader.action_loss(batch["robot_t"], fake, batch["agent_pos_t"], batch["action_tk"])
 
     def forward(self, inputs: torch.Tensor) -> torch.Tensor:
         """The imagined goal for ``inputs`` ``(N, in_channels, S, S)``.
@@ -477,8 +536,12 @@ class GoalGenerator(TrainableModel):
         return data
 
     def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
-        """Adam for the generator and, for ``gan+l1``, for the discriminator."""
+        """Adam for the generator and, for ``gan+l1``, for the discriminator.
+
+        Also loads the ``inverse_model`` goal reader, so a bad one fails before any step.
+        """
         c = self.config
+        self.goal_reader()
 
         def adam(module: nn.Module) -> torch.optim.Optimizer:
             return torch.optim.Adam(module.parameters(), lr=c.lr, betas=(c.beta1, c.beta2))
@@ -493,7 +556,8 @@ class GoalGenerator(TrainableModel):
 
         Returns:
             ``loss`` (the generator's total), ``l1``, and ``gan_g`` and ``d_loss`` for
-            ``gan+l1`` or ``l2`` for ``l2``.
+            ``gan+l1`` or ``l2`` for ``l2``; ``inverse`` (the goal reader's loss) with an
+            ``inverse_weight``.
 
         """
         x, target = batch["input"], batch["target"]
@@ -506,6 +570,10 @@ class GoalGenerator(TrainableModel):
                 loss = out["l2"] = F.mse_loss(fake, target)
             else:
                 loss = l1
+            inverse = self._inverse_term(batch, fake)
+            if inverse is not None:
+                out["inverse"] = inverse
+                loss = loss + self.config.inverse_weight * inverse
             opt_g.zero_grad(set_to_none=True)
             loss.backward()
             opt_g.step()
@@ -526,21 +594,23 @@ class GoalGenerator(TrainableModel):
         gan_g = self.gan_loss(disc(torch.cat([x, fake], 1)), True)
         l1 = F.l1_loss(fake, target)
         loss = gan_g + self.config.lambda_l1 * l1
+        inverse = self._inverse_term(batch, fake)
+        if inverse is not None:
+            loss = loss + self.config.inverse_weight * inverse
         loss.backward()
         opt_g.step()
         _set_requires_grad(disc, True)
-        return {
-            "loss": _item(loss),
-            "l1": _item(l1),
-            "gan_g": _item(gan_g),
-            "d_loss": _item(d_loss),
-        }
+        out = {"loss": loss, "l1": l1, "gan_g": gan_g, "d_loss": d_loss}
+        if inverse is not None:
+            out["inverse"] = inverse
+        return {k: _item(v) for k, v in out.items()}
 
     def val_step(self, batch: dict) -> dict:
         """``l1`` (mean absolute error), ``l2`` (MSE) and ``loss`` (the training objective).
 
         For ``gan+l1`` the ``loss`` includes the discriminator's GAN term, evaluated like
-        the generator in ``eval()`` mode.
+        the generator in ``eval()`` mode; with an ``inverse_weight`` it includes the goal
+        reader's loss, also reported as ``inverse``.
         """
         x, target = batch["input"], batch["target"]
         with _EvalMode(self):
@@ -551,7 +621,12 @@ class GoalGenerator(TrainableModel):
                 loss = gan_g + self.config.lambda_l1 * l1
             else:
                 loss = l1 if self.config.loss == "l1" else l2
-        return {"loss": float(loss), "l1": float(l1), "l2": float(l2)}
+            out = {"l1": float(l1), "l2": float(l2)}
+            inverse = self._inverse_term(batch, fake)
+            if inverse is not None:
+                out["inverse"] = float(inverse)
+                loss = loss + self.config.inverse_weight * inverse
+        return {"loss": float(loss), **out}
 
     def lr_factor(self, epoch: int) -> float:
         """The learning rate's multiplier during 0-based ``epoch`` (pix2pix's linear rule).

@@ -439,8 +439,30 @@ class InverseModel(TrainableModel):
 
     def _losses(self, batch: dict) -> tuple[torch.Tensor, dict]:
         agent_pos = batch["agent_pos_t"].float()
-        target = batch["target"].float()
-        raw = self._raw(batch, agent_pos)
+        return self._loss_of(self._raw(batch, agent_pos), batch["target"].float(), agent_pos)
+
+    def action_loss(
+        self, robot_t: torch.Tensor, goal: torch.Tensor, agent_pos: torch.Tensor, target
+    ) -> torch.Tensor:
+        """The training loss of the actions this model reads from ``(robot_t, goal)``.
+
+        Differentiable in the images (the goal generator's ``inverse_weight`` term backs
+        through a frozen inverse model with it); images are taken as :meth:`predict`
+        takes them, in whatever train/eval mode the model is in.
+
+        Args:
+            robot_t: ``(N, 3, H, W)`` current images in [-1, 1].
+            goal: ``(N, 3, H, W)`` goal images.
+            agent_pos: ``(N, 16)`` observations ``r_t``.
+            target: ``(N, 16)`` action labels ``a_{t+k}``.
+
+        """
+        robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
+        agent_pos = agent_pos.float()
+        return self._loss_of(self(robot_t, goal, agent_pos), target.float(), agent_pos)[0]
+
+    def _loss_of(self, raw, target, agent_pos) -> tuple[torch.Tensor, dict]:
+        """Joint MSE (normalised units) + ``gripper_weight`` x gripper BCE, and the metrics."""
         joint_loss = F.mse_loss(raw[:, :N_JOINTS], self._encode_joints(target, agent_pos))
         logits = raw[:, N_JOINTS:]
         grip_target = target[:, N_JOINTS:].clamp(0, 1)

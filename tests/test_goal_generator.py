@@ -25,6 +25,7 @@ from torch import nn
 from torch.utils.data import DataLoader
 
 from baxter_imitate.data.loaders import to_images
+from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 
 torch.set_num_threads(1)
 
@@ -280,3 +281,104 @@ def test_a_residual_generator_starts_near_copying_the_current_view():
     for p in plain.generator.parameters():
         torch.nn.init.zeros_(p)
     assert not torch.equal(plain.generate(x), robot_t)
+
+
+# ------------------------------------------------------- the goal reader (inverse_weight)
+def _reader_checkpoint(tmp_path, path, k=5):
+    """A tiny trained inverse-model checkpoint (k steps, 32 px) to read goals with."""
+    from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
+
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    config = InverseModelConfig(image_size=SIZE, k=k, width=4, head=(8,), batch_size=4, epochs=1,
+                                num_workers=0, use_state=True, predict_delta=True)  # fmt: skip
+    out = tmp_path / f"inv_k{k}"
+    train(InverseModel, config, TrainOptions(data=path, out=out, threads=1, steps_per_epoch=2,
+                                             val_batches=1, progress=False, log=None))  # fmt: skip
+    return out / "last.pt"
+
+
+def test_inverse_weight_and_inverse_model_go_together():
+    with pytest.raises(ValueError, match="go together"):
+        tiny(inverse_weight=10.0)
+    with pytest.raises(ValueError, match="go together"):
+        tiny(inverse_model="runs/inv/best.pt")
+    with pytest.raises(ValueError, match="inverse_weight must be >= 0"):
+        tiny(inverse_weight=-1.0, inverse_model="x.pt")
+
+
+def test_the_goal_reader_trains_the_generator_and_stays_frozen_and_unsaved(path, tmp_path):
+    reader_path = _reader_checkpoint(tmp_path, path)
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=SIZE, k=5, loss="l1", inverse_weight=10.0,
+                               inverse_model=str(reader_path)))  # fmt: skip
+    optimizers = model.configure_optimizers()  # loads the reader
+    reader = model.goal_reader()
+    before = {k: v.clone() for k, v in reader.state_dict().items()}
+    batch = next(iter(DataLoader(model.make_dataset(path, "train"), batch_size=4)))
+    assert batch["action_tk"].shape == (4, 16)
+    first = model.train_step(batch, optimizers)
+    for _ in range(15):
+        last = model.train_step(batch, optimizers)
+    assert last["inverse"] < first["inverse"]  # the goals grow easier for the reader to act on
+    assert first["loss"] == pytest.approx(first["l1"] + 10.0 * first["inverse"], rel=1e-5)
+    assert all(torch.equal(before[k], v) for k, v in reader.state_dict().items())
+    assert not any(k.startswith("_goal_reader") for k in model.state_dict())
+    assert "inverse" in model.val_step(batch)
+    plain = GoalGenerator(tiny(image_size=SIZE, k=5, loss="l1"))
+    assert plain.goal_reader() is None and "inverse" not in plain.val_step(batch)
+
+
+def test_a_goal_reader_of_another_horizon_is_refused(path, tmp_path):
+    reader_path = _reader_checkpoint(tmp_path, path, k=3)
+    model = GoalGenerator(tiny(image_size=SIZE, k=5, loss="l1", inverse_weight=1.0,
+                               inverse_model=str(reader_path)))  # fmt: skip
+    with pytest.raises(ValueError, match="k=3 steps ahead at 32 px.*k=5 ahead at 32 px"):
+        model.configure_optimizers()
+    missing = GoalGenerator(tiny(loss="l1", inverse_weight=1.0,
+                                 inverse_model=str(tmp_path / "none.pt")))  # fmt: skip
+    with pytest.raises(CheckpointError):
+        missing.configure_optimizers()
+
+
+def _table1_benchmark():
+    import importlib.util
+    from pathlib import Path
+
+    file = Path(__file__).resolve().parents[1] / "benchmarks" / "goal_generator.py"
+    spec = importlib.util.spec_from_file_location("table1_benchmark", file)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(path, tmp_path):
+    from baxter_imitate.policies.inverse_model import InverseModel
+
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    reader_path = _reader_checkpoint(tmp_path, path)
+    gg = tmp_path / "gg"
+    train(GoalGenerator, tiny(image_size=SIZE, k=5, loss="l1", epochs=1),
+          TrainOptions(data=path, out=gg, threads=1, steps_per_epoch=2, val_batches=1,
+                       progress=False, log=None))  # fmt: skip
+    bench = _table1_benchmark()
+    rows = bench.table1_rows(path, [gg / "best.pt"], "test", inverse_model=reader_path)
+    assert [r["method"] for r in rows] == [
+        "true s_t+k (perfect goals)", "copy s_t (floor)", "goal generator, l1"
+    ]  # fmt: skip
+    assert all(np.isfinite(r["goal_rmse_deg"]) for r in rows)
+    # with the true goals it is Table 2's figure for that inverse model on the same samples
+    from baxter_imitate.data.loaders import InverseModelDataset
+
+    reader = load_checkpoint(reader_path).build(InverseModel)
+    samples = InverseModelDataset(path, "test", k=5, crop=reader.config.crop, augment=False)
+    batch = next(iter(DataLoader(samples, batch_size=len(samples))))
+    with torch.no_grad():
+        pred = reader.predict(batch["robot_t"], batch["robot_tk"], batch["agent_pos_t"])
+    rmse = torch.sqrt(torch.mean((pred[:, :14] - batch["target"][:, :14]) ** 2))
+    assert rows[0]["goal_rmse_deg"] == pytest.approx(np.rad2deg(float(rmse)), rel=1e-4)
+    assert "joint RMSE deg with these goals" in bench.table1_markdown(rows)
+    assert "joint RMSE" not in bench.table1_markdown(bench.table1_rows(path, [gg / "best.pt"]))
+    with pytest.raises(ValueError, match="k=5 steps ahead.*k=3 ahead.*trained with k=3"):
+        bench.load_reader(reader_path, 3)

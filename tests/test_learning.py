@@ -178,3 +178,35 @@ def test_a_safetensors_export_loads_as_the_same_model_and_is_checked(data, tmp_p
     torn.write_bytes(shipped.read_bytes()[:300])
     with pytest.raises(CheckpointError, match="cannot be read as safetensors"):
         load_checkpoint(torn)
+
+
+def test_init_starts_a_new_run_from_another_checkpoints_weights(data, tmp_path):
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "a", seed=1))
+    source = tmp_path / "a" / "last.pt"
+    # lr 0: the new run's weights stay those it started from, whatever its own seed
+    summary = train(Toy, ToyConfig(epochs=1, lr=0.0), _options(data, tmp_path / "b", seed=9,
+                                                                init=source))  # fmt: skip
+    assert summary["resumed_from"] == 0 and summary["epochs"] == 1
+    wa, wb = _weights(source), _weights(tmp_path / "b" / "last.pt")
+    assert all(torch.equal(wa[k], wb[k]) for k in wa)
+    import json
+
+    from baxter_imitate.learning.checkpoint import file_sha256
+
+    run = json.loads((tmp_path / "b" / "run.json").read_text())
+    assert run["init"] == {"path": str(source), "sha256": file_sha256(source)}
+    fresh = train(Toy, ToyConfig(epochs=1, lr=0.0), _options(data, tmp_path / "c", seed=9))
+    assert fresh["history"][-1]["val_loss"] != summary["history"][-1]["val_loss"]
+
+
+def test_init_refuses_another_architecture_or_kind(data, tmp_path):
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "a"))
+    source = tmp_path / "a" / "last.pt"
+    with pytest.raises(CheckpointError, match="do not fit this toy.*same architecture"):
+        train(Toy, ToyConfig(epochs=1, width=8), _options(data, tmp_path / "b", init=source))
+
+    class Other(Toy):
+        kind = "other"
+
+    with pytest.raises(CheckpointError, match="toy"):
+        train(Other, ToyConfig(epochs=1), _options(data, tmp_path / "c", init=source))

@@ -240,7 +240,9 @@ class GoalGeneratorDataset(_PairedDataset):
 
     Items: ``human_t`` ``(3(2c+1), S, S)``, ``human_tk`` (same), ``robot_t`` ``(3, S, S)``,
     ``input`` = ``cat(human_t, robot_t, human_tk)`` (9 channels for ``c = 0``, the paper's
-    generator input), ``target`` = ``robot_tk`` ``(3, S, S)``, ``agent_pos_t``, ``demo``, ``t``.
+    generator input), ``target`` = ``robot_tk`` ``(3, S, S)``, ``agent_pos_t``, ``action_tk``
+    (the action label ``a_{t+k}`` that reaches the goal: the inverse model's target, which
+    the goal generator's ``inverse_weight`` term uses), ``demo``, ``t``.
 
     Args:
         path: the dataset file.
@@ -295,6 +297,7 @@ class GoalGeneratorDataset(_PairedDataset):
                 target=robot_tk,
             ),
             "agent_pos_t": self._agent_pos(d, t),
+            "action_tk": self._action(d, t + k),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),
         }

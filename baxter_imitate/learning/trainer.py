@@ -13,6 +13,8 @@ losses; this loop owns the rest:
   augmentation and dropout are drawn from generators seeded by ``(seed, epoch)``, so a
   run resumed from its ``last`` checkpoint ends exactly where an uninterrupted run would
   (same seed, same data, one thread: the same weights).
+* **Fine-tuning**: ``init`` (``--init CKPT``) starts a new run from another checkpoint's
+  weights of the same kind and architecture (its path and sha256 go into ``run.json``).
 * **Outputs** in ``out/``: ``run.json`` (the resolved configuration, data and versions),
   ``metrics.csv`` (one row per epoch: train and val losses, seconds), TensorBoard event
   files in ``tb/`` when ``tensorboard`` is installed, ``curves.png`` (matplotlib, when
@@ -42,6 +44,7 @@ from torch.utils.data import DataLoader
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.learning.checkpoint import (
     CheckpointError,
+    file_sha256,
     load_checkpoint,
     save_checkpoint,
     versions,
@@ -65,6 +68,9 @@ class TrainOptions:
         val_batches: cap on the validation batches (``None``: the whole val split).
         progress: show a progress bar.
         log: where one-line messages go (``None``: silent).
+        init: a checkpoint of the same kind and architecture whose weights a *new* run
+            starts from (fine-tuning; its optimizer state and epochs are not taken). A run
+            folder that holds a ``last.pt`` resumes from that instead.
 
     """
 
@@ -77,6 +83,7 @@ class TrainOptions:
     val_batches: int | None = None
     progress: bool = True
     log: Callable[[str], None] | None = print
+    init: Path | None = None
 
 
 def resolve_device(name: str) -> torch.device:
@@ -248,6 +255,32 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
             )
 
 
+def _load_init(model, path) -> None:
+    """Load a checkpoint's weights into a new run's model (``TrainOptions.init``).
+
+    Raises:
+        CheckpointError: a missing file, another kind, or weights of another architecture.
+
+    """
+    ckpt = load_checkpoint(path, kind=model.kind)
+    own = model.state_dict()
+    misfits = sorted(set(own) ^ set(ckpt.model)) + sorted(
+        f"{k} {tuple(ckpt.model[k].shape)} vs {tuple(v.shape)}"
+        for k, v in own.items()
+        if k in ckpt.model and ckpt.model[k].shape != v.shape
+    )
+    if misfits:
+        shown = "; ".join(misfits[:3]) + (
+            f"; and {len(misfits) - 3} more" if len(misfits) > 3 else ""
+        )
+        raise CheckpointError(
+            f"--init {path}: its weights do not fit this {model.kind} ({shown}); start from a "
+            "checkpoint trained with the same architecture options (filters, depth, "
+            "image size, context)"
+        )
+    model.load_state_dict(ckpt.model)
+
+
 def train(model_class, config, options: TrainOptions) -> dict:
     """Train (or resume) a model; returns a summary of the run.
 
@@ -301,6 +334,9 @@ def train(model_class, config, options: TrainOptions) -> dict:
             opt.load_state_dict(ckpt.optimizers[name])
         start_epoch, best, history = ckpt.epoch, ckpt.best, ckpt.history
         say(f"resuming {out} after epoch {start_epoch} of {config.epochs}")
+    elif options.init is not None:
+        _load_init(model, options.init)
+        say(f"starting from the weights of {options.init}")
     run = {
         "kind": model.kind,
         "config": model.config_dict(),
@@ -311,6 +347,8 @@ def train(model_class, config, options: TrainOptions) -> dict:
         "steps_per_epoch": options.steps_per_epoch,
         "versions": versions(),
     }
+    if options.init is not None:
+        run["init"] = {"path": str(options.init), "sha256": file_sha256(options.init)}
     (out / RUN_FILE).write_text(json.dumps(run, indent=1, sort_keys=True))
 
     logs = _Logs(out, start_epoch)
@@ -434,6 +472,7 @@ def _cmd_train(args) -> int:
         steps_per_epoch=args.steps_per_epoch,
         val_batches=args.val_batches,
         progress=not args.no_progress,
+        init=args.init,
     )
     summary = train(model_class, config, options)
     print(
@@ -483,6 +522,14 @@ def add_cli(subparsers) -> None:
         type=parse_key_value,
         metavar="KEY=VALUE",
         help="override any configuration field (repeatable), e.g. --set k=2",
+    )
+    p.add_argument(
+        "--init",
+        type=Path,
+        default=None,
+        metavar="CKPT",
+        help="start a new run from this checkpoint's weights (same model and architecture; "
+        "fine-tuning, e.g. with another loss or more data); ignored when --out resumes",
     )
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=_cmd_train)
