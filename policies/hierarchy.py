@@ -23,6 +23,17 @@
    again from where the robot really is (receding horizon; the paper's code instead ran the
    controller a fixed 100 steps per goal and never checked it was reached).
 
+**Chained goals** (``chain_goals=True``, our departure). The paper's generator re-renders
+the *current* view the way the human image changed, so its goal is relative: once the robot
+lags the video (a goal that understates the motion, a servo slower than the person), every
+new goal is again "a little ahead of where the robot is" and the lag never closes. With
+chaining the generator's ``s_t`` input is its own previous goal instead of the head image:
+starting from the first view, it imagines the robot's video at the human video's pace, one
+goal every ``k`` dataset steps, ``g_{n+1} = G(h_{nk}, g_n, h_{(n+1)k})``; the inverse model
+still acts from the real head image and state, so it closes on goals that do not wait for
+it (as perfect goals do not). Errors of the imagined video then accumulate instead; measure
+both (``benchmarks/closed_loop.py --policy-arg chain_goals=true``).
+
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -91,6 +102,9 @@ class HierarchicalPolicy(Policy):
         step_fraction: the part of the way to the inverse model's target commanded each
             env step (default ``min(1, human_rate / k_inv)``, see the module docstring);
             above it the policy leads the target, which makes up for a servo that lags.
+        chain_goals: imagine each goal from the previous goal rather than the head image,
+            one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
+            then unused.
         device: where the networks run.
 
     Attributes:
@@ -109,6 +123,7 @@ class HierarchicalPolicy(Policy):
         human_rate: float | None = None,
         replan_every: int = 1,
         step_fraction: float | None = None,
+        chain_goals: bool = False,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
@@ -131,6 +146,9 @@ class HierarchicalPolicy(Policy):
         if step_fraction is None:
             step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
         self.step_fraction = float(step_fraction)
+        self.chain_goals = bool(chain_goals)
+        if self.chain_goals and goal_generator is None:
+            raise ValueError("chain_goals needs a goal generator (perfect goals need no chain)")
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
@@ -166,6 +184,7 @@ class HierarchicalPolicy(Policy):
         self.human_index = 0
         self.subgoal = None
         self._goal_tensor = None
+        self._goal_index = 0  # the human frame the chained goal stands for
 
     def _human_frames(self, centre: int, context: int) -> np.ndarray:
         idx = np.clip(np.arange(centre - context, centre + context + 1), 0, len(self.human) - 1)
@@ -174,6 +193,19 @@ class HierarchicalPolicy(Policy):
     def _tensor(self, frames: np.ndarray) -> torch.Tensor:
         return torch.from_numpy(to_array(frames))[None].to(self.device)
 
+    def _imagine(self, now: int, robot: torch.Tensor, ahead: int) -> torch.Tensor:
+        """``G(h_now, robot, h_ahead)``: the goal generator's view at human frame ``ahead``."""
+        context = self.goal_generator.config.human_context
+        inputs = torch.cat(
+            [
+                self._tensor(self._human_frames(now, context)),
+                robot,
+                self._tensor(self._human_frames(ahead, context)),
+            ],
+            dim=1,
+        )
+        return self.goal_generator.generate(inputs)
+
     @torch.no_grad()
     def act(self, observation: dict) -> np.ndarray:
         """The joint targets and gripper commands toward the current sub-goal."""
@@ -181,22 +213,21 @@ class HierarchicalPolicy(Policy):
         self.human_index = min(last, int(round(self.steps * self.human_rate)))
         head = _resize(np.asarray(observation["pixels"]["head"])[None], self.image_size)
         robot_t = self._tensor(head)
-        if self._goal_tensor is None or self.steps % self.replan_every == 0:
+        if self.chain_goals and self._perfect is None:
+            due = self.human_index >= self._goal_index and self._goal_index < last
+            if self._goal_tensor is None or due:
+                anchor = robot_t if self._goal_tensor is None else self._goal_tensor
+                start = self._goal_index
+                self._goal_index = min(last, start + self.goal_generator.config.k)
+                self._goal_tensor = self._imagine(start, anchor, self._goal_index)
+                self.subgoal = to_images(self._goal_tensor[0])[0]
+        elif self._goal_tensor is None or self.steps % self.replan_every == 0:
             if self._perfect is not None:
                 k = self.goal_generator.config.k if self.goal_generator is not None else 10
                 goal = self._tensor(self._perfect[min(last, self.human_index + k)][None])
             else:
-                cfg = self.goal_generator.config
-                ahead = min(last, self.human_index + cfg.k)
-                inputs = torch.cat(
-                    [
-                        self._tensor(self._human_frames(self.human_index, cfg.human_context)),
-                        robot_t,
-                        self._tensor(self._human_frames(ahead, cfg.human_context)),
-                    ],
-                    dim=1,
-                )
-                goal = self.goal_generator.generate(inputs)
+                ahead = min(last, self.human_index + self.goal_generator.config.k)
+                goal = self._imagine(self.human_index, robot_t, ahead)
             self._goal_tensor = goal
             self.subgoal = to_images(goal[0])[0]
         state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]

@@ -114,3 +114,30 @@ def test_demo_writes_the_three_panel_video_of_a_checkpointed_policy(tmp_path, ca
     video.release()
     assert main([*args, "--policy-arg", "step_fraction=3"]) == 2
     assert "step_fraction must be in (0, 2]" in capsys.readouterr().err
+
+
+def test_chained_goals_are_imagined_from_the_last_goal_once_every_k_frames():
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+    gg, inv = _models()
+    calls = []
+    generate = gg.generate
+
+    def spy(inputs):
+        calls.append(inputs.clone())
+        return generate(inputs)
+
+    gg.generate = spy
+    policy = HierarchicalPolicy(gg, inv, task="pour", chain_goals=True)
+    obs, info = env.reset(seed=4)
+    policy.reset(info["human_demo"], obs)
+    goals = []
+    for _ in range(30):
+        obs, *_ = env.step(policy.act(obs))
+        goals.append(policy._goal_tensor)
+    env.close()
+    k = gg.config.k  # 10 dataset steps a goal; 30 env steps walk 41 of them: 5 goals
+    assert len(calls) == 1 + int(round(29 * 200 / 145)) // k
+    for before, after in zip(calls[:-1], calls[1:], strict=True):  # robot input: goal before
+        assert torch.equal(after[:, 3:6], generate(before))
+    with pytest.raises(ValueError, match="chain_goals needs a goal generator"):
+        HierarchicalPolicy(None, inv, chain_goals=True)
