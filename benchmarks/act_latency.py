@@ -30,12 +30,19 @@ def main() -> None:
     parser.add_argument("--task", default="pour")
     parser.add_argument("--image-size", type=int, default=64)
     parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument(
+        "--policy-arg", action="append", default=[], metavar="KEY=VALUE",
+        help="a policy option, as for baxter-imitate eval (e.g. replan_every=2)",
+    )  # fmt: skip
     parser.add_argument("--json")
     args = parser.parse_args()
+    from baxter_imitate.learning.trainer import parse_key_value
+
+    options = dict(parse_key_value(o) for o in args.policy_arg)
     torch.set_num_threads(1)
     gym.register_envs(baxter_imitate)
     env = gym.make(f"BaxterImitate/{args.task.capitalize()}-v1", image_size=args.image_size)
-    policy = make_policy(args.policy, env, args.checkpoint)
+    policy = make_policy(args.policy, env, args.checkpoint, options)
     obs, info = env.reset(seed=0)
     policy.reset(info.pop("human_demo"), obs)
     acts, steps = [], []
@@ -49,11 +56,13 @@ def main() -> None:
     env.close()
     act_ms, step_ms = 1e3 * np.mean(acts[5:]), 1e3 * np.mean(steps[5:])
     verdict = "meets" if act_ms <= 10.0 else "MISSES"
-    print(f"{args.policy}: act {act_ms:.2f} ms per step ({verdict} the 10 ms budget), "
+    shown = "".join(f", {k}={v}" for k, v in options.items())
+    print(f"{args.policy}{shown}: act {act_ms:.2f} ms per step ({verdict} the 10 ms budget), "
           f"env step {step_ms:.2f} ms, one torch thread, {args.image_size} px")  # fmt: skip
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"versions": versions(), "act_ms": act_ms, "env_step_ms": step_ms}, f)
+            json.dump({"versions": versions(), "act_ms": act_ms, "env_step_ms": step_ms,
+                       "options": options}, f)  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -210,6 +210,10 @@ def main() -> None:
                 image_size=args.image_size,
             )
             name = f"{task}-{policy}" + (f"-{trained}" if trained != "-" else "")
+            if policy == "hierarchy" and options:  # one folder per option set: no clash
+                shown = ", ".join(f"{k}={v}" for k, v in options)
+                name += "-" + "-".join(f"{k}={v}" for k, v in options)
+                label = f"{label} ({shown})"
             try:
                 info = evaluate(settings, args.out / name, workers=args.workers, videos=args.videos)
             except ValueError as err:

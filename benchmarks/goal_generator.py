@@ -35,6 +35,7 @@ from baxter_imitate.policies.inverse_model import InverseModel
 from skimage.metrics import peak_signal_noise_ratio, structural_similarity
 from torch.utils.data import DataLoader
 
+from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import GoalGeneratorDataset, to_images
 from baxter_imitate.doctor import versions
 from baxter_imitate.learning.checkpoint import load_checkpoint
@@ -134,6 +135,10 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
         if cfg.inverse_weight:
             method += f", + {cfg.inverse_weight:g} x inverse-model loss"
         paper = PAPER.get(cfg.loss)
+    trained_on = str(load_checkpoint(path).dataset.get("task", ""))
+    with ds.open_dataset(data) as f:
+        if trained_on and trained_on != str(f.attrs["task"]):
+            method += f" (trained on {trained_on})"  # e.g. the pour model scored on placing
     return {"method": method, "checkpoint": str(path), "paper": paper, **row}
 
 

@@ -72,8 +72,8 @@ def main() -> None:
             options["step_fraction"] = _grid_value(fraction_text)
         start = time.perf_counter()
         if args.oracle_data:
-            agg = oracle_goals(args.oracle_data, args.inverse_model, args.episodes, **options)
-            agg = agg["aggregate"]
+            oracle = oracle_goals(args.oracle_data, args.inverse_model, args.episodes, **options)
+            agg, args.task = oracle["aggregate"], oracle["task"]  # the file's task sets the flags
             mode = "perfect goals"
         else:
             settings = EvalSettings(
