@@ -134,11 +134,12 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
         method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
         if cfg.inverse_weight:
             method += f", + {cfg.inverse_weight:g} x inverse-model loss"
-        paper = PAPER.get(cfg.loss)
-    trained_on = str(load_checkpoint(path).dataset.get("task", ""))
+        # the paper's figures stand beside its own losses only, not beside our departures
+        paper = None if cfg.residual or cfg.inverse_weight else PAPER.get(cfg.loss)
+    trained_on = set(str(load_checkpoint(path).dataset.get("task", "")).split("+")) - {""}
     with ds.open_dataset(data) as f:
-        if trained_on and trained_on != str(f.attrs["task"]):
-            method += f" (trained on {trained_on})"  # e.g. the pour model scored on placing
+        if trained_on and trained_on != {str(f.attrs["task"])}:  # e.g. pour's, on placing
+            method += f" (trained on {' + '.join(sorted(trained_on))})"
     return {"method": method, "checkpoint": str(path), "paper": paper, **row}
 
 
