@@ -30,8 +30,8 @@ import json
 import numpy as np
 import torch
 from baxter_imitate.policies.cycle_gan import CycleGAN
+from baxter_imitate.policies.goal_generator import load_goal_reader
 from baxter_imitate.policies.hierarchy import load_goal_generator
-from baxter_imitate.policies.inverse_model import InverseModel
 from skimage.metrics import peak_signal_noise_ratio, structural_similarity
 from torch.utils.data import DataLoader
 
@@ -100,23 +100,6 @@ def score(data, split: str, predict, k: int, context: int, limit: int | None, re
     return out
 
 
-def load_reader(path, k: int):
-    """The inverse model that scores goals (``--inverse-model``), checked against ``k``.
-
-    Raises:
-        CheckpointError: not an inverse-model checkpoint.
-        ValueError: its goals lie another number of steps ahead than the generators'.
-
-    """
-    reader = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
-    if reader.config.k != k:
-        raise ValueError(
-            f"--inverse-model {path} reads goals k={reader.config.k} steps ahead; the goal "
-            f"generators imagine them k={k} ahead: pass an inverse model trained with k={k}"
-        )
-    return reader
-
-
 def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None) -> dict:
     """Table 1's row of one goal-generator checkpoint, pix2pix's or a CycleGAN's.
 
@@ -157,7 +140,11 @@ def table1_rows(
     if checkpoints:
         cfg = load_goal_generator(checkpoints[0]).config
         k, context = cfg.k, cfg.human_context
-    reader = None if inverse_model is None else load_reader(inverse_model, k)
+    if inverse_model is None:
+        reader = None
+    else:
+        with ds.open_dataset(data) as f:
+            reader = load_goal_reader(inverse_model, k, int(f.attrs["image_size"]))
     rows = []
     if reader is not None:
         true = score(data, split, lambda b: b["target"], k, context, limit, reader)

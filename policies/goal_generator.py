@@ -429,6 +429,33 @@ class _EvalMode:
         self.no_grad.__exit__(*exc)
 
 
+def load_goal_reader(path, k: int, image_size: int):
+    """An inverse model that reads goals ``k`` steps ahead at ``image_size`` px, in eval mode.
+
+    The goal generator's ``inverse_weight`` term trains against it and Table 1's
+    ``--inverse-model`` column scores goals with it; eval mode (running batch-norm
+    statistics) is the reader as the policy runs it.
+
+    Raises:
+        CheckpointError: a missing file or a checkpoint of another kind.
+        ValueError: an inverse model of another ``k`` or image size.
+
+    """
+    from baxter_imitate.policies.inverse_model import InverseModel
+
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+
+    reader = load_checkpoint(path, kind=InverseModel.kind).build(InverseModel)
+    rc = reader.config
+    if (rc.k, rc.image_size) != (k, image_size):
+        raise ValueError(
+            f"inverse model {path} reads goals k={rc.k} steps ahead at {rc.image_size} px; "
+            f"the goal generator imagines them k={k} ahead at {image_size} px: use an "
+            f"inverse model trained with k={k} at {image_size} px"
+        )
+    return reader.eval()
+
+
 # ------------------------------------------------------------------------------------- model
 class GoalGenerator(TrainableModel):
     """The paper's goal generator: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``, pix2pix style.
@@ -478,19 +505,7 @@ class GoalGenerator(TrainableModel):
             return None
         reader = self.__dict__["_goal_reader"]
         if reader is None:
-            from baxter_imitate.policies.inverse_model import InverseModel
-
-            from baxter_imitate.learning.checkpoint import load_checkpoint
-
-            reader = load_checkpoint(c.inverse_model, kind=InverseModel.kind).build(InverseModel)
-            rc = reader.config
-            if (rc.k, rc.image_size) != (c.k, c.image_size):
-                raise ValueError(
-                    f"inverse_model {c.inverse_model} reads goals k={rc.k} steps ahead at "
-                    f"{rc.image_size} px; this goal generator imagines them k={c.k} ahead at "
-                    f"{c.image_size} px: use an inverse model trained with the same k and size"
-                )
-            reader.eval()  # running batch-norm statistics: the reader as the policy runs it
+            reader = load_goal_reader(c.inverse_model, c.k, c.image_size)
             reader.requires_grad_(False)
             self.__dict__["_goal_reader"] = reader
         device = next(self.generator.parameters()).device
@@ -704,5 +719,6 @@ __all__ = [
     "UnetGenerator",
     "UnetSkipBlock",
     "init_weights",
+    "load_goal_reader",
     "preset",
 ]

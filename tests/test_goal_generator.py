@@ -381,4 +381,4 @@ def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(pat
     assert "joint RMSE deg with these goals" in bench.table1_markdown(rows)
     assert "joint RMSE" not in bench.table1_markdown(bench.table1_rows(path, [gg / "best.pt"]))
     with pytest.raises(ValueError, match="k=5 steps ahead.*k=3 ahead.*trained with k=3"):
-        bench.load_reader(reader_path, 3)
+        bench.load_goal_reader(reader_path, 3, SIZE)
