@@ -31,7 +31,7 @@ import numpy as np
 import torch
 from baxter_imitate.policies.cycle_gan import CycleGAN
 from baxter_imitate.policies.goal_generator import load_goal_reader
-from baxter_imitate.policies.hierarchy import load_goal_generator
+from baxter_imitate.policies.hierarchy import goal_generator_of, load_goal_generator
 from skimage.metrics import peak_signal_noise_ratio, structural_similarity
 from torch.utils.data import DataLoader
 
@@ -106,7 +106,8 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
     A pix2pix row is named by its configuration's loss; a ``cycle_gan`` checkpoint is the
     paper's CycleGAN row, which imagines ``s_{t+k}`` from ``h_{t+k}`` alone.
     """
-    model = load_goal_generator(path)
+    ckpt = load_checkpoint(path)  # read once: the model and the data it was trained on
+    model = goal_generator_of(ckpt)
     cfg = model.config
     row = score(
         data, split, lambda b: model.generate(b["input"]), cfg.k, cfg.human_context, limit, reader
@@ -119,7 +120,7 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
             method += f", + {cfg.inverse_weight:g} x inverse-model loss"
         # the paper's figures stand beside its own losses only, not beside our departures
         paper = None if cfg.residual or cfg.inverse_weight else PAPER.get(cfg.loss)
-    trained_on = set(str(load_checkpoint(path).dataset.get("task", "")).split("+")) - {""}
+    trained_on = set(str(ckpt.dataset.get("task", "")).split("+")) - {""}
     with ds.open_dataset(data) as f:
         if trained_on and trained_on != {str(f.attrs["task"])}:  # e.g. pour's, on placing
             method += f" (trained on {' + '.join(sorted(trained_on))})"

@@ -75,10 +75,20 @@ def load_goal_generator(path):
         CheckpointError: a missing or unreadable file, or a checkpoint of another kind.
 
     """
+    return goal_generator_of(load_checkpoint(path))
+
+
+def goal_generator_of(ckpt):
+    """:func:`load_goal_generator` of a checkpoint already read (its dataset is at hand).
+
+    Raises:
+        CheckpointError: a checkpoint of another kind.
+
+    """
     from baxter_imitate.policies.cycle_gan import CycleGAN
     from baxter_imitate.policies.goal_generator import GoalGenerator
 
-    ckpt = load_checkpoint(path)
+    path = ckpt.path
     for model_class in (GoalGenerator, CycleGAN):
         if ckpt.kind == model_class.kind:
             return ckpt.build(model_class)
