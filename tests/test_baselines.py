@@ -6,9 +6,7 @@ Tiny networks (width 4, 32 px) on the synthetic fixture files of ``tests/synthet
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 from types import SimpleNamespace
 
 import gymnasium as gym
@@ -26,6 +24,7 @@ from baxter_imitate.policies.end_to_end import (
 from baxter_imitate.policies.hierarchy import HUMAN_RATE
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
 from baxter_imitate.policies.nearest import NearestNeighbourPolicy, embed, index
+from benchmark_scripts import load_benchmark
 from synthetic import write_synthetic
 
 import baxter_imitate
@@ -210,10 +209,7 @@ def test_several_files_of_other_sizes_or_twice_are_refused(pour, tmp_path):
 
 
 def test_table2_rows_of_end_to_end_checkpoints(pour, place, tmp_path):
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "inverse_model.py"
-    spec = importlib.util.spec_from_file_location("table2_benchmark", path)
-    table2 = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(table2)
+    table2 = load_benchmark("inverse_model")
     model = EndToEnd(tiny(use_state=True))
     model.make_dataset(pour, "train")
     rows = []

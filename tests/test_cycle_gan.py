@@ -8,9 +8,7 @@ its pixels exactly).
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import json
-from pathlib import Path
 
 import gymnasium as gym
 import h5py
@@ -29,6 +27,7 @@ from baxter_imitate.policies.cycle_gan import (
 from baxter_imitate.policies.goal_generator import GoalGenerator, GoalGeneratorConfig
 from baxter_imitate.policies.hierarchy import HierarchicalPolicy, load_goal_generator
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
+from benchmark_scripts import load_benchmark
 from synthetic import write_synthetic
 
 import baxter_imitate
@@ -44,7 +43,6 @@ from baxter_imitate.learning.trainer import TrainOptions, train
 SIZE = 32
 N_DEMOS = {"train": 3, "val": 1, "test": 1}
 gym.register_envs(baxter_imitate)
-BENCHMARK = Path(__file__).resolve().parents[1] / "benchmarks" / "goal_generator.py"
 
 
 pytestmark = pytest.mark.usefixtures("torch_one_thread_seeded")
@@ -394,16 +392,9 @@ def test_the_hierarchy_runs_with_a_cycle_gan_goal_generator(run):
     assert by_name.goal_generator.kind == "cycle_gan"
 
 
-def _benchmark():
-    spec = importlib.util.spec_from_file_location("table1_benchmark", BENCHMARK)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_table1_scores_a_cycle_gan_checkpoint(run, path):
     out, _ = run
-    bench = _benchmark()
+    bench = load_benchmark("goal_generator")
     rows = bench.table1_rows(path, [out / "best.pt"], split="test", limit=6)
     assert [r["method"] for r in rows] == ["copy s_t (floor)", "CycleGAN (unpaired)"]
     row = rows[1]

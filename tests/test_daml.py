@@ -226,13 +226,9 @@ def test_trains_with_the_trainer_and_round_trips_its_checkpoint(path, tmp_path):
     with pytest.raises(CheckpointError, match="'daml' run; this command trains a"):
         train(InverseModel, InverseModelConfig(image_size=SIZE, width=4, epochs=1), options)
     # Table 2's row: adapted per demo, every step of the split scored
-    import importlib.util
-    from pathlib import Path
+    from benchmark_scripts import load_benchmark
 
-    script = Path(__file__).parents[1] / "benchmarks" / "inverse_model.py"
-    spec = importlib.util.spec_from_file_location("table2_benchmark", script)
-    table2 = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(table2)
+    table2 = load_benchmark("inverse_model")
     row = table2.checkpoint_row(path, "val", tmp_path / "run" / "last.pt")
     assert row["method"].startswith("DAML (k=2") and row["demos"] == N_DEMOS["val"]
     assert np.isfinite(row["rmse_deg"]) and row["paper"] == table2.PAPER["DAML, single task"]

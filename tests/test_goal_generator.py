@@ -20,6 +20,7 @@ from baxter_imitate.policies.goal_generator import (
     UnetSkipBlock,
     preset,
 )
+from benchmark_scripts import load_benchmark
 from synthetic import write_synthetic
 from torch import nn
 from torch.utils.data import DataLoader
@@ -341,17 +342,6 @@ def test_a_goal_reader_of_another_horizon_is_refused(path, tmp_path):
         missing.configure_optimizers()
 
 
-def _table1_benchmark():
-    import importlib.util
-    from pathlib import Path
-
-    file = Path(__file__).resolve().parents[1] / "benchmarks" / "goal_generator.py"
-    spec = importlib.util.spec_from_file_location("table1_benchmark", file)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(path, tmp_path):
     from baxter_imitate.policies.inverse_model import InverseModel
 
@@ -362,7 +352,7 @@ def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(pat
     train(GoalGenerator, tiny(image_size=SIZE, k=5, loss="l1", epochs=1),
           TrainOptions(data=path, out=gg, threads=1, steps_per_epoch=2, val_batches=1,
                        progress=False, log=None))  # fmt: skip
-    bench = _table1_benchmark()
+    bench = load_benchmark("goal_generator")
     rows = bench.table1_rows(path, [gg / "best.pt"], "test", inverse_model=reader_path)
     assert [r["method"] for r in rows] == [
         "true s_t+k (perfect goals)", "copy s_t (floor)", "goal generator, l1"

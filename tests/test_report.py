@@ -8,14 +8,13 @@ installed (``.ci/run`` installs Debian's ``chromium``).
 from __future__ import annotations
 
 import csv
-import importlib.util
 import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmark_scripts import load_benchmark
 
 from baxter_imitate.evaluation import report
 from baxter_imitate.evaluation.runner import aggregate
@@ -32,13 +31,7 @@ needs_chromium = pytest.mark.skipif(
 
 def paper_tables():
     """benchmarks/paper_tables.py as a module (benchmarks/ is not a package)."""
-    spec = importlib.util.spec_from_file_location(
-        "paper_tables", ROOT / "benchmarks" / "paper_tables.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("paper_tables")
 
 
 def fake_eval(folder: Path, task: str, wins: int, n: int) -> report.EvalEntry:
