@@ -81,6 +81,9 @@ from baxter_imitate.data.loaders import InverseModelDataset
 from baxter_imitate.learning.model import TrainableModel, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
+# gripper openings above this are open: a fully open hand reads 1.0, a hand closed on a
+# cup 0.1-0.7 (measured over the pour and place datasets), an empty closed hand 0
+GRIPPER_OPEN = 0.9
 N_ACTION = 16
 STEMS = ("small", "resnet")
 STD_FLOOR = 1e-3  # radians: a joint that never moves is not blown up by its tiny std
@@ -104,6 +107,12 @@ class InverseModelConfig:
         normalize_targets: standardise joint targets (and the state input) per value with
             train-split statistics stored as buffers.
         gripper_weight: weight of the gripper commands' BCE relative to the joint MSE.
+        gripper_change_weight: BCE weight of the samples whose command changes the
+            gripper's state (a command to open while ``agent_pos_t`` shows it closed, or
+            the reverse; open is an opening above :data:`GRIPPER_OPEN`), relative to the
+            others (our departure: a placing demo has one release, about 10 of its 190
+            samples; at weight 1 the model learns "keep the gripper as it is" and never
+            lets go, even with perfect goals).
         lr: Adam learning rate.
         weight_decay: Adam weight decay.
         batch_size: samples per batch (the trainer reads it).
@@ -123,6 +132,7 @@ class InverseModelConfig:
     predict_delta: bool = False  # paper False (absolute joint angles)
     normalize_targets: bool = True  # paper False
     gripper_weight: float = 1.0  # paper: no gripper output
+    gripper_change_weight: float = 1.0  # paper: none; > 1 weighs the release (ours)
     lr: float = 1e-3  # paper 1e-3
     weight_decay: float = 1e-5  # paper 1e-5
     batch_size: int = 64  # paper: not given (pix2pix code uses 1 for the generator)
@@ -155,6 +165,10 @@ class InverseModelConfig:
             raise ValueError(f"stem must be one of {STEMS}, got {self.stem!r}")
         if not self.gripper_weight >= 0:
             raise ValueError(f"gripper_weight must be >= 0, got {self.gripper_weight!r}")
+        if not self.gripper_change_weight > 0:
+            raise ValueError(
+                f"gripper_change_weight must be > 0, got {self.gripper_change_weight!r}"
+            )
         if not self.lr > 0:
             raise ValueError(f"lr must be > 0, got {self.lr!r}")
         if not self.weight_decay >= 0:
@@ -466,7 +480,12 @@ class InverseModel(TrainableModel):
         joint_loss = F.mse_loss(raw[:, :N_JOINTS], self._encode_joints(target, agent_pos))
         logits = raw[:, N_JOINTS:]
         grip_target = target[:, N_JOINTS:].clamp(0, 1)
-        grip_loss = F.binary_cross_entropy_with_logits(logits, grip_target)
+        weight = None
+        if self.config.gripper_change_weight != 1:
+            is_open = (agent_pos[:, N_JOINTS:] > GRIPPER_OPEN).to(grip_target.dtype)
+            change = (grip_target > 0.5).to(grip_target.dtype) != is_open
+            weight = 1 + (self.config.gripper_change_weight - 1) * change.to(grip_target.dtype)
+        grip_loss = F.binary_cross_entropy_with_logits(logits, grip_target, weight=weight)
         loss = joint_loss + self.config.gripper_weight * grip_loss
         with torch.no_grad():
             joints = self._decode_joints(raw.detach(), agent_pos)

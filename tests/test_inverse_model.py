@@ -162,6 +162,35 @@ def test_optimizer_is_adam_with_config_values():
     assert group["lr"] == 3e-4 and group["weight_decay"] == 1e-4
 
 
+def test_gripper_change_weight_weighs_the_samples_that_open_or_close_the_gripper():
+    from baxter_imitate.policies.inverse_model import GRIPPER_OPEN
+
+    batch = _batch(n=4)
+    batch["agent_pos_t"][:, 14:] = torch.tensor([[0.3, 1.0], [0.3, 1.0], [1.0, 0.0], [0.6, 1.0]])
+    batch["target"][:, 14:] = torch.tensor([[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [1.0, 1.0]])
+    # changes: sample 1 (opens a closed hand), 2's second gripper (a closed one commanded
+    # closed: no), 3 (opens a hand holding at 0.6 < GRIPPER_OPEN): 1 and 3's first gripper
+    assert 0.6 < GRIPPER_OPEN < 1.0
+    change = torch.tensor([[0, 0], [1, 0], [0, 0], [1, 0]], dtype=torch.float32)
+    plain = InverseModel(tiny(gripper_weight=1.0))
+    weighted = InverseModel(tiny(gripper_weight=1.0, gripper_change_weight=5.0))
+    weighted.load_state_dict(plain.state_dict())
+    agent_pos = batch["agent_pos_t"]
+    raw = plain._raw(batch, agent_pos).detach()
+    joint = torch.nn.functional.mse_loss(
+        raw[:, :14], plain._encode_joints(batch["target"], agent_pos)
+    )
+    bce = torch.nn.functional.binary_cross_entropy_with_logits(
+        raw[:, 14:], batch["target"][:, 14:], reduction="none"
+    )
+    got_plain = plain._loss_of(raw, batch["target"], agent_pos)[0]
+    got_weighted = weighted._loss_of(raw, batch["target"], agent_pos)[0]
+    assert float(got_plain) == pytest.approx(float(joint + bce.mean()), rel=1e-5)
+    assert float(got_weighted) == pytest.approx(
+        float(joint + (bce * (1 + 4 * change)).mean()), rel=1e-5
+    )
+
+
 # ---------------------------------------------------------------------------- configs
 @pytest.mark.parametrize(
     ("bad", "match"),
@@ -180,6 +209,7 @@ def test_optimizer_is_adam_with_config_values():
         ({"stem": "big"}, "stem"),
         ({"lr": 0.0}, "lr"),
         ({"gripper_weight": -1.0}, "gripper_weight"),
+        ({"gripper_change_weight": 0.0}, "gripper_change_weight must be > 0"),
         ({"image_size": 8}, "at least 8 px"),
     ],
 )
