@@ -87,6 +87,21 @@ class GoalGeneratorConfig:
             table, so a goal can score well on L1 and still show no motion; this term
             asks the goal to carry what the low level needs). Read only for training.
         inverse_weight: the weight of that term (0: the paper's losses alone).
+        unroll: goals in each training chain (1: the paper's one goal per sample; ``u``:
+            each sample also imagines ``u - 1`` further goals ``k`` steps apart, each from
+            the generator's own previous goal instead of the recorded ``s``, and the losses
+            are averaged over the chain; our departure, for the hierarchy's
+            ``chain_goals``, where a generator that has only seen recorded frames as input
+            turns its own goals into colour noise within a few links). Each step of the
+            chain costs one more generator pass (and reader pass), so a step costs about
+            ``u`` times as much.
+        from_start: imagine ``s_{t+k}`` from ``(h_0, s_0, h_{t+k})``, the demo's first
+            human and robot frames, instead of ``(h_t, s_t, h_{t+k})`` (our departure: the
+            paper's goals are relative to the current view, so a robot that lags is never
+            asked to catch up, and chained goals accumulate the generator's errors; a goal
+            imagined from the first view does neither, at the price of a larger change to
+            imagine). The hierarchy then imagines one goal every ``k`` dataset steps from
+            the first head image. Not with ``unroll > 1``.
 
     """
 
@@ -110,6 +125,8 @@ class GoalGeneratorConfig:
     residual: bool = False  # paper False; True: predict the change from s_t (our departure)
     inverse_model: str = ""  # paper: none; a frozen inverse model that reads goals (ours)
     inverse_weight: float = 0.0  # paper: 0; weight of that model's loss on the imagined goal
+    unroll: int = 1  # paper: 1; u > 1: train on chains of u goals, each from the last (ours)
+    from_start: bool = False  # paper: False (h_t, s_t); True: goals from h_0, s_0 (ours)
 
     def __post_init__(self) -> None:
         size = self.image_size
@@ -125,6 +142,7 @@ class GoalGeneratorConfig:
                 f"L1 only, L2 only), got {self.loss!r}"
             )
         positive_ints = ("k", "base_filters", "disc_filters", "disc_layers", "batch_size")
+        positive_ints += ("unroll",)
         for name in (*positive_ints, "epochs"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
@@ -155,6 +173,11 @@ class GoalGeneratorConfig:
             raise ValueError(f"dropout must be in [0, 1), got {self.dropout!r}")
         if not self.inverse_weight >= 0:
             raise ValueError(f"inverse_weight must be >= 0, got {self.inverse_weight!r}")
+        if self.from_start and self.unroll > 1:
+            raise ValueError(
+                f"from_start goals are each imagined from the first view, not chained: set "
+                f"unroll=1 with from_start, got unroll={self.unroll}"
+            )
         if (self.inverse_weight > 0) != bool(self.inverse_model):
             raise ValueError(
                 "inverse_weight > 0 and inverse_model go together: set both (--set "
@@ -511,12 +534,78 @@ class GoalGenerator(TrainableModel):
         device = next(self.generator.parameters()).device
         return reader.to(device)
 
-    def _inverse_term(self, batch: dict, fake: torch.Tensor) -> torch.Tensor | None:
-        """The goal reader's loss on the imagined goals (``None`` without one)."""
+    def _chain(self, batch: dict) -> list[dict]:
+        """The training chain's steps: each one's ``input``, ``fake``, ``target``, reader data.
+
+        Step 0 is the sample's own ``(h_t, s_t, h_{t+k})``; step ``j`` of an ``unroll``
+        chain imagines from step ``j - 1``'s goal (gradients flow back through it) with the
+        human frames ``k`` steps further on, as the hierarchy's ``chain_goals`` does. The
+        goal reader reads each goal from the *recorded* current view and joints, as the
+        policy's inverse model acts from the real head image.
+        """
+        x = batch["input"]
+        fake = self(x)
+        steps = [
+            {
+                "input": x,
+                "fake": fake,
+                "target": batch["target"],
+                # the goal reader's inputs (a batch of input and target alone trains without)
+                "robot": batch.get("robot_t"),
+                "agent_pos": batch.get("agent_pos_t"),
+                "action": batch.get("action_tk"),
+            }
+        ]
+        for j in range(1, self.config.unroll):
+            human, robot = batch["chain_human"], batch["chain_robot"]
+            x = torch.cat([human[:, j], fake, human[:, j + 1]], 1)
+            fake = self(x)
+            steps.append(
+                {
+                    "input": x,
+                    "fake": fake,
+                    "target": robot[:, j + 1],
+                    "robot": robot[:, j],
+                    "agent_pos": batch["chain_agent_pos"][:, j],
+                    "action": batch["chain_action"][:, j + 1],
+                }
+            )
+        return steps
+
+    def _terms(self, step: dict) -> dict[str, torch.Tensor]:
+        """One chain step's ``l1``, ``l2``, ``gan_g`` (``gan+l1``), ``inverse`` and ``loss``.
+
+        ``loss`` is the generator's objective: ``gan_g + lambda_l1 * l1``, ``l1`` or ``l2``
+        by ``config.loss``, plus ``inverse_weight * inverse`` with a goal reader.
+        """
+        c = self.config
+        fake, target = step["fake"], step["target"]
+        out = {"l1": F.l1_loss(fake, target), "l2": F.mse_loss(fake, target)}
+        if c.loss == "gan+l1":
+            judged = self.discriminator(torch.cat([step["input"], fake], 1))
+            out["gan_g"] = self.gan_loss(judged, True)
+            loss = out["gan_g"] + c.lambda_l1 * out["l1"]
+        else:
+            loss = out["l1"] if c.loss == "l1" else out["l2"]
         reader = self.goal_reader()
-        if reader is None:
-            return None
-        return reader.action_loss(batch["robot_t"], fake, batch["agent_pos_t"], batch["action_tk"])
+        if reader is not None:
+            out["inverse"] = reader.action_loss(
+                step["robot"], fake, step["agent_pos"], step["action"]
+            )
+            loss = loss + c.inverse_weight * out["inverse"]
+        out["loss"] = loss
+        return out
+
+    @staticmethod
+    def _summary(terms: list[dict]) -> dict[str, torch.Tensor]:
+        """The first step's terms, the chain's mean ``loss``, and the last step's as ``chain_*``."""
+        out = {"loss": torch.stack([t["loss"] for t in terms]).mean()}
+        out.update((k, v) for k, v in terms[0].items() if k != "loss")
+        if len(terms) > 1:
+            out["chain_l1"] = terms[-1]["l1"]
+            if "inverse" in terms[-1]:
+                out["chain_inverse"] = terms[-1]["inverse"]
+        return out
 
     def forward(self, inputs: torch.Tensor) -> torch.Tensor:
         """The imagined goal for ``inputs`` ``(N, in_channels, S, S)``.
@@ -538,8 +627,14 @@ class GoalGenerator(TrainableModel):
             ValueError: the file's images are not ``config.image_size`` on a side.
 
         """
+        c = self.config
         data = GoalGeneratorDataset(
-            path, split, k=self.config.k, human_context=self.config.human_context
+            path,
+            split,
+            k=c.k,
+            human_context=c.human_context,
+            unroll=c.unroll,
+            from_start=c.from_start,
         )
         if data.image_size != self.config.image_size:
             raise ValueError(
@@ -569,55 +664,46 @@ class GoalGenerator(TrainableModel):
     def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
         """One step; for ``gan+l1`` pix2pix's order: the discriminator, then the generator.
 
+        With ``unroll > 1`` both see every goal of the chain (:meth:`_chain`) and their
+        losses are the chain's means.
+
         Returns:
             ``loss`` (the generator's total), ``l1``, and ``gan_g`` and ``d_loss`` for
             ``gan+l1`` or ``l2`` for ``l2``; ``inverse`` (the goal reader's loss) with an
-            ``inverse_weight``.
+            ``inverse_weight``; with ``unroll > 1``, ``chain_l1`` (and ``chain_inverse``)
+            of the chain's last goal. ``l1``, ``l2``, ``gan_g`` and ``inverse`` are the
+            first goal's (comparable across ``unroll``).
 
         """
-        x, target = batch["input"], batch["target"]
-        fake = self(x)
+        steps = self._chain(batch)
+        disc = self.discriminator
+        d_loss = None
+        if disc is not None:
+            # discriminator: 0.5 * (BCE(D(x, fake), 0) + BCE(D(x, real), 1)), over the chain
+            opt_d = optimizers["discriminator"]
+            _set_requires_grad(disc, True)
+            opt_d.zero_grad(set_to_none=True)
+            halves = []
+            for step in steps:
+                x = step["input"].detach()
+                d_fake = self.gan_loss(disc(torch.cat([x, step["fake"].detach()], 1)), False)
+                d_real = self.gan_loss(disc(torch.cat([x, step["target"]], 1)), True)
+                halves.append(0.5 * (d_fake + d_real))
+            d_loss = torch.stack(halves).mean()
+            d_loss.backward()
+            opt_d.step()
+            # generator: fool the (just updated, frozen) discriminator, stay near the target
+            _set_requires_grad(disc, False)
         opt_g = optimizers["generator"]
-        if self.discriminator is None:
-            l1 = F.l1_loss(fake, target)
-            out = {"l1": l1}
-            if self.config.loss == "l2":
-                loss = out["l2"] = F.mse_loss(fake, target)
-            else:
-                loss = l1
-            inverse = self._inverse_term(batch, fake)
-            if inverse is not None:
-                out["inverse"] = inverse
-                loss = loss + self.config.inverse_weight * inverse
-            opt_g.zero_grad(set_to_none=True)
-            loss.backward()
-            opt_g.step()
-            return {"loss": _item(loss), **{k: _item(v) for k, v in out.items()}}
-
-        disc, opt_d = self.discriminator, optimizers["discriminator"]
-        # discriminator: 0.5 * (BCE(D(x, fake), 0) + BCE(D(x, real), 1))
-        _set_requires_grad(disc, True)
-        opt_d.zero_grad(set_to_none=True)
-        d_fake = self.gan_loss(disc(torch.cat([x, fake.detach()], 1)), False)
-        d_real = self.gan_loss(disc(torch.cat([x, target], 1)), True)
-        d_loss = 0.5 * (d_fake + d_real)
-        d_loss.backward()
-        opt_d.step()
-        # generator: fool the (just updated, frozen) discriminator, stay near the target
-        _set_requires_grad(disc, False)
         opt_g.zero_grad(set_to_none=True)
-        gan_g = self.gan_loss(disc(torch.cat([x, fake], 1)), True)
-        l1 = F.l1_loss(fake, target)
-        loss = gan_g + self.config.lambda_l1 * l1
-        inverse = self._inverse_term(batch, fake)
-        if inverse is not None:
-            loss = loss + self.config.inverse_weight * inverse
-        loss.backward()
+        out = self._summary([self._terms(step) for step in steps])
+        out["loss"].backward()
         opt_g.step()
-        _set_requires_grad(disc, True)
-        out = {"loss": loss, "l1": l1, "gan_g": gan_g, "d_loss": d_loss}
-        if inverse is not None:
-            out["inverse"] = inverse
+        if disc is not None:
+            _set_requires_grad(disc, True)
+            out["d_loss"] = d_loss
+        if self.config.loss != "l2":
+            del out["l2"]
         return {k: _item(v) for k, v in out.items()}
 
     def val_step(self, batch: dict) -> dict:
@@ -625,23 +711,14 @@ class GoalGenerator(TrainableModel):
 
         For ``gan+l1`` the ``loss`` includes the discriminator's GAN term, evaluated like
         the generator in ``eval()`` mode; with an ``inverse_weight`` it includes the goal
-        reader's loss, also reported as ``inverse``.
+        reader's loss, also reported as ``inverse``. With ``unroll > 1`` the ``loss`` is the
+        chain's mean, ``chain_l1`` (and ``chain_inverse``) its last goal's, and ``l1``,
+        ``l2`` and ``inverse`` the first goal's.
         """
-        x, target = batch["input"], batch["target"]
         with _EvalMode(self):
-            fake = self(x)
-            l1, l2 = F.l1_loss(fake, target), F.mse_loss(fake, target)
-            if self.config.loss == "gan+l1":
-                gan_g = self.gan_loss(self.discriminator(torch.cat([x, fake], 1)), True)
-                loss = gan_g + self.config.lambda_l1 * l1
-            else:
-                loss = l1 if self.config.loss == "l1" else l2
-            out = {"l1": float(l1), "l2": float(l2)}
-            inverse = self._inverse_term(batch, fake)
-            if inverse is not None:
-                out["inverse"] = float(inverse)
-                loss = loss + self.config.inverse_weight * inverse
-        return {"loss": float(loss), **out}
+            out = self._summary([self._terms(step) for step in self._chain(batch)])
+        out.pop("gan_g", None)
+        return {k: float(v) for k, v in out.items()}
 
     def lr_factor(self, epoch: int) -> float:
         """The learning rate's multiplier during 0-based ``epoch`` (pix2pix's linear rule).

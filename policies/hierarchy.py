@@ -34,6 +34,13 @@ still acts from the real head image and state, so it closes on goals that do not
 it (as perfect goals do not). Errors of the imagined video then accumulate instead; measure
 both (``benchmarks/closed_loop.py --policy-arg chain_goals=true``).
 
+**Goals from the first view** (a generator trained with ``from_start=True``, our
+departure): every goal is imagined from the first head image and the first human frame,
+``g_n = G(h_0, s_0, h_{nk})``, one every ``k`` dataset steps, on the chained goals'
+schedule; like them it does not wait for a robot that lags, and unlike them it does not
+feed the generator its own output. The policy reads the mode from the generator's
+configuration.
+
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -114,7 +121,8 @@ class HierarchicalPolicy(Policy):
             above it the policy leads the target, which makes up for a servo that lags.
         chain_goals: imagine each goal from the previous goal rather than the head image,
             one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
-            then unused.
+            then unused, as it is for a generator trained with ``from_start`` (whose goals
+            are all imagined from the first view on that schedule; not with chaining).
         device: where the networks run.
 
     Attributes:
@@ -159,6 +167,12 @@ class HierarchicalPolicy(Policy):
         self.chain_goals = bool(chain_goals)
         if self.chain_goals and goal_generator is None:
             raise ValueError("chain_goals needs a goal generator (perfect goals need no chain)")
+        self.from_start = bool(getattr(getattr(goal_generator, "config", None), "from_start", 0))
+        if self.chain_goals and self.from_start:
+            raise ValueError(
+                "this goal generator was trained with from_start: it imagines every goal from "
+                "the first view, on the chained schedule already; leave chain_goals off"
+            )
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
@@ -195,6 +209,7 @@ class HierarchicalPolicy(Policy):
         self.subgoal = None
         self._goal_tensor = None
         self._goal_index = 0  # the human frame the chained goal stands for
+        self._start_view = None  # the first head image (the from_start generator's s_0)
 
     def _human_frames(self, centre: int, context: int) -> np.ndarray:
         idx = np.clip(np.arange(centre - context, centre + context + 1), 0, len(self.human) - 1)
@@ -223,13 +238,18 @@ class HierarchicalPolicy(Policy):
         self.human_index = min(last, int(round(self.steps * self.human_rate)))
         head = _resize(np.asarray(observation["pixels"]["head"])[None], self.image_size)
         robot_t = self._tensor(head)
-        if self.chain_goals and self._perfect is None:
+        if (self.chain_goals or self.from_start) and self._perfect is None:
             due = self.human_index >= self._goal_index and self._goal_index < last
             if self._goal_tensor is None or due:
-                anchor = robot_t if self._goal_tensor is None else self._goal_tensor
-                start = self._goal_index
-                self._goal_index = min(last, start + self.goal_generator.config.k)
-                self._goal_tensor = self._imagine(start, anchor, self._goal_index)
+                if self._goal_tensor is None:
+                    self._start_view = robot_t
+                if self.from_start:
+                    now, view = 0, self._start_view
+                else:
+                    now = self._goal_index
+                    view = robot_t if self._goal_tensor is None else self._goal_tensor
+                self._goal_index = min(last, self._goal_index + self.goal_generator.config.k)
+                self._goal_tensor = self._imagine(now, view, self._goal_index)
                 self.subgoal = to_images(self._goal_tensor[0])[0]
         elif self._goal_tensor is None or self.steps % self.replan_every == 0:
             if self._perfect is not None:

@@ -207,6 +207,8 @@ def test_bad_fields_are_refused():
         GoalGeneratorConfig(dropout=1.0)
     with pytest.raises(ValueError, match="batch_size"):
         GoalGeneratorConfig(batch_size=0)
+    with pytest.raises(ValueError, match="unroll must be a positive integer, got 0"):
+        GoalGeneratorConfig(unroll=0)
     with pytest.raises(TypeError, match="GoalGeneratorConfig"):
         GoalGenerator({"image_size": 32})
 
@@ -282,6 +284,77 @@ def test_a_residual_generator_starts_near_copying_the_current_view():
     for p in plain.generator.parameters():
         torch.nn.init.zeros_(p)
     assert not torch.equal(plain.generate(x), robot_t)
+
+
+# ------------------------------------------------------------ chains of goals (unroll)
+def test_an_unrolled_sample_carries_the_chain_of_recorded_steps(path):
+    from baxter_imitate.data.loaders import GoalGeneratorDataset
+
+    one = GoalGeneratorDataset(path, "val", k=5, human_context=1, augment=False)
+    chain = GoalGeneratorDataset(path, "val", k=5, human_context=1, augment=False, unroll=3)
+    assert len(chain) == 200 - 15 and len(one) == 200 - 5
+    assert "chain_robot" not in one[0]
+    t = 40
+    item = chain[t]
+    assert item["chain_human"].shape == (4, 9, SIZE, SIZE)
+    assert item["chain_robot"].shape == (4, 3, SIZE, SIZE)
+    assert item["chain_agent_pos"].shape == item["chain_action"].shape == (4, 16)
+    for key in ("input", "target", "robot_t", "agent_pos_t", "action_tk"):
+        assert torch.equal(item[key], one[t][key])  # step 0 is the one-goal sample
+    for j in range(4):
+        step = one[t + 5 * j]
+        assert torch.equal(item["chain_human"][j], step["human_t"])
+        assert torch.equal(item["chain_robot"][j], step["robot_t"])
+        assert torch.equal(item["chain_agent_pos"][j], step["agent_pos_t"])
+    assert torch.equal(item["chain_action"][3], one[t + 10]["action_tk"])
+    with pytest.raises(ValueError, match="unroll must be at least 1"):
+        GoalGeneratorDataset(path, "val", k=5, unroll=0)
+
+
+@pytest.mark.parametrize("loss", ["l1", "gan+l1"])
+def test_an_unrolled_generator_imagines_each_goal_from_its_last(path, loss):
+    torch.manual_seed(0)
+    model = GoalGenerator(tiny(image_size=SIZE, k=5, loss=loss, unroll=2, residual=True))
+    data = model.make_dataset(path, "train")
+    assert len(data) == 200 - 10
+    batch = next(iter(DataLoader(data, batch_size=4)))
+    with torch.no_grad():
+        first, second = model._chain(batch)
+    assert torch.equal(second["input"][:, 3:6], first["fake"])  # s of link 2 = goal 1
+    assert torch.equal(second["input"][:, :3], batch["human_tk"])
+    assert torch.equal(second["target"], batch["chain_robot"][:, 2])
+    val = model.val_step(batch)
+    if loss == "l1":  # the objective is the chain's mean; l1 is the first goal's
+        assert val["loss"] == pytest.approx((val["l1"] + val["chain_l1"]) / 2, rel=1e-5)
+    optimizers = model.configure_optimizers()
+    start = model.train_step(batch, optimizers)
+    assert {"loss", "l1", "chain_l1"} <= set(start) and np.isfinite(start["loss"])
+    for _ in range(20):
+        end = model.train_step(batch, optimizers)
+    assert end["chain_l1"] < start["chain_l1"]
+
+
+def test_a_from_start_sample_imagines_from_the_first_frames(path):
+    from baxter_imitate.data.loaders import GoalGeneratorDataset
+
+    now = GoalGeneratorDataset(path, "val", k=5, human_context=1, augment=False)
+    start = GoalGeneratorDataset(path, "val", k=5, human_context=1, augment=False,
+                                 from_start=True)  # fmt: skip
+    assert len(start) == len(now)
+    t = 60
+    item, first = start[t], now[0]
+    n = 9  # channels of a human window of context 1
+    assert torch.equal(item["input"][:n], first["human_t"])  # h_0
+    assert torch.equal(item["input"][n : n + 3], first["robot_t"])  # s_0
+    assert torch.equal(item["input"][n + 3 :], now[t]["human_tk"])  # h_{t+k}
+    for key in ("target", "robot_t", "agent_pos_t", "action_tk", "human_t"):
+        assert torch.equal(item[key], now[t][key])  # the reader still reads from step t
+    model = GoalGenerator(tiny(image_size=SIZE, k=5, human_context=1, loss="l1",
+                               from_start=True, residual=True))  # fmt: skip
+    batch = next(iter(DataLoader(model.make_dataset(path, "train"), batch_size=2)))
+    assert np.isfinite(model.train_step(batch, model.configure_optimizers())["loss"])
+    with pytest.raises(ValueError, match="from_start goals .* not chained: set unroll=1"):
+        tiny(from_start=True, unroll=2)
 
 
 # ------------------------------------------------------- the goal reader (inverse_weight)

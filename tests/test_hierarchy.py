@@ -11,6 +11,7 @@ from baxter_imitate.policies.hierarchy import HierarchicalPolicy
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
 
 import baxter_imitate
+from baxter_imitate.data.loaders import to_array
 from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.rollout import run_episode
 from baxter_imitate.learning.checkpoint import save_checkpoint
@@ -141,3 +142,34 @@ def test_chained_goals_are_imagined_from_the_last_goal_once_every_k_frames():
         assert torch.equal(after[:, 3:6], generate(before))
     with pytest.raises(ValueError, match="chain_goals needs a goal generator"):
         HierarchicalPolicy(None, inv, chain_goals=True)
+
+
+def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+    gg, inv = _models()
+    gg = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "from_start": True}))
+    calls = []
+    generate = gg.generate
+
+    def spy(inputs):
+        calls.append(inputs.clone())
+        return generate(inputs)
+
+    gg.generate = spy
+    policy = HierarchicalPolicy(gg, inv, task="pour")
+    obs, info = env.reset(seed=4)
+    first = torch.from_numpy(to_array(np.asarray(obs["pixels"]["head"])[None]))
+    policy.reset(info["human_demo"], obs)
+    for _ in range(30):
+        obs, *_ = env.step(policy.act(obs))
+    env.close()
+    k = gg.config.k  # on the chained schedule: one goal every k dataset steps
+    assert len(calls) == 1 + int(round(29 * 200 / 145)) // k
+    human_0 = torch.from_numpy(to_array(policy.human[[0]]))
+    for n, inputs in enumerate(calls):
+        assert torch.equal(inputs[0, :3], human_0)  # h_0
+        assert torch.equal(inputs[0, 3:6], first)  # s_0: the first head image, every time
+        ahead = torch.from_numpy(to_array(policy.human[[min(199, (n + 1) * k)]]))
+        assert torch.equal(inputs[0, 6:9], ahead)  # h_{nk}
+    with pytest.raises(ValueError, match="trained with from_start.*leave chain_goals off"):
+        HierarchicalPolicy(gg, inv, chain_goals=True)

@@ -4,9 +4,11 @@ Three datasets, one per model family of the paper, each indexing every ``(demo, 
 split whose targets exist (``t + k <= 199``):
 
 * :class:`GoalGeneratorDataset`: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``, ``k = 10``; optionally
-  ``human_context`` extra human frames on each side of ``h_t`` and ``h_{t+k}``. Jitter as
-  in the paper (pix2pix): every image is resized to ``round(S * 140 / 128)`` and the same
-  random ``S x S`` crop is taken from all images of a sample.
+  ``human_context`` extra human frames on each side of ``h_t`` and ``h_{t+k}``, and
+  ``unroll`` steps of ``k`` a sample spans (the generator's training on chains of its own
+  goals). Jitter as in the paper (pix2pix): every image is resized to
+  ``round(S * 140 / 128)`` and the same random ``S x S`` crop is taken from all images of a
+  sample.
 * :class:`InverseModelDataset`: ``(s_t, s_{t+k}) -> r_{t+k}``, ``k = 1``; a random crop of
   85 % of the side (the same for both images).
 * :class:`EndToEndDataset`: human frames ``h_{t-c} .. h_{t+c}`` and ``s_t`` -> ``r_{t+1}``;
@@ -244,6 +246,12 @@ class GoalGeneratorDataset(_PairedDataset):
     (the action label ``a_{t+k}`` that reaches the goal: the inverse model's target, which
     the goal generator's ``inverse_weight`` term uses), ``demo``, ``t``.
 
+    With ``unroll = u > 1`` a sample also carries the ``u + 1`` steps ``t, t+k, .., t+uk``
+    of a chain of goals (the generator's ``unroll`` training, which feeds its own goal back
+    as the next step's ``s``): ``chain_human`` ``(u+1, 3(2c+1), S, S)``, ``chain_robot``
+    ``(u+1, 3, S, S)``, ``chain_agent_pos`` and ``chain_action`` ``(u+1, 16)``; its samples
+    then start at ``t = 0 .. n_steps - uk - 1``.
+
     Args:
         path: the dataset file.
         split: ``"train"``, ``"val"`` or ``"test"``.
@@ -253,6 +261,10 @@ class GoalGeneratorDataset(_PairedDataset):
         augment: jitter (resize to 140/128 of the side, the same random crop back for every
             image of the sample); default on for ``train`` only.
         with_gripper: 16-value vectors (with the gripper entries) rather than 14.
+        unroll: steps of ``k`` each sample spans (1: one goal; ``u``: the ``chain_*`` items).
+        from_start: ``input`` is ``cat(h_0, s_0, h_{t+k})``, the demo's first human and
+            robot frames in place of ``h_t`` and ``s_t`` (a generator that imagines every
+            goal from the first view); ``robot_t`` and ``agent_pos_t`` stay step ``t``'s.
 
     """
 
@@ -264,10 +276,19 @@ class GoalGeneratorDataset(_PairedDataset):
         human_context: int = 0,
         augment: bool | None = None,
         with_gripper: bool = True,
+        unroll: int = 1,
+        from_start: bool = False,
     ) -> None:
         if human_context < 0:
             raise ValueError(f"human_context must be >= 0, got {human_context}")
-        self.horizon = int(k)
+        if unroll < 1:
+            raise ValueError(f"unroll must be at least 1, got {unroll}")
+        if from_start and unroll > 1:
+            raise ValueError("from_start goals are not chained: use unroll=1 with from_start")
+        self.from_start = bool(from_start)
+        self.k = int(k)
+        self.unroll = int(unroll)
+        self.horizon = self.k * self.unroll
         self.human_context = int(human_context)
         super().__init__(path, split, augment, with_gripper)
 
@@ -277,30 +298,44 @@ class GoalGeneratorDataset(_PairedDataset):
         return 3 * (2 * (2 * self.human_context + 1) + 1)
 
     def _sample(self, d: _Demo, demo: int, t: int) -> dict:
-        k, c = self.horizon, self.human_context
-        h_idx = np.concatenate([self._window(t, c), self._window(t + k, c)])
+        k, c, u = self.k, self.human_context, self.unroll
+        steps = [t + j * k for j in range(u + 1)]
+        start = [0] if self.from_start else []  # h_0 and s_0 come after the steps' frames
+        h_idx = np.concatenate([self._window(step, c) for step in steps + start])
         human = _frames(d.human, h_idx)
-        robot = _frames(d.robot, [t, t + k])
+        robot = _frames(d.robot, steps + start)
         images = np.concatenate([human, robot])
         if self.augment:
             images = self._jitter(images)
-        n = 2 * c + 1
+        n = 3 * (2 * c + 1)  # channels of one human window
         x = to_array(images)
-        human_t, human_tk = x[: 3 * n], x[3 * n : 6 * n]
-        robot_t, robot_tk = x[6 * n : 6 * n + 3], x[6 * n + 3 :]
-        return {
+        frames = len(steps) + len(start)
+        human_all = x[: n * frames].reshape(frames, n, *x.shape[1:])
+        robot_all = x[n * frames :].reshape(frames, 3, *x.shape[1:])
+        chain_human, chain_robot = human_all[: u + 1], robot_all[: u + 1]
+        human_t, human_tk, robot_t = chain_human[0], chain_human[1], chain_robot[0]
+        # the generator's view of "now": the first frames for from_start, else step t's
+        human_in, robot_in = (human_all[-1], robot_all[-1]) if start else (human_t, robot_t)
+        item = {
             **_tensors(
                 human_t=human_t,
                 human_tk=human_tk,
                 robot_t=robot_t,
-                input=np.concatenate([human_t, robot_t, human_tk]),
-                target=robot_tk,
+                input=np.concatenate([human_in, robot_in, human_tk]),
+                target=chain_robot[1],
             ),
             "agent_pos_t": self._agent_pos(d, t),
             "action_tk": self._action(d, t + k),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),
         }
+        if u > 1:
+            item.update(
+                _tensors(chain_human=chain_human, chain_robot=chain_robot),
+                chain_agent_pos=torch.stack([self._agent_pos(d, step) for step in steps]),
+                chain_action=torch.stack([self._action(d, step) for step in steps]),
+            )
+        return item
 
 
 class UnpairedImageDataset(_PairedDataset):
