@@ -14,7 +14,12 @@ copy of ``s_t`` scores well and moves nothing). With ``--inverse-model CKPT`` ev
 also gets the joint RMSE (degrees, mean over test demos, as Table 2) of that inverse
 model's actions read from ``(s_t, imagined s_{t+k})`` against the labels ``a_{t+k}``, and
 a "true s_{t+k} (perfect goals)" row: a goal generator is of use to the hierarchy only if
-its row beats "copy s_t" there.
+its row beats "copy s_t" there. It also gets the same RMSE over *chains* of goals
+(``chain_rmse_deg``): for each test demo, every goal ``k, 2k, ..`` is imagined from the first
+view on, each from the generator's own previous goal (the hierarchy's ``chain_goals``), or
+from the first frames for a ``from_start`` generator, and read from the recorded current
+frame and joints: what chained goals give the inverse model if the robot kept to the demo.
+In that column "copy s_t" holds the first view and "true" is the demo's own frames.
 
     python benchmarks/goal_generator.py --data data/pour.h5 --checkpoint runs/gg/best.pt \
         --inverse-model runs/inv/best.pt
@@ -64,14 +69,25 @@ def image_metrics(pred: np.ndarray, true: np.ndarray) -> dict:
     }
 
 
-def score(data, split: str, predict, k: int, context: int, limit: int | None, reader=None):
+def score(
+    data,
+    split: str,
+    predict,
+    k: int,
+    context: int,
+    limit: int | None,
+    reader=None,
+    from_start: bool = False,
+):
     """Mean metrics of ``predict(batch) -> (N, 3, S, S)`` over a split's samples.
 
     With ``reader`` (an inverse model of the same ``k``) also ``goal_rmse_deg``: the joint
     RMSE of its actions on ``(s_t, imagined goal)`` against ``a_{t+k}``, per demo, then
-    the mean over demos.
+    the mean over demos. ``from_start``: batches carry a ``from_start`` generator's input.
     """
-    dataset = GoalGeneratorDataset(data, split, k=k, human_context=context, augment=False)
+    dataset = GoalGeneratorDataset(
+        data, split, k=k, human_context=context, augment=False, from_start=from_start
+    )
     rows, seen, squared = [], 0, {}
     for batch in DataLoader(dataset, batch_size=64):
         with torch.no_grad():
@@ -100,6 +116,48 @@ def score(data, split: str, predict, k: int, context: int, limit: int | None, re
     return out
 
 
+def chain_score(data, split: str, imagine, k: int, context: int, reader) -> float:
+    """The reader's joint RMSE (deg, mean over demos) over each demo's chain of goals.
+
+    ``imagine(item, j, previous) -> (1, 3, S, S)`` is goal ``j + 1`` (human frame
+    ``(j + 1) k``) of a :class:`GoalGeneratorDataset` item of the whole chain, given the goal
+    before it (``previous``: the first view for ``j = 0``); the reader acts on it from the
+    recorded frame and joints of step ``jk`` against the label ``a_{(j+1)k}``.
+    """
+    with ds.open_dataset(data) as f:
+        links = (int(f.attrs["n_steps"]) - 1) // k
+    dataset = GoalGeneratorDataset(
+        data, split, k=k, human_context=context, augment=False, unroll=links
+    )
+    per_demo = []
+    for i in np.flatnonzero(dataset.index[:, 1] == 0):  # each demo's chain from its first view
+        item = dataset[int(i)]
+        goal, squared = item["chain_robot"][0:1], []
+        with torch.no_grad():
+            for j in range(links):
+                goal = imagine(item, j, goal)
+                actions = reader.predict(
+                    item["chain_robot"][j : j + 1], goal, item["chain_agent_pos"][j : j + 1]
+                )
+                squared.append(((actions[0, :14] - item["chain_action"][j + 1, :14]) ** 2).numpy())
+        per_demo.append(np.sqrt(np.mean(squared)))
+    return float(np.rad2deg(np.mean(per_demo)))
+
+
+def _model_chain(model):
+    """:func:`chain_score`'s ``imagine`` for a generator: chained, or from the first frames."""
+    from_start = getattr(model.config, "from_start", False)
+
+    def imagine(item, j, previous):
+        human = item["chain_human"]
+        now, view = (
+            (human[0:1], item["chain_robot"][0:1]) if from_start else (human[j : j + 1], previous)
+        )
+        return model.generate(torch.cat([now, view, human[j + 1 : j + 2]], 1))
+
+    return imagine
+
+
 def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None) -> dict:
     """Table 1's row of one goal-generator checkpoint, pix2pix's or a CycleGAN's.
 
@@ -110,14 +168,29 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
     model = goal_generator_of(ckpt)
     cfg = model.config
     row = score(
-        data, split, lambda b: model.generate(b["input"]), cfg.k, cfg.human_context, limit, reader
+        data,
+        split,
+        lambda b: model.generate(b["input"]),
+        cfg.k,
+        cfg.human_context,
+        limit,
+        reader,
+        from_start=getattr(cfg, "from_start", False),
     )
+    if reader is not None:
+        row["chain_rmse_deg"] = chain_score(
+            data, split, _model_chain(model), cfg.k, cfg.human_context, reader
+        )
     if isinstance(model, CycleGAN):
         method, paper = "CycleGAN (unpaired)", PAPER["cyclegan"]
     else:
         method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
         if cfg.inverse_weight:
             method += f", + {cfg.inverse_weight:g} x inverse-model loss"
+        if cfg.unroll > 1:
+            method += f", unrolled over {cfg.unroll} goals"
+        if cfg.from_start:
+            method += ", goals from the first view"
         # the paper's figures stand beside its own losses only, not beside our departures
         paper = None if cfg.residual or cfg.inverse_weight else PAPER.get(cfg.loss)
     trained_on = set(str(ckpt.dataset.get("task", "")).split("+")) - {""}
@@ -149,8 +222,15 @@ def table1_rows(
     rows = []
     if reader is not None:
         true = score(data, split, lambda b: b["target"], k, context, limit, reader)
+        true["chain_rmse_deg"] = chain_score(
+            data, split, lambda item, j, _: item["chain_robot"][j + 1 : j + 2], k, context, reader
+        )
         rows.append({"method": "true s_t+k (perfect goals)", "paper": None, **true})
     floor = score(data, split, lambda b: b["robot_t"], k, context, limit, reader)
+    if reader is not None:  # chained copies: the first view throughout
+        floor["chain_rmse_deg"] = chain_score(
+            data, split, lambda item, j, previous: previous, k, context, reader
+        )
     rows.append({"method": "copy s_t (floor)", "paper": None, **floor})
     return rows + [checkpoint_row(data, split, path, limit, reader) for path in checkpoints]
 
@@ -161,11 +241,12 @@ def table1_markdown(rows: list[dict]) -> str:
     read = any("goal_rmse_deg" in r for r in rows)
     if read:
         columns.append("inverse model's joint RMSE deg with these goals")
+        columns.append("the same, goals chained from the first view")
     columns.append("paper (L2, L1, PSNR, SSIM)")
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     for r in rows:
         paper = ", ".join(f"{v:g}" for v in r["paper"]) if r.get("paper") else "-"
-        goal = f" {r['goal_rmse_deg']:.2f} |" if read else ""
+        goal = f" {r['goal_rmse_deg']:.2f} | {r['chain_rmse_deg']:.2f} |" if read else ""
         lines.append(f"| {r['method']} | {r['l1']:.2f} | {r['l2']:.2f} | {r['psnr']:.2f} | "
                      f"{r['ssim']:.3f} | {r['samples']} |{goal} {paper} |")  # fmt: skip
     return "\n".join(lines)

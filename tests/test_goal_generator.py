@@ -441,7 +441,14 @@ def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(pat
         pred = reader.predict(batch["robot_t"], batch["robot_tk"], batch["agent_pos_t"])
     rmse = torch.sqrt(torch.mean((pred[:, :14] - batch["target"][:, :14]) ** 2))
     assert rows[0]["goal_rmse_deg"] == pytest.approx(np.rad2deg(float(rmse)), rel=1e-4)
+    # over chains, true goals are the same reads at t = 0, k, 2k, ..: the samples of t % k == 0
+    links = slice(0, 39 * 5, 5)  # 200 steps: goals at 5 .. 195, read from steps 0 .. 190
+    chain = torch.sqrt(torch.mean((pred[links, :14] - batch["target"][links, :14]) ** 2))
+    assert rows[0]["chain_rmse_deg"] == pytest.approx(np.rad2deg(float(chain)), rel=1e-4)
+    assert all(np.isfinite(r["chain_rmse_deg"]) for r in rows)
+    assert rows[1]["chain_rmse_deg"] != rows[1]["goal_rmse_deg"]  # the copies hold view 0
     assert "joint RMSE deg with these goals" in bench.table1_markdown(rows)
+    assert "goals chained from the first view" in bench.table1_markdown(rows)
     assert "joint RMSE" not in bench.table1_markdown(bench.table1_rows(path, [gg / "best.pt"]))
     with pytest.raises(ValueError, match="k=5 steps ahead.*k=3 ahead.*trained with k=3"):
         bench.load_goal_reader(reader_path, 3, SIZE)
