@@ -123,6 +123,11 @@ class HierarchicalPolicy(Policy):
             one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
             then unused, as it is for a generator trained with ``from_start`` (whose goals
             are all imagined from the first view on that schedule; not with chaining).
+        gripper_threshold: send each gripper command as 0 (close) or 1 (open), open when
+            the inverse model's probability of "open" is above it, as the dataset's
+            commands are (the env's gripper servo takes a value in between as a partial
+            opening, which loosens a held object); ``None`` sends the probability itself
+            (the behaviour before this option, and the figures measured before it).
         device: where the networks run.
 
     Attributes:
@@ -142,10 +147,17 @@ class HierarchicalPolicy(Policy):
         replan_every: int = 1,
         step_fraction: float | None = None,
         chain_goals: bool = False,
+        gripper_threshold: float | None = 0.5,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
             raise ValueError(f"replan_every must be at least 1, got {replan_every}")
+        if gripper_threshold is not None and not 0.0 < float(gripper_threshold) < 1.0:
+            raise ValueError(
+                f"gripper_threshold must be in (0, 1) or None (send the probability), got "
+                f"{gripper_threshold}"
+            )
+        self.gripper_threshold = None if gripper_threshold is None else float(gripper_threshold)
         if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:
             raise ValueError(f"step_fraction must be in (0, 2], got {step_fraction}")
         self.device = torch.device(device)
@@ -267,5 +279,7 @@ class HierarchicalPolicy(Policy):
         # human_rate of them: command the part of the way one step should go
         joints = state[0, :14].numpy()
         action[:14] = joints + self.step_fraction * (action[:14] - joints)
+        if self.gripper_threshold is not None:
+            action[14:] = (action[14:] > self.gripper_threshold).astype(np.float32)
         self.steps += 1
         return action

@@ -173,3 +173,21 @@ def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
         assert torch.equal(inputs[0, 6:9], ahead)  # h_{nk}
     with pytest.raises(ValueError, match="trained with from_start.*leave chain_goals off"):
         HierarchicalPolicy(gg, inv, chain_goals=True)
+
+
+def test_gripper_commands_are_sent_as_the_datasets_zero_or_one():
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    gg, inv = _models()
+    obs, info = env.reset(seed=5)
+    sent = {}
+    for threshold in (0.5, None):
+        policy = HierarchicalPolicy(gg, inv, task="place", gripper_threshold=threshold)
+        policy.reset(info["human_demo"], obs)
+        sent[threshold] = policy.act(obs)
+    env.close()
+    probability = sent[None][14:]
+    assert np.all((probability > 0) & (probability < 1))  # an untrained model: in between
+    np.testing.assert_array_equal(sent[0.5][14:], (probability > 0.5).astype(np.float32))
+    np.testing.assert_array_equal(sent[0.5][:14], sent[None][:14])
+    with pytest.raises(ValueError, match="gripper_threshold must be in \\(0, 1\\) or None"):
+        HierarchicalPolicy(gg, inv, gripper_threshold=1.0)
