@@ -452,3 +452,30 @@ def test_table1_scores_goals_by_the_actions_an_inverse_model_reads_from_them(pat
     assert "joint RMSE" not in bench.table1_markdown(bench.table1_rows(path, [gg / "best.pt"]))
     with pytest.raises(ValueError, match="k=5 steps ahead.*k=3 ahead.*trained with k=3"):
         bench.load_goal_reader(reader_path, 3, SIZE)
+
+
+def test_table1_scores_a_from_start_generator_on_its_own_inputs(path, tmp_path):
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    reader_path = _reader_checkpoint(tmp_path, path)
+    gg = tmp_path / "gg_start"
+    train(GoalGenerator, tiny(image_size=SIZE, k=5, loss="l1", epochs=1, from_start=True),
+          TrainOptions(data=path, out=gg, threads=1, steps_per_epoch=2, val_batches=1,
+                       progress=False, log=None))  # fmt: skip
+    bench = load_benchmark("goal_generator")
+    calls = []
+    generate = GoalGenerator.generate
+
+    def spy(self, inputs):
+        calls.append(inputs)
+        return generate(self, inputs)
+
+    GoalGenerator.generate = spy
+    try:
+        row = bench.table1_rows(path, [gg / "best.pt"], "test", 20, reader_path)[-1]
+    finally:
+        GoalGenerator.generate = generate
+    assert row["method"] == "goal generator, l1, goals from the first view"
+    assert np.isfinite(row["goal_rmse_deg"]) and np.isfinite(row["chain_rmse_deg"])
+    first_view = calls[0][0, 3:6]  # every input, sampled or chained, holds the first view
+    assert all(torch.equal(c[i, 3:6], first_view) for c in calls for i in range(len(c)))
