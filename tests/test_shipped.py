@@ -52,6 +52,20 @@ def test_the_recorded_command_retrains_the_same_weights(run, tmp_path):
     assert all(torch.equal(a[k], b.model[k]) for k in a)
 
 
+def test_a_fine_tuned_run_records_the_checkpoint_it_started_from(run, tmp_path):
+    out = tmp_path / "tuned"
+    data = json.loads((run / "run.json").read_text())["dataset"]["path"]
+    args = ["train", "inverse-model", "--data", str(data), "--out", str(out), "--epochs", "1",
+            "--image-size", str(SIZE), "--threads", "1", "--steps-per-epoch", "2",
+            "--no-progress", "--init", str(run / "best.pt"), *TINY]  # fmt: skip
+    assert main(args) == 0
+    (entry,) = shipped.export_set([out], tmp_path / "set")["files"]
+    assert f"--init {run / 'best.pt'}" in entry["train_command"]
+    assert entry["init"]["sha256"] == file_sha256(run / "best.pt")
+    (plain,) = shipped.export_set([run], tmp_path / "plain")["files"]
+    assert "--init" not in plain["train_command"] and "init" not in plain
+
+
 def test_shipped_names_expand_to_the_files_of_the_set(run, tmp_path, monkeypatch):
     shipped.export_set([run], tmp_path / "weights" / "tiny-set")
     monkeypatch.setattr(shipped, "weights_root", lambda: tmp_path / "weights")

@@ -74,7 +74,9 @@ def train_command(run_config: dict) -> str:
     """The ``baxter-imitate train`` command line that reproduces a run (from its run.json).
 
     Fields that differ from the run's preset become ``--set key=value``; the preset is the
-    one (``cpu`` or ``paper``) the configuration differs least from.
+    one (``cpu`` or ``paper``) the configuration differs least from. A run started from
+    another checkpoint gets its ``--init`` (the path it had; the manifest entry records
+    that checkpoint's sha256 beside it).
     """
     from baxter_imitate.policies import TRAINABLE, trainable
 
@@ -102,6 +104,8 @@ def train_command(run_config: dict) -> str:
         words += ["--threads", str(run_config["threads"])]
     if run_config.get("steps_per_epoch"):
         words += ["--steps-per-epoch", str(run_config["steps_per_epoch"])]
+    if run_config.get("init"):
+        words += ["--init", str(run_config["init"]["path"])]
     for key, value in sorted(differences(chosen).items()):
         text = json.dumps(value) if isinstance(value, list | bool) else str(value)
         words += ["--set", f"{key}={text.replace(' ', '')}"]
@@ -137,6 +141,8 @@ def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
             "dataset": ckpt.dataset,
             "versions": ckpt.versions,
         })  # fmt: skip
+        if run_config.get("init"):  # the checkpoint it started from (not shipped)
+            files[-1]["init"] = run_config["init"]
     total = sum(f["bytes"] for f in files)
     if total > max_megabytes * 1e6:
         for f in files:
