@@ -179,7 +179,8 @@ class HierarchicalPolicy(Policy):
         self.chain_goals = bool(chain_goals)
         if self.chain_goals and goal_generator is None:
             raise ValueError("chain_goals needs a goal generator (perfect goals need no chain)")
-        self.from_start = bool(getattr(getattr(goal_generator, "config", None), "from_start", 0))
+        config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
+        self.from_start = bool(getattr(config, "from_start", False))
         if self.chain_goals and self.from_start:
             raise ValueError(
                 "this goal generator was trained with from_start: it imagines every goal from "

@@ -117,17 +117,22 @@ def test_demo_writes_the_three_panel_video_of_a_checkpointed_policy(tmp_path, ca
     assert "step_fraction must be in (0, 2]" in capsys.readouterr().err
 
 
-def test_chained_goals_are_imagined_from_the_last_goal_once_every_k_frames():
-    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
-    gg, inv = _models()
-    calls = []
-    generate = gg.generate
+def _record_generate(gg):
+    """Wrap ``gg.generate`` to record every input: (the list of inputs, the unwrapped one)."""
+    calls, generate = [], gg.generate
 
     def spy(inputs):
         calls.append(inputs.clone())
         return generate(inputs)
 
     gg.generate = spy
+    return calls, generate
+
+
+def test_chained_goals_are_imagined_from_the_last_goal_once_every_k_frames():
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+    gg, inv = _models()
+    calls, generate = _record_generate(gg)
     policy = HierarchicalPolicy(gg, inv, task="pour", chain_goals=True)
     obs, info = env.reset(seed=4)
     policy.reset(info["human_demo"], obs)
@@ -148,14 +153,7 @@ def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
     gg, inv = _models()
     gg = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "from_start": True}))
-    calls = []
-    generate = gg.generate
-
-    def spy(inputs):
-        calls.append(inputs.clone())
-        return generate(inputs)
-
-    gg.generate = spy
+    calls, _ = _record_generate(gg)
     policy = HierarchicalPolicy(gg, inv, task="pour")
     obs, info = env.reset(seed=4)
     first = torch.from_numpy(to_array(np.asarray(obs["pixels"]["head"])[None]))
