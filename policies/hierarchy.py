@@ -254,9 +254,9 @@ class HierarchicalPolicy(Policy):
         if (self.chain_goals or self.from_start) and self._perfect is None:
             due = self.human_index >= self._goal_index and self._goal_index < last
             if self._goal_tensor is None or due:
-                if self._goal_tensor is None:
-                    self._start_view = robot_t
                 if self.from_start:
+                    if self._start_view is None:
+                        self._start_view = robot_t
                     now, view = 0, self._start_view
                 else:
                     now = self._goal_index

@@ -111,8 +111,9 @@ class InverseModelConfig:
             gripper's state (a command to open while ``agent_pos_t`` shows it closed, or
             the reverse; open is an opening above :data:`GRIPPER_OPEN`), relative to the
             others (our departure: a placing demo has one release, about 10 of its 190
-            samples; at weight 1 the model learns "keep the gripper as it is" and never
-            lets go, even with perfect goals).
+            samples, and at weight 1 the model mostly learns "keep the gripper as it is").
+            Measured on placing (README, "Where it stands"): weights 4 and 20 made it open
+            early, not drop more; the measured models keep 1.
         lr: Adam learning rate.
         weight_decay: Adam weight decay.
         batch_size: samples per batch (the trainer reads it).
@@ -482,8 +483,7 @@ class InverseModel(TrainableModel):
         grip_target = target[:, N_JOINTS:].clamp(0, 1)
         weight = None
         if self.config.gripper_change_weight != 1:
-            is_open = (agent_pos[:, N_JOINTS:] > GRIPPER_OPEN).to(grip_target.dtype)
-            change = (grip_target > 0.5).to(grip_target.dtype) != is_open
+            change = (grip_target > 0.5) != (agent_pos[:, N_JOINTS:] > GRIPPER_OPEN)
             weight = 1 + (self.config.gripper_change_weight - 1) * change.to(grip_target.dtype)
         grip_loss = F.binary_cross_entropy_with_logits(logits, grip_target, weight=weight)
         loss = joint_loss + self.config.gripper_weight * grip_loss
