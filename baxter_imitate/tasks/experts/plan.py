@@ -34,6 +34,9 @@ POUR_BACKSET = 0.02  # m: the tilted mouth stops this far short of the target's 
 PLACE_RELEASE_CLEARANCE = 0.025  # m: the object's underside above the box rim at release
 PLACE_HAND_CLEARANCE = 0.055  # m: the grasp point at least this far above the rim at release
 RETREAT_LIFT = 0.08  # m: the empty hand lifts this far after releasing
+# s: the place plan holds the object at the release pose until this plan time and has let
+# go right after it (its "open" segment starts here)
+PLACE_RELEASE_TIME = 6.5
 
 
 @dataclasses.dataclass(frozen=True)
@@ -151,12 +154,21 @@ def place_plan(config: TaskConfig, start_pos, start_quat, target_pos) -> list[Ke
         _kf(0.0, start_pos, q0),
         _kf(1.5, lifted, q0),
         _kf(4.5, over, q0),
-        _kf(6.0, release, q0),
-        _kf(6.5, release, q0),
-        _kf(7.0, release, q0, grip="open"),
-        _kf(8.5, retreat, q0, grip="open"),
-        _kf(9.5, retreat, q0, grip="open"),
+        _kf(PLACE_RELEASE_TIME - 0.5, release, q0),
+        _kf(PLACE_RELEASE_TIME, release, q0),
+        _kf(PLACE_RELEASE_TIME + 0.5, release, q0, grip="open"),
+        _kf(PLACE_RELEASE_TIME + 2.0, retreat, q0, grip="open"),
+        _kf(PLACE_RELEASE_TIME + 3.0, retreat, q0, grip="open"),
     ]
+
+
+def release_time(task: str) -> float | None:
+    """The plan time (s) after which the task's hand has let go (``None``: it never does).
+
+    The same for every configuration of the task, and for both actors; the person's video
+    shows it at the first frame whose ``human/time_warp`` is past it.
+    """
+    return PLACE_RELEASE_TIME if task == "place" else None
 
 
 def task_plan(config: TaskConfig, start_pos, start_quat, target_pos) -> list[Keyframe]:
