@@ -65,7 +65,7 @@ from torch.func import functional_call
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import _frames, _PairedDataset, to_array
 from baxter_imitate.learning.checkpoint import load_checkpoint
-from baxter_imitate.learning.model import TrainableModel, choose_preset
+from baxter_imitate.learning.model import AdamModel, choose_preset
 from baxter_imitate.policy import Policy
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
@@ -386,7 +386,7 @@ class TemporalAdaptationLoss(nn.Module):
 
 
 # ---------------------------------------------------------------------------- model
-class DAML(TrainableModel):
+class DAML(AdamModel):
     """DAML meta-learner: the policy ``theta`` and the adaptation loss ``phi`` (module doc).
 
     Buffers (checkpointed): ``target_mean``/``target_std`` (14: of ``a_{t+k}`` or, with
@@ -562,35 +562,21 @@ class DAML(TrainableModel):
         return loss, out
 
     # ------------------------------------------------------------------ contract
-    def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
-        """One Adam over ``theta`` and ``phi`` (DAML's lr 1e-3)."""
-        return {
-            "model": torch.optim.Adam(
-                self.parameters(), lr=self.config.lr, weight_decay=self.config.weight_decay
-            )
-        }
+    def losses(self, batch: dict, train: bool = True) -> tuple[torch.Tensor, dict]:
+        """A meta-batch: inner step(s) per demo, then the outer behaviour-cloning loss.
 
-    def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
-        """One meta-update: inner step(s) per demo, outer BC loss, second-order backward.
-
-        Returns ``loss`` (the outer loss), ``joint_rmse`` (radians, after adaptation),
-        ``gripper_mae`` and ``adapt_loss`` (the learned loss before the inner step).
+        One Adam over ``theta`` and ``phi`` (DAML's lr 1e-3) minimises it through the
+        second-order backward. Metrics: ``loss`` (the outer loss), ``joint_rmse`` (radians,
+        after adaptation), ``gripper_mae`` and ``adapt_loss`` (the learned loss before the
+        inner step). Outside training the adaptation is first order, as the policy does it,
+        and ``joint_rmse_unadapted`` gives the same steps under the unadapted ``theta`` (what
+        the inner step buys).
         """
-        opt = optimizers["model"]
-        loss, out = self._meta_batch(batch, create_graph=True)
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        return out
+        return self._meta_batch(batch, create_graph=train, unadapted=not train)
 
     def val_step(self, batch: dict) -> dict:
-        """The metrics after a test-time adaptation (first order, as the policy does it).
-
-        Adds ``joint_rmse_deg`` and ``joint_rmse_unadapted`` (the same steps under the
-        unadapted ``theta``: what the inner step buys).
-        """
-        with torch.no_grad():
-            _, out = self._meta_batch(batch, create_graph=False, unadapted=True)
+        """:meth:`losses`' metrics after a test-time adaptation, and ``joint_rmse_deg``."""
+        out = super().val_step(batch)
         out["joint_rmse_deg"] = math.degrees(out["joint_rmse"])
         return out
 

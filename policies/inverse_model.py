@@ -78,7 +78,7 @@ from torch import nn
 
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import InverseModelDataset
-from baxter_imitate.learning.model import TrainableModel, choose_preset
+from baxter_imitate.learning.model import AdamModel, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
 # gripper openings above this are open: a fully open hand reads 1.0, a hand closed on a
@@ -87,6 +87,51 @@ GRIPPER_OPEN = 0.9
 N_ACTION = 16
 STEMS = ("small", "resnet")
 STD_FLOOR = 1e-3  # radians: a joint that never moves is not blown up by its tiny std
+
+
+def check_trunk_config(config, positive: tuple[str, ...] = ()) -> None:
+    """Check (and normalise) the fields every config of a :class:`ResNetTrunk` model has.
+
+    Those are ``image_size``, ``crop`` (and its ``crop_size``), ``width``, ``blocks``,
+    ``stem``, ``head``, ``lr``, ``weight_decay``, ``batch_size``, ``epochs`` and
+    ``num_workers``; ``positive`` names more fields that must be positive integers. Turns
+    ``blocks`` and ``head`` into tuples (JSON round trips give lists), so the frozen
+    dataclass stays hashable and equal to itself.
+
+    Raises:
+        ValueError: naming the first invalid field and its value.
+
+    """
+    object.__setattr__(config, "blocks", tuple(config.blocks))
+    object.__setattr__(config, "head", tuple(config.head))
+    for name in ("image_size", *positive, "width", "batch_size", "epochs"):
+        value = getattr(config, name)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    workers = config.num_workers
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 0:
+        raise ValueError(f"num_workers must be an integer >= 0, got {workers!r}")
+    if not 0 < config.crop <= 1:
+        raise ValueError(f"crop must be a fraction in (0, 1], got {config.crop!r}")
+    if len(config.blocks) != 4 or any(
+        isinstance(b, bool) or not isinstance(b, int) or b < 1 for b in config.blocks
+    ):
+        raise ValueError(
+            f"blocks must be 4 positive integers (BasicBlocks per stage), got {config.blocks!r}"
+        )
+    if any(isinstance(h, bool) or not isinstance(h, int) or h < 1 for h in config.head):
+        raise ValueError(f"head must be positive layer sizes, got {config.head!r}")
+    if config.stem not in STEMS:
+        raise ValueError(f"stem must be one of {STEMS}, got {config.stem!r}")
+    if not config.lr > 0:
+        raise ValueError(f"lr must be > 0, got {config.lr!r}")
+    if not config.weight_decay >= 0:
+        raise ValueError(f"weight_decay must be >= 0, got {config.weight_decay!r}")
+    if config.crop_size < 8:
+        raise ValueError(
+            f"image_size {config.image_size} with crop {config.crop} gives "
+            f"{config.crop_size} px crops; the trunk needs at least 8 px"
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -141,43 +186,12 @@ class InverseModelConfig:
     num_workers: int = 1  # not a paper setting
 
     def __post_init__(self) -> None:
-        # JSON round trips turn tuples into lists; keep the dataclass hashable and equal.
-        object.__setattr__(self, "blocks", tuple(self.blocks))
-        object.__setattr__(self, "head", tuple(self.head))
-        for name in ("image_size", "k", "width", "batch_size", "epochs"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        if isinstance(self.num_workers, bool) or not isinstance(self.num_workers, int):
-            raise ValueError(f"num_workers must be an integer >= 0, got {self.num_workers!r}")
-        if self.num_workers < 0:
-            raise ValueError(f"num_workers must be an integer >= 0, got {self.num_workers!r}")
-        if not 0 < self.crop <= 1:
-            raise ValueError(f"crop must be a fraction in (0, 1], got {self.crop!r}")
-        if len(self.blocks) != 4 or any(
-            isinstance(b, bool) or not isinstance(b, int) or b < 1 for b in self.blocks
-        ):
-            raise ValueError(
-                f"blocks must be 4 positive integers (BasicBlocks per stage), got {self.blocks!r}"
-            )
-        if any(isinstance(h, bool) or not isinstance(h, int) or h < 1 for h in self.head):
-            raise ValueError(f"head must be positive layer sizes, got {self.head!r}")
-        if self.stem not in STEMS:
-            raise ValueError(f"stem must be one of {STEMS}, got {self.stem!r}")
+        check_trunk_config(self, positive=("k",))
         if not self.gripper_weight >= 0:
             raise ValueError(f"gripper_weight must be >= 0, got {self.gripper_weight!r}")
         if not self.gripper_change_weight > 0:
             raise ValueError(
                 f"gripper_change_weight must be > 0, got {self.gripper_change_weight!r}"
-            )
-        if not self.lr > 0:
-            raise ValueError(f"lr must be > 0, got {self.lr!r}")
-        if not self.weight_decay >= 0:
-            raise ValueError(f"weight_decay must be >= 0, got {self.weight_decay!r}")
-        if self.crop_size < 8:
-            raise ValueError(
-                f"image_size {self.image_size} with crop {self.crop} gives {self.crop_size} px "
-                "crops; the trunk needs at least 8 px"
             )
 
     @property
@@ -250,21 +264,27 @@ class ResNetTrunk(nn.Module):
         width: channels of the first stage.
         blocks: BasicBlocks per stage.
         stem: ``"small"`` or ``"resnet"`` (see :class:`InverseModelConfig`).
+        in_channels: channels of the input images (3; more for frames stacked on the
+            channel axis).
 
     """
 
-    def __init__(self, width: int, blocks: tuple[int, ...], stem: str = "small") -> None:
+    def __init__(
+        self, width: int, blocks: tuple[int, ...], stem: str = "small", in_channels: int = 3
+    ) -> None:
         super().__init__()
         if stem == "resnet":
             self.stem = nn.Sequential(
-                nn.Conv2d(3, width, 7, 2, 3, bias=False),
+                nn.Conv2d(in_channels, width, 7, 2, 3, bias=False),
                 _bn(width),
                 nn.ReLU(inplace=True),
                 nn.MaxPool2d(3, 2, 1),
             )
         else:
             self.stem = nn.Sequential(
-                nn.Conv2d(3, width, 3, 2, 1, bias=False), _bn(width), nn.ReLU(inplace=True)
+                nn.Conv2d(in_channels, width, 3, 2, 1, bias=False),
+                _bn(width),
+                nn.ReLU(inplace=True),
             )
         stages, cin = [], width
         for i, n in enumerate(blocks):
@@ -283,12 +303,12 @@ class ResNetTrunk(nn.Module):
                 nn.init.zeros_(m.bn2.weight)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """``(N, 3, H, W)`` images -> ``(N, 8 width)`` features."""
+        """``(N, in_channels, H, W)`` images -> ``(N, 8 width)`` features."""
         return self.stages(self.stem(x)).mean(dim=(2, 3))
 
 
 # ---------------------------------------------------------------------------- model
-class InverseModel(TrainableModel):
+class InverseModel(AdamModel):
     """The paper's inverse model: ``(s_t, s_{t+k}[, r_t]) -> a_{t+k}`` (see the module doc).
 
     :meth:`forward` returns raw outputs (joints in the normalised units of the loss,
@@ -452,7 +472,13 @@ class InverseModel(TrainableModel):
             joints = joints - agent_pos[:, :N_JOINTS]
         return (joints - self.target_mean) / self.target_std
 
-    def _losses(self, batch: dict) -> tuple[torch.Tensor, dict]:
+    def losses(self, batch: dict, train: bool = True) -> tuple[torch.Tensor, dict]:
+        """Joint MSE + ``gripper_weight`` x gripper BCE of a batch (see :meth:`_loss_of`).
+
+        The metrics: ``loss``, ``joint_rmse`` (radians, over the batch's 14 joints) and
+        ``gripper_mae`` (mean absolute error of the gripper commands). One Adam (the paper's
+        lr 1e-3 and weight decay 1e-5) minimises it.
+        """
         agent_pos = batch["agent_pos_t"].float()
         return self._loss_of(self._raw(batch, agent_pos), batch["target"].float(), agent_pos)
 
@@ -498,31 +524,9 @@ class InverseModel(TrainableModel):
         }
 
     # ------------------------------------------------------------------ contract
-    def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
-        """One Adam over every parameter (the paper's lr 1e-3, weight decay 1e-5)."""
-        return {
-            "model": torch.optim.Adam(
-                self.parameters(), lr=self.config.lr, weight_decay=self.config.weight_decay
-            )
-        }
-
-    def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
-        """Joint MSE + ``gripper_weight`` x gripper BCE, one Adam step.
-
-        Returns ``loss``, ``joint_rmse`` (radians, over the batch's 14 joints) and
-        ``gripper_mae`` (mean absolute error of the gripper commands).
-        """
-        opt = optimizers["model"]
-        loss, out = self._losses(batch)
-        opt.zero_grad(set_to_none=True)
-        loss.backward()
-        opt.step()
-        return out
-
     def val_step(self, batch: dict) -> dict:
-        """:meth:`train_step`'s metrics without the step, plus ``joint_rmse_deg``."""
-        with torch.no_grad():
-            _, out = self._losses(batch)
+        """:meth:`losses`' metrics and ``joint_rmse_deg``, the joint RMSE in degrees."""
+        out = super().val_step(batch)
         out["joint_rmse_deg"] = math.degrees(out["joint_rmse"])
         return out
 

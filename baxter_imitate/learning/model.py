@@ -97,6 +97,42 @@ class TrainableModel(nn.Module, abc.ABC):
         return cls(cls.config_class(**data))
 
 
+class AdamModel(TrainableModel):
+    """A model trained by one Adam optimizer on one loss: most of this package's models.
+
+    Subclasses implement :meth:`losses`; the optimizer (named ``"model"``) takes the
+    config's ``lr`` and ``weight_decay``, :meth:`train_step` backs the loss through one step
+    and :meth:`val_step` returns the metrics of a batch under ``torch.no_grad``.
+    """
+
+    @abc.abstractmethod
+    def losses(self, batch: dict, train: bool) -> tuple[torch.Tensor, dict]:
+        """The loss to minimise and the float metrics of a batch (``train``: for a step)."""
+
+    def configure_optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        """One Adam over every parameter (``config.lr``, ``config.weight_decay``)."""
+        return {
+            "model": torch.optim.Adam(
+                self.parameters(), lr=self.config.lr, weight_decay=self.config.weight_decay
+            )
+        }
+
+    def train_step(self, batch: dict, optimizers: dict[str, torch.optim.Optimizer]) -> dict:
+        """:meth:`losses` of the batch, one Adam step; returns its metrics."""
+        opt = optimizers["model"]
+        loss, out = self.losses(batch, train=True)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        return out
+
+    def val_step(self, batch: dict) -> dict:
+        """:meth:`losses`' metrics of the batch, without a step."""
+        with torch.no_grad():
+            _, out = self.losses(batch, train=False)
+        return out
+
+
 def choose_preset(presets: dict, name: str, overrides: dict, what: str):
     """``presets[name]`` with ``overrides`` replaced: every model module's ``preset``.
 
