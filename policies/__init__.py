@@ -16,6 +16,7 @@ TRAINABLE = {
     "end-to-end": "baxter_imitate.policies.end_to_end:EndToEnd",
     "daml": "baxter_imitate.policies.daml:DAML",
     "cycle-gan": "baxter_imitate.policies.cycle_gan:CycleGAN",
+    "gripper-cue": "baxter_imitate.policies.gripper_cue:GripperCue",
 }
 
 

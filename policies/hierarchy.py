@@ -41,6 +41,21 @@ schedule; like them it does not wait for a robot that lags, and unlike them it d
 feed the generator its own output. The policy reads the mode from the generator's
 configuration.
 
+**A gripper cue** (``gripper_cue``, our departure): a
+:class:`~baxter_imitate.policies.gripper_cue.GripperCue` reads the two gripper commands from
+the human frames ``h_{t_h + o}`` (its configuration's offsets, clipped to the video) and
+they replace the inverse model's, which reads them from faint goal images. The arm still
+follows the goal image alone. A demo's gripper changes at most once, so by default
+(``gripper_fit``) the policy reads the cue over the whole human video at ``reset`` and
+keeps the closest schedule with at most one change per gripper
+(:func:`~baxter_imitate.policies.gripper_cue.fit_schedule`), which a blip of the cue cannot
+open; ``gripper_fit=False`` thresholds the cue at every step instead. ``gripper_lead``
+sends the schedule that many dataset steps ahead of ``t_h`` (default
+:data:`GRIPPER_LEAD`, 40): the person lets go later in the paired video than the robot
+does (dataset step 114-145 against 113), and the arm, which follows the robot's timing,
+is over the box well before the person's release (opening at the person's true release
+step minus 15, 30 and 40 dropped 18, 26 and 26 of 50).
+
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -61,6 +76,9 @@ from baxter_imitate.policy import Policy
 
 # Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
 HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
+# Dataset steps ahead of the policy's human frame at which a gripper cue's schedule is sent:
+# the best of the leads measured on placing (0, 20, 30, 40, 50; README, "Where it stands")
+GRIPPER_LEAD = 40
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
@@ -123,8 +141,15 @@ class HierarchicalPolicy(Policy):
             one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
             then unused, as it is for a generator trained with ``from_start`` (whose goals
             are all imagined from the first view on that schedule; not with chaining).
+        gripper_cue: a trained :class:`~baxter_imitate.policies.gripper_cue.GripperCue`
+            whose gripper commands, read from the human video, replace the inverse model's
+            (see the module docstring); ``None``: the inverse model's (the paper's).
+        gripper_lead: dataset steps ahead of the policy's human frame at which the cue's
+            commands are read (see the module docstring); unused without a cue.
+        gripper_fit: fit one release to the cue over the whole video at ``reset`` (see the
+            module docstring) rather than threshold it at every step.
         gripper_threshold: send each gripper command as 0 (close) or 1 (open), open when
-            the inverse model's probability of "open" is above it, as the dataset's
+            the inverse model's (or the cue's) probability of "open" is above it, as the dataset's
             commands are (the env's gripper servo takes a value in between as a partial
             opening, which loosens a held object); ``None`` sends the probability itself
             (the behaviour before this option, and the figures measured before it).
@@ -133,6 +158,8 @@ class HierarchicalPolicy(Policy):
     Attributes:
         subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first).
         human_index: the human frame the policy is at.
+        gripper_schedule: with a gripper cue and ``gripper_fit``, the ``(T, 2)`` 0/1
+            commands fitted to the cue over the episode's human video at ``reset``.
 
     """
 
@@ -147,6 +174,9 @@ class HierarchicalPolicy(Policy):
         replan_every: int = 1,
         step_fraction: float | None = None,
         chain_goals: bool = False,
+        gripper_cue=None,
+        gripper_lead: int = GRIPPER_LEAD,
+        gripper_fit: bool = True,
         gripper_threshold: float | None = 0.5,
         device: str = "cpu",
     ) -> None:
@@ -186,19 +216,36 @@ class HierarchicalPolicy(Policy):
                 "this goal generator was trained with from_start: it imagines every goal from "
                 "the first view, on the chained schedule already; leave chain_goals off"
             )
+        self.gripper_lead = int(gripper_lead)
+        self.gripper_fit = bool(gripper_fit)
+        self.gripper_cue = None if gripper_cue is None else gripper_cue.eval().to(self.device)
+        if gripper_cue is not None and gripper_cue.config.image_size != self.image_size:
+            raise ValueError(
+                f"the gripper cue works on {gripper_cue.config.image_size} px images and the "
+                f"inverse model on {self.image_size} px: train both at one size"
+            )
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
 
     @classmethod
-    def from_checkpoints(cls, goal_generator: str, inverse_model: str, **kwargs):
-        """Build the policy from the two checkpoint files (see :func:`load_goal_generator`)."""
+    def from_checkpoints(
+        cls, goal_generator: str, inverse_model: str, gripper_cue: str | None = None, **kwargs
+    ):
+        """Build the policy from checkpoint files (see :func:`load_goal_generator`).
+
+        ``gripper_cue`` is an optional third file, a ``gripper_cue`` checkpoint.
+        """
+        from baxter_imitate.policies.gripper_cue import GripperCue
         from baxter_imitate.policies.inverse_model import InverseModel
 
         # no goal generator: the oracle ablation, whose goals come with each reset
         gg = None if goal_generator is None else load_goal_generator(goal_generator)
         inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
-        return cls(gg, inv, **kwargs)
+        cue = None
+        if gripper_cue is not None:
+            cue = load_checkpoint(gripper_cue, kind=GripperCue.kind).build(GripperCue)
+        return cls(gg, inv, gripper_cue=cue, **kwargs)
 
     def reset(self, human_demo: np.ndarray, observation: dict, perfect_goals=None) -> None:
         """Take the video to imitate (resized to the models' size) and start at its frame 0.
@@ -223,6 +270,19 @@ class HierarchicalPolicy(Policy):
         self._goal_tensor = None
         self._goal_index = 0  # the human frame the chained goal stands for
         self._start_view = None  # the first head image (the from_start generator's s_0)
+        self.gripper_schedule = None
+        if self.gripper_cue is not None and self.gripper_fit:
+            from baxter_imitate.policies.gripper_cue import fit_schedule
+
+            self.gripper_schedule = fit_schedule(self._cue_probabilities(np.arange(len(video))))
+
+    @torch.no_grad()
+    def _cue_probabilities(self, steps: np.ndarray) -> np.ndarray:
+        """The gripper cue's ``(len(steps), 2)`` probabilities of "open" at human ``steps``."""
+        offsets = np.asarray(self.gripper_cue.config.offsets)
+        idx = np.clip(np.asarray(steps)[:, None] + offsets, 0, len(self.human) - 1)
+        frames = torch.from_numpy(np.stack([to_array(self.human[i]) for i in idx]))
+        return self.gripper_cue.predict(frames.to(self.device)).cpu().numpy()
 
     def _human_frames(self, centre: int, context: int) -> np.ndarray:
         idx = np.clip(np.arange(centre - context, centre + context + 1), 0, len(self.human) - 1)
@@ -280,6 +340,12 @@ class HierarchicalPolicy(Policy):
         # human_rate of them: command the part of the way one step should go
         joints = state[0, :14].numpy()
         action[:14] = joints + self.step_fraction * (action[:14] - joints)
+        if self.gripper_cue is not None:
+            at = min(last, max(0, self.human_index + self.gripper_lead))
+            if self.gripper_schedule is not None:
+                action[14:] = self.gripper_schedule[at]
+            else:
+                action[14:] = self._cue_probabilities(np.array([at]))[0]
         if self.gripper_threshold is not None:
             action[14:] = (action[14:] > self.gripper_threshold).astype(np.float32)
         self.steps += 1

@@ -499,10 +499,102 @@ class EndToEndDataset(_CroppedDataset):
         }
 
 
+CUE_LABELS = ("person", "robot")
+COLOR_GAIN = 0.3  # the gripper cue's colour augmentation: channel gains in [0.7, 1.3]
+
+
+class GripperCueDataset(_CroppedDataset):
+    """Samples for the gripper cue: human frames ``h_{t + o}`` -> the gripper commands at ``t``.
+
+    Items: ``human`` ``(3 F, C, C)`` (the ``F`` frames of ``offsets``, clipped to the demo,
+    stacked on the channel axis), ``input`` (the same), ``target`` = two gripper commands
+    (0 closed, 1 open), ``demo``, ``t``.
+
+    The person and the robot of a demo are paired step by step but not aligned in time (the
+    person's pace varies), so the two labels differ around the release: ``"person"`` is
+    the person's hand in frame ``t`` (the robot's first commands, then both open from the
+    first frame whose ``human/time_warp`` is past the task's
+    :func:`~baxter_imitate.tasks.experts.plan.release_time`: what the video shows);
+    ``"robot"`` is the robot's commands of ``a_t`` (placing demos all release at one step,
+    whatever the person does).
+
+    Args:
+        path: the dataset file.
+        split: ``"train"``, ``"val"`` or ``"test"``.
+        offsets: the human frames of a sample, as offsets from ``t``.
+        crop: as :class:`InverseModelDataset` (the same crop for every frame of a sample).
+        augment: random rather than centre crop; default on for ``train`` only.
+        label: ``"person"`` or ``"robot"`` (see above).
+        color_augment: when augmenting, also permute the colour channels and scale each by
+            a random gain in ``[1 - COLOR_GAIN, 1 + COLOR_GAIN]`` (the same for every frame of
+            a sample): the novel object set's boxes and objects have colours the train set's
+            have not, and a cue trained without it fails on them.
+
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        split: str = "train",
+        offsets: tuple[int, ...] = (-10, 0, 10, 20),
+        crop: float = INVERSE_CROP,
+        augment: bool | None = None,
+        label: str = "person",
+        color_augment: bool = True,
+    ) -> None:
+        from baxter_imitate.tasks.experts.plan import release_time
+
+        self.offsets = tuple(int(o) for o in offsets)
+        if not self.offsets:
+            raise ValueError("offsets must name at least one human frame")
+        if label not in CUE_LABELS:
+            raise ValueError(f"label must be one of {CUE_LABELS}, got {label!r}")
+        self.label = label
+        self.color_augment = bool(color_augment)
+        self.horizon = 1
+        super().__init__(path, split, crop, augment, with_gripper=True)
+        self.person_release: list[int | None] = []  # per demo: the person's first open frame
+        release = release_time(self.task)
+        with ds.open_dataset(self.path) as f:
+            group = ds.split_group(f, split)
+            for name in self.demo_names:
+                warp = group[name]["human/time_warp"][()]
+                past = np.flatnonzero(warp > release) if release is not None else []
+                self.person_release.append(int(past[0]) if len(past) else None)
+
+    def _target(self, d: _Demo, demo: int, t: int) -> np.ndarray:
+        if self.label == "robot":
+            return np.array(d.actions[t, 14:16])
+        release = self.person_release[demo]
+        if release is not None and t >= release:
+            return np.ones(2, d.actions.dtype)
+        return np.array(d.actions[0, 14:16])
+
+    def _recolor(self, images: np.ndarray) -> np.ndarray:
+        """A random channel permutation and per-channel gain, the same for every image."""
+        order = torch.randperm(3).numpy()
+        gain = 1 + COLOR_GAIN * (2 * torch.rand(3).numpy() - 1)
+        return np.clip(images[..., order] * gain, 0, 255).astype(np.uint8)
+
+    def _sample(self, d: _Demo, demo: int, t: int) -> dict:
+        idx = np.clip(np.add(t, self.offsets), 0, self.n_steps - 1)
+        images = self._crop(_frames(d.human, idx), self.crop)
+        if self.augment and self.color_augment:
+            images = self._recolor(images)
+        x = to_array(images)
+        return {
+            **_tensors(human=x, input=x),
+            "target": torch.from_numpy(self._target(d, demo, t)),
+            "demo": torch.tensor(demo),
+            "t": torch.tensor(t),
+        }
+
+
 __all__ = [
     "DatasetError",
     "EndToEndDataset",
     "GoalGeneratorDataset",
+    "GripperCueDataset",
     "InverseModelDataset",
     "UnpairedImageDataset",
     "to_array",

@@ -10,7 +10,8 @@ A name is looked up in this order:
    * ``hold_still``: holds the start pose (the floor).
    * ``hierarchy``: the paper's goal generator + inverse model, from a ``goal_generator``
      and an ``inverse_model`` checkpoint (given in any order: checkpoints say what they
-     are); options ``human_rate``, ``replan_every``.
+     are), and optionally a ``gripper_cue`` checkpoint whose commands, read from the human
+     video, replace the inverse model's; options ``human_rate``, ``replan_every``...
    * each learned policy and baseline, as it lands.
 
 2. An entry point of the group :data:`ENTRY_POINT_GROUP` (``baxter_imitate.policies``)
@@ -55,7 +56,7 @@ def _hold_still(env, checkpoints, options):
 
 
 def _hierarchy(env, checkpoints, options):
-    """The paper's goal generator + inverse model (a checkpoint of each)."""
+    """The paper's goal generator + inverse model (a checkpoint of each; a gripper cue's too)."""
     from baxter_imitate.learning.checkpoint import load_checkpoint
     from baxter_imitate.policies.hierarchy import HierarchicalPolicy
 
@@ -74,9 +75,18 @@ def _hierarchy(env, checkpoints, options):
             "the hierarchy needs a goal_generator and an inverse_model checkpoint "
             f"(--checkpoint twice); got {sorted(by_kind) or 'none'}"
         )
+    unknown = set(by_kind) - {"goal_generator", "inverse_model", "gripper_cue"}
+    if unknown:
+        raise ValueError(
+            f"the hierarchy takes goal_generator, inverse_model and gripper_cue checkpoints; "
+            f"got a {sorted(unknown)[0]} checkpoint"
+        )
     options.setdefault("task", env.unwrapped.task)
     return HierarchicalPolicy.from_checkpoints(
-        by_kind["goal_generator"], by_kind["inverse_model"], **options
+        by_kind["goal_generator"],
+        by_kind["inverse_model"],
+        gripper_cue=by_kind.get("gripper_cue"),
+        **options,
     )
 
 
