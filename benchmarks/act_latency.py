@@ -2,7 +2,7 @@
 
 Builds the policy by name (as ``baxter-imitate eval`` does), resets an env of the given
 image size, and times ``act`` over ``--steps`` steps of one episode (the env's own step
-time is excluded and reported beside it).
+time is excluded and reported beside it), and the policy's ``reset`` once.
 
     python benchmarks/act_latency.py --policy hierarchy --checkpoint runs/gg/best.pt \
         --checkpoint runs/inv/best.pt --image-size 64
@@ -44,7 +44,9 @@ def main() -> None:
     env = gym.make(f"BaxterImitate/{args.task.capitalize()}-v1", image_size=args.image_size)
     policy = make_policy(args.policy, env, args.checkpoint, options)
     obs, info = env.reset(seed=0)
-    policy.reset(info.pop("human_demo"), obs)
+    start = time.perf_counter()
+    policy.reset(info.pop("human_demo"), obs)  # once an episode (a gripper cue reads the video)
+    reset_ms = 1e3 * (time.perf_counter() - start)
     acts, steps = [], []
     for _ in range(args.steps):
         start = time.perf_counter()
@@ -58,11 +60,12 @@ def main() -> None:
     verdict = "meets" if act_ms <= 10.0 else "MISSES"
     shown = "".join(f", {k}={v}" for k, v in options.items())
     print(f"{args.policy}{shown}: act {act_ms:.2f} ms per step ({verdict} the 10 ms budget), "
-          f"env step {step_ms:.2f} ms, one torch thread, {args.image_size} px")  # fmt: skip
+          f"env step {step_ms:.2f} ms, reset {reset_ms:.1f} ms, one torch thread, "
+          f"{args.image_size} px")  # fmt: skip
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"versions": versions(), "act_ms": act_ms, "env_step_ms": step_ms,
-                       "options": options}, f)  # fmt: skip
+                       "reset_ms": reset_ms, "options": options}, f)  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@ mean ``beads_in_target``. Rows:
   the package ships (``shipped:hierarchy-pour-cpu``), so the README's first command
   scores the paper's method with no training;
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
-  ``--place-inverse-model``);
+  ``--place-inverse-model``), and with ``--place-gripper-cue`` a second row of the same
+  hierarchy whose gripper commands come from a gripper cue read from the human video (our
+  departure, :mod:`baxter_imitate.policies.gripper_cue`);
 * ``--baseline NAME=CKPT`` (repeatable): any registered policy with its checkpoint, e.g.
   ``end_to_end=runs/pour_e2e/best.pt``, ``daml=runs/pour_daml/best.pt``,
   ``nearest=data/pour64.h5`` (trained on pouring: on placing it is the paper's protocol);
@@ -151,6 +153,10 @@ def main() -> None:
     )
     parser.add_argument("--place-goal-generator")
     parser.add_argument("--place-inverse-model")
+    parser.add_argument(
+        "--place-gripper-cue",
+        help="a place-trained gripper cue: adds the placing hierarchy with its commands",
+    )
     parser.add_argument("--tasks", nargs="+", default=["pour", "place"], choices=tuple(FLAGS))
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--workers", type=int, default=2)
@@ -199,6 +205,10 @@ def main() -> None:
         if task == "place" and args.place_goal_generator and args.place_inverse_model:
             ckpts = (args.place_goal_generator, args.place_inverse_model)
             plan.append(("hierarchy, trained on place", "hierarchy", ckpts, "place"))
+            if args.place_gripper_cue:
+                label = "hierarchy + gripper cue, trained on place (ours)"
+                ckpts += (args.place_gripper_cue,)
+                plan.append((label, "hierarchy", ckpts, "place-cue"))
         for label, policy, ckpts, trained in plan:
             settings = EvalSettings(
                 policy=policy,
