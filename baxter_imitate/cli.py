@@ -12,8 +12,8 @@ Subcommands:
 * ``generate``: write the paired human/robot dataset of a task
   (see :mod:`baxter_imitate.data.dataset`).
 * ``dataset info`` / ``dataset show``: describe a dataset file; draw a demo's contact sheet.
-* ``train goal-generator|inverse-model``: train a model on a dataset file
-  (see :mod:`baxter_imitate.learning.trainer`).
+* ``train MODEL`` (``goal-generator``, ``inverse-model``, ``gripper-cue`` and the
+  baselines'): train a model on a dataset file (see :mod:`baxter_imitate.learning.trainer`).
 * ``eval``: score a policy on the evaluation protocol's episodes
   (see :mod:`baxter_imitate.evaluation.runner`).
 * ``policies``: list the policy names ``eval --policy`` takes: built-in ones and those
