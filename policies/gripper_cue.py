@@ -7,8 +7,8 @@ a box), and the inverse model mostly keeps the gripper as it is: the learned hie
 reached the box in 35 of 50 novel-object episodes and dropped the object in 1. The person
 in the video shows when to let go: their hand comes down over the box, rests, lets go and
 rises. This model reads that from the human frames ``h_{t + o}`` for each offset ``o`` in
-``offsets`` (default ``t - 10 .. t + 20`` in steps of 10, about a second before ``t`` to a
-second after) and outputs the probability that each gripper is open at step ``t``;
+``offsets`` (default ``t - 10 .. t + 20`` in steps of 10; 10 dataset steps are about 0.6 s
+of a placing demo) and outputs the probability that each gripper is open at step ``t``;
 :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`, given a cue, sends a
 schedule fitted to it over the whole video (at most one change per gripper:
 :func:`fit_schedule`) in place of the inverse model's commands. The high level then says
@@ -67,7 +67,7 @@ class GripperCueConfig:
         image_size: side of the dataset images the model is trained on.
         crop: side fraction of the training crop (random in training, centred otherwise).
         offsets: the human frames read for step ``t``, as offsets from ``t`` (clipped to the
-            video); ``(-10, 0, 10, 20)``: a second before ``h_t`` to a second after.
+            video); ``(-10, 0, 10, 20)``: about 0.6 s before ``h_t`` to 1.2 s after.
         label: what the cue learns: ``"person"``, the person's hand in the frame ``h_t``
             (open from their release on), or ``"robot"``, the robot's commands at step
             ``t`` (see :class:`~baxter_imitate.data.loaders.GripperCueDataset`).
