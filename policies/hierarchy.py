@@ -198,11 +198,12 @@ class HierarchicalPolicy(Policy):
         self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
         self.replan_every = int(replan_every)
         self.image_size = inverse_model.config.image_size
-        if goal_generator is not None and goal_generator.config.image_size != self.image_size:
-            raise ValueError(
-                f"the goal generator works on {goal_generator.config.image_size} px images and "
-                f"the inverse model on {self.image_size} px: train both at one size"
-            )
+        for label, model in (("goal generator", goal_generator), ("gripper cue", gripper_cue)):
+            if model is not None and model.config.image_size != self.image_size:
+                raise ValueError(
+                    f"the {label} works on {model.config.image_size} px images and the "
+                    f"inverse model on {self.image_size} px: train both at one size"
+                )
         if step_fraction is None:
             step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
         self.step_fraction = float(step_fraction)
@@ -219,11 +220,6 @@ class HierarchicalPolicy(Policy):
         self.gripper_lead = int(gripper_lead)
         self.gripper_fit = bool(gripper_fit)
         self.gripper_cue = None if gripper_cue is None else gripper_cue.eval().to(self.device)
-        if gripper_cue is not None and gripper_cue.config.image_size != self.image_size:
-            raise ValueError(
-                f"the gripper cue works on {gripper_cue.config.image_size} px images and the "
-                f"inverse model on {self.image_size} px: train both at one size"
-            )
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
