@@ -78,15 +78,23 @@ def score(
     limit: int | None,
     reader=None,
     from_start: bool = False,
+    human_align: str = "index",
 ):
     """Mean metrics of ``predict(batch) -> (N, 3, S, S)`` over a split's samples.
 
     With ``reader`` (an inverse model of the same ``k``) also ``goal_rmse_deg``: the joint
     RMSE of its actions on ``(s_t, imagined goal)`` against ``a_{t+k}``, per demo, then
-    the mean over demos. ``from_start``: batches carry a ``from_start`` generator's input.
+    the mean over demos. ``from_start``: batches carry a ``from_start`` generator's input;
+    ``human_align``: the generator's pairing of human frames with robot steps.
     """
     dataset = GoalGeneratorDataset(
-        data, split, k=k, human_context=context, augment=False, from_start=from_start
+        data,
+        split,
+        k=k,
+        human_context=context,
+        augment=False,
+        from_start=from_start,
+        human_align=human_align,
     )
     rows, seen, squared = [], 0, {}
     for batch in DataLoader(dataset, batch_size=64):
@@ -116,18 +124,27 @@ def score(
     return out
 
 
-def chain_score(data, split: str, imagine, k: int, context: int, reader) -> float:
+def chain_score(
+    data, split: str, imagine, k: int, context: int, reader, human_align: str = "index"
+) -> float:
     """The reader's joint RMSE (deg, mean over demos) over each demo's chain of goals.
 
     ``imagine(item, j, previous) -> (1, 3, S, S)`` is goal ``j + 1`` (human frame
     ``(j + 1) k``) of a :class:`GoalGeneratorDataset` item of the whole chain, given the goal
     before it (``previous``: the first view for ``j = 0``); the reader acts on it from the
-    recorded frame and joints of step ``jk`` against the label ``a_{(j+1)k}``.
+    recorded frame and joints of step ``jk`` against the label ``a_{(j+1)k}``; the human
+    frames beside those steps are paired by ``human_align`` (the generator's).
     """
     with ds.open_dataset(data) as f:
         links = (int(f.attrs["n_steps"]) - 1) // k
     dataset = GoalGeneratorDataset(
-        data, split, k=k, human_context=context, augment=False, unroll=links
+        data,
+        split,
+        k=k,
+        human_context=context,
+        augment=False,
+        unroll=links,
+        human_align=human_align,
     )
     per_demo = []
     for i in np.flatnonzero(dataset.index[:, 1] == 0):  # each demo's chain from its first view
@@ -167,6 +184,7 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
     ckpt = load_checkpoint(path)  # read once: the model and the data it was trained on
     model = goal_generator_of(ckpt)
     cfg = model.config
+    human_align = getattr(cfg, "human_align", "index")  # a CycleGAN pairs nothing
     row = score(
         data,
         split,
@@ -176,10 +194,11 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
         limit,
         reader,
         from_start=getattr(cfg, "from_start", False),
+        human_align=human_align,
     )
     if reader is not None:
         row["chain_rmse_deg"] = chain_score(
-            data, split, _model_chain(model), cfg.k, cfg.human_context, reader
+            data, split, _model_chain(model), cfg.k, cfg.human_context, reader, human_align
         )
     if isinstance(model, CycleGAN):
         method, paper = "CycleGAN (unpaired)", PAPER["cyclegan"]
@@ -191,6 +210,8 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
             method += f", unrolled over {cfg.unroll} goals"
         if cfg.from_start:
             method += ", goals from the first view"
+        if cfg.human_align == "phase":
+            method += ", human frames paired by phase"
         # the paper's figures stand beside its own losses only, not beside our departures
         paper = None if cfg.residual or cfg.inverse_weight else PAPER.get(cfg.loss)
     trained_on = set(str(ckpt.dataset.get("task", "")).split("+")) - {""}

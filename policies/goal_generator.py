@@ -25,7 +25,7 @@ import torch
 import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
-from baxter_imitate.data.loaders import GoalGeneratorDataset, to_images
+from baxter_imitate.data.loaders import HUMAN_ALIGNS, GoalGeneratorDataset, to_images
 from baxter_imitate.learning.model import TrainableModel, choose_preset
 
 LOSSES = ("gan+l1", "l1", "l2")  # Table 1: Goal-Gen (ours), L1 only, L2 only
@@ -102,6 +102,13 @@ class GoalGeneratorConfig:
             imagined from the first view does neither, at the price of a larger change to
             imagine). The hierarchy then imagines one goal every ``k`` dataset steps from
             the first head image. Not with ``unroll > 1``.
+        human_align: how training pairs a robot step with a human frame: ``"index"`` (the
+            paper's: the same dataset step) or ``"phase"`` (our departure: the human frame
+            that shows the same moment of the task, from the dataset's recorded time warp;
+            see :class:`~baxter_imitate.data.loaders.GoalGeneratorDataset`). The person and
+            the robot keep different paces, so by index a human frame stands beside robot
+            views several steps apart; by phase the generator imagines the robot where the
+            person is, and the hierarchy follows the person's pace.
 
     """
 
@@ -127,6 +134,7 @@ class GoalGeneratorConfig:
     inverse_weight: float = 0.0  # paper: 0; weight of that model's loss on the imagined goal
     unroll: int = 1  # paper: 1; u > 1: train on chains of u goals, each from the last (ours)
     from_start: bool = False  # paper: False (h_t, s_t); True: goals from h_0, s_0 (ours)
+    human_align: str = "index"  # paper: "index" (same dataset step); "phase" (ours)
 
     def __post_init__(self) -> None:
         size = self.image_size
@@ -173,6 +181,11 @@ class GoalGeneratorConfig:
             raise ValueError(f"dropout must be in [0, 1), got {self.dropout!r}")
         if not self.inverse_weight >= 0:
             raise ValueError(f"inverse_weight must be >= 0, got {self.inverse_weight!r}")
+        if self.human_align not in HUMAN_ALIGNS:
+            raise ValueError(
+                f"human_align must be one of {', '.join(HUMAN_ALIGNS)} (the paper's pairing "
+                f"by dataset step, or by the task's phase), got {self.human_align!r}"
+            )
         if self.from_start and self.unroll > 1:
             raise ValueError(
                 f"from_start goals are each imagined from the first view, not chained: set "
@@ -635,6 +648,7 @@ class GoalGenerator(TrainableModel):
             human_context=c.human_context,
             unroll=c.unroll,
             from_start=c.from_start,
+            human_align=c.human_align,
         )
         if data.image_size != self.config.image_size:
             raise ValueError(

@@ -25,7 +25,7 @@ from synthetic import write_synthetic
 from torch import nn
 from torch.utils.data import DataLoader
 
-from baxter_imitate.data.loaders import to_images
+from baxter_imitate.data.loaders import to_array, to_images
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 
 torch.set_num_threads(1)
@@ -355,6 +355,54 @@ def test_a_from_start_sample_imagines_from_the_first_frames(path):
     assert np.isfinite(model.train_step(batch, model.configure_optimizers())["loss"])
     with pytest.raises(ValueError, match="from_start goals .* not chained: set unroll=1"):
         tiny(from_start=True, unroll=2)
+
+
+def test_phase_aligned_frames_pair_each_robot_moment_with_the_person_showing_it():
+    from baxter_imitate.data.loaders import phase_aligned_frames
+
+    # the person waits 3 frames, moves, pauses at 0.4 s of the plan, and ends at 0.6 s
+    warp = np.array([0.0, 0.0, 0.0, 0.1, 0.2, 0.4, 0.4, 0.4, 0.5, 0.6])
+    robot_time = np.arange(10) * 0.1  # the robot keeps the plan's pace, then settles
+    frames = phase_aligned_frames(warp, robot_time)
+    assert frames.tolist() == [0, 3, 4, 5, 5, 8, 9, 9, 9, 9]
+    assert np.all(np.diff(frames) >= 0)
+
+
+def test_a_phase_aligned_sample_takes_the_human_frames_of_the_robots_moment(path, tmp_path):
+    import shutil
+
+    import h5py
+
+    from baxter_imitate.data.dataset import DatasetError
+    from baxter_imitate.data.loaders import GoalGeneratorDataset, phase_aligned_frames
+
+    by_index = GoalGeneratorDataset(path, "val", k=5, augment=False, from_start=True)
+    by_phase = GoalGeneratorDataset(path, "val", k=5, augment=False, from_start=True,
+                                    human_align="phase")  # fmt: skip
+    assert len(by_phase) == len(by_index)
+    with h5py.File(path) as f:
+        demo = f["data/val"][by_phase.demo_names[0]]
+        aligned = phase_aligned_frames(demo["human/time_warp"][()], demo["robot/time"][()])
+        human = demo["human/images"][()]
+    t = 60
+    assert aligned[t + 5] != t + 5  # the synthetic person is slower than the robot
+    item, same_step = by_phase[t], by_index[t]
+    assert torch.equal(item["human_tk"], torch.from_numpy(to_array(human[aligned[t + 5]][None])))
+    assert torch.equal(item["input"][:3], same_step["input"][:3])  # h_0 is frame 0 either way
+    for key in ("target", "robot_t", "agent_pos_t", "action_tk"):
+        assert torch.equal(item[key], same_step[key])  # the robot side is unchanged
+    model = GoalGenerator(tiny(image_size=SIZE, k=5, loss="l1", from_start=True,
+                               human_align="phase"))  # fmt: skip
+    assert model.make_dataset(path, "train").human_align == "phase"
+    with pytest.raises(ValueError, match="human_align must be one of index, phase"):
+        tiny(human_align="time")
+    with pytest.raises(ValueError, match="human_align must be one of"):
+        GoalGeneratorDataset(path, "val", human_align="warp")
+    old = shutil.copy(path, tmp_path / "old.h5")  # a file without the time warp
+    with h5py.File(old, "a") as f:
+        del f["data/val"][by_phase.demo_names[0]]["human/time_warp"]
+    with pytest.raises(DatasetError, match="no human/time_warp .* human_align='index'"):
+        GoalGeneratorDataset(old, "val", human_align="phase")
 
 
 # ------------------------------------------------------- the goal reader (inverse_weight)

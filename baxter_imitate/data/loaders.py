@@ -237,6 +237,38 @@ class _PairedDataset(Dataset):
         return resized[:, y : y + size, x : x + size]
 
 
+HUMAN_ALIGNS = ("index", "phase")
+
+
+def phase_aligned_frames(time_warp: np.ndarray, robot_time: np.ndarray) -> np.ndarray:
+    """For each robot frame, the human frame that shows the same moment of the task plan.
+
+    The person's video and the robot's are paired step by step, but the person's pace
+    varies (``human/time_warp``: the plan time each human frame shows) while the robot keeps
+    the plan's own pace (``robot/time``: seconds since its start; its plan time, held at
+    the plan's end while the robot settles). Robot frame ``i`` shows plan time
+    ``min(robot_time[i], time_warp[-1])``; the result's entry ``i`` is the human frame whose
+    plan time is nearest to it (the first such frame, so a pause maps to where it starts).
+
+    Args:
+        time_warp: ``(T,)`` non-decreasing plan times of the human frames.
+        robot_time: ``(T,)`` times of the robot frames.
+
+    Returns:
+        ``(T,)`` int64 human frame indices.
+
+    """
+    warp = np.asarray(time_warp, dtype=np.float64)
+    plan_time = np.minimum(np.asarray(robot_time, dtype=np.float64), warp[-1])
+    after = np.clip(np.searchsorted(warp, plan_time, side="left"), 0, len(warp) - 1)
+    before = np.clip(after - 1, 0, len(warp) - 1)
+    # the frame before is nearer when its plan time is closer (a tie keeps the later one)
+    nearer_before = (plan_time - warp[before]) < (warp[after] - plan_time)
+    # ... but within a pause (equal plan times) keep the pause's first frame
+    first = np.searchsorted(warp, warp[before], side="left")
+    return np.where(nearer_before, first, after).astype(np.int64)
+
+
 class GoalGeneratorDataset(_PairedDataset):
     """Samples for the goal generator: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``.
 
@@ -265,6 +297,14 @@ class GoalGeneratorDataset(_PairedDataset):
         from_start: ``input`` is ``cat(h_0, s_0, h_{t+k})``, the demo's first human and
             robot frames in place of ``h_t`` and ``s_t`` (a generator that imagines every
             goal from the first view); ``robot_t`` and ``agent_pos_t`` stay step ``t``'s.
+        human_align: which human frame stands beside robot step ``t``: ``"index"``, the
+            one of the same dataset step (the paper's pairing); ``"phase"``, the one that
+            shows the same moment of the task (:func:`phase_aligned_frames`, from the file's
+            ``human/time_warp`` and ``robot/time``; our departure). The person keeps another
+            pace than the robot (on pouring's train split the human frame of the robot's
+            moment lies 0-31 steps later, 14 on average, varying 4-7 steps between demos),
+            so by index the generator is asked for a robot view the human frame does not
+            determine. ``h_0`` is frame 0 either way.
 
     """
 
@@ -278,9 +318,13 @@ class GoalGeneratorDataset(_PairedDataset):
         with_gripper: bool = True,
         unroll: int = 1,
         from_start: bool = False,
+        human_align: str = "index",
     ) -> None:
         if human_context < 0:
             raise ValueError(f"human_context must be >= 0, got {human_context}")
+        if human_align not in HUMAN_ALIGNS:
+            raise ValueError(f"human_align must be one of {HUMAN_ALIGNS}, got {human_align!r}")
+        self.human_align = human_align
         if unroll < 1:
             raise ValueError(f"unroll must be at least 1, got {unroll}")
         if from_start and unroll > 1:
@@ -291,6 +335,21 @@ class GoalGeneratorDataset(_PairedDataset):
         self.horizon = self.k * self.unroll
         self.human_context = int(human_context)
         super().__init__(path, split, augment, with_gripper)
+        self.human_steps: list[np.ndarray] | None = None  # per demo: robot step -> human frame
+        if human_align == "phase":
+            self.human_steps = []
+            with ds.open_dataset(self.path) as f:
+                group = ds.split_group(f, split)
+                for name in self.demo_names:
+                    demo = group[name]
+                    if "human/time_warp" not in demo or "robot/time" not in demo:
+                        raise DatasetError(
+                            f"{self.path}: {group.name}/{name} has no human/time_warp or "
+                            "robot/time, which human_align='phase' needs: regenerate the "
+                            "dataset with this version, or use human_align='index'"
+                        )
+                    warp, time = demo["human/time_warp"][()], demo["robot/time"][()]
+                    self.human_steps.append(phase_aligned_frames(warp, time))
 
     @property
     def in_channels(self) -> int:
@@ -301,7 +360,9 @@ class GoalGeneratorDataset(_PairedDataset):
         k, c, u = self.k, self.human_context, self.unroll
         steps = [t + j * k for j in range(u + 1)]
         start = [0] if self.from_start else []  # h_0 and s_0 come after the steps' frames
-        h_idx = np.concatenate([self._window(step, c) for step in steps + start])
+        aligned = self.human_steps[demo] if self.human_steps is not None else None
+        h_steps = [int(aligned[s]) if aligned is not None else s for s in steps] + start
+        h_idx = np.concatenate([self._window(step, c) for step in h_steps])
         human = _frames(d.human, h_idx)
         robot = _frames(d.robot, steps + start)
         images = np.concatenate([human, robot])
@@ -597,6 +658,7 @@ __all__ = [
     "GripperCueDataset",
     "InverseModelDataset",
     "UnpairedImageDataset",
+    "phase_aligned_frames",
     "to_array",
     "to_images",
     "to_tensor",
