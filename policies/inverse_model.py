@@ -77,7 +77,7 @@ import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
 from baxter_imitate.data import dataset as ds
-from baxter_imitate.data.loaders import InverseModelDataset
+from baxter_imitate.data.loaders import GoalGeneratorDataset, InverseModelDataset
 from baxter_imitate.learning.model import AdamModel, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
@@ -159,6 +159,13 @@ class InverseModelConfig:
             samples, and at weight 1 the model mostly learns "keep the gripper as it is").
             Measured on placing (README, "Where it stands"): weights 4 and 20 made it open
             early, not drop more; the measured models keep 1.
+        goal_generator: a goal-generator checkpoint (same ``k`` and image size), frozen
+            during training: the goal image of every sample is the one *it* imagines from
+            the sample's human frames (its own inputs and pairing: ``from_start``,
+            ``human_align``), not the recorded ``s_{t+k}`` (our departure: the low level
+            learns to read the goals the hierarchy will give it, blur and colour noise
+            included, rather than perfect ones). Read only for training; the checkpoint
+            keeps the inverse model alone. Empty: the recorded frames (the paper's).
         lr: Adam learning rate.
         weight_decay: Adam weight decay.
         batch_size: samples per batch (the trainer reads it).
@@ -179,6 +186,7 @@ class InverseModelConfig:
     normalize_targets: bool = True  # paper False
     gripper_weight: float = 1.0  # paper: no gripper output
     gripper_change_weight: float = 1.0  # paper: none; > 1 weighs the release (ours)
+    goal_generator: str = ""  # paper: recorded goals; a frozen generator's goals (ours)
     lr: float = 1e-3  # paper 1e-3
     weight_decay: float = 1e-5  # paper 1e-5
     batch_size: int = 64  # paper: not given (pix2pix code uses 1 for the generator)
@@ -343,6 +351,43 @@ class InverseModel(AdamModel):
         self.register_buffer("state_mean", torch.zeros(N_ACTION))
         self.register_buffer("state_std", torch.ones(N_ACTION))
         self.register_buffer("normalizer_fitted", torch.tensor(False))
+        # the frozen goal generator of config.goal_generator: kept out of the module tree
+        # so it is neither trained, moved with .to() nor saved in this model's checkpoints
+        self.__dict__["_goal_source"] = None
+
+    def goal_source(self):
+        """The frozen goal generator of ``config.goal_generator`` (loaded once), or ``None``.
+
+        Raises:
+            CheckpointError: a missing file or a checkpoint of another kind.
+            ValueError: a generator of another ``k`` or image size, or a CycleGAN.
+
+        """
+        path = getattr(self.config, "goal_generator", "")  # the end-to-end config has none
+        if not path:
+            return None
+        source = self.__dict__["_goal_source"]
+        if source is None:
+            from baxter_imitate.policies.goal_generator import GoalGenerator
+            from baxter_imitate.policies.hierarchy import load_goal_generator
+
+            source = load_goal_generator(path)
+            if not isinstance(source, GoalGenerator):
+                raise ValueError(
+                    f"goal_generator {path} is a {source.kind!r} checkpoint: the inverse model "
+                    f"trains on the goals of a {GoalGenerator.kind!r} one"
+                )
+            gc, c = source.config, self.config
+            if (gc.k, gc.image_size) != (c.k, c.image_size):
+                raise ValueError(
+                    f"goal generator {path} imagines goals k={gc.k} steps ahead at "
+                    f"{gc.image_size} px; this {self._label} reads them k={c.k} ahead at "
+                    f"{c.image_size} px: set k={gc.k} and image_size={gc.image_size}, or use "
+                    "a generator trained that way"
+                )
+            source.requires_grad_(False)
+            self.__dict__["_goal_source"] = source.eval()
+        return source.to(self.target_mean.device)
 
     # ------------------------------------------------------------------ data
     def make_dataset(self, path, split: str) -> InverseModelDataset:
@@ -372,9 +417,26 @@ class InverseModel(AdamModel):
             self.fit_normalizer(parts)
         return parts[0] if len(parts) == 1 else torch.utils.data.ConcatDataset(parts)
 
-    def _dataset(self, path, split: str) -> InverseModelDataset:
-        """One file's dataset of this model's samples (a subclass with other inputs overrides)."""
-        return InverseModelDataset(path, split, k=self.config.k, crop=self.config.crop)
+    def _dataset(self, path, split: str):
+        """One file's dataset of this model's samples (a subclass with other inputs overrides).
+
+        With ``goal_generator``: :class:`GeneratedGoalSamples` of that generator's inputs.
+        """
+        source = self.goal_source()
+        if source is None:
+            return InverseModelDataset(path, split, k=self.config.k, crop=self.config.crop)
+        g = source.config
+        return GeneratedGoalSamples(
+            GoalGeneratorDataset(
+                path,
+                split,
+                k=g.k,
+                human_context=g.human_context,
+                augment=False,
+                from_start=g.from_start,
+                human_align=g.human_align,
+            )
+        )
 
     def fit_normalizer(self, dataset) -> None:
         """Set the normalisation buffers from every sample's labels (no images are read).
@@ -448,8 +510,29 @@ class InverseModel(AdamModel):
         return self.head(x)
 
     def _raw(self, batch: dict, agent_pos: torch.Tensor) -> torch.Tensor:
-        """The raw outputs of a training batch (a subclass with other inputs overrides)."""
-        return self(batch["robot_t"], batch["robot_tk"], agent_pos)
+        """The raw outputs of a training batch (a subclass with other inputs overrides).
+
+        A batch of :class:`GeneratedGoalSamples` has its goals imagined here by the frozen
+        generator from the full frames, then both images cropped as the recorded ones are
+        (random in training, centred otherwise).
+        """
+        if "generator_input" not in batch:
+            return self(batch["robot_t"], batch["robot_tk"], agent_pos)
+        with torch.no_grad():
+            goal = self.goal_source().generate(batch["generator_input"])
+        robot_t = batch["robot_t"].to(goal)
+        if not self.training:
+            robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
+            return self(robot_t, goal, agent_pos)
+        side = self.config.crop_size
+        slack = self.config.image_size - side
+        offsets = torch.randint(0, slack + 1, (len(goal), 2)).tolist()
+        pairs = [
+            (r[:, y : y + side, x : x + side], g[:, y : y + side, x : x + side])
+            for r, g, (y, x) in zip(robot_t, goal, offsets, strict=True)
+        ]
+        robot_t, goal = (torch.stack(images) for images in zip(*pairs, strict=True))
+        return self(robot_t, goal, agent_pos)
 
     @property
     def _label(self) -> str:
@@ -591,6 +674,35 @@ class InverseModel(AdamModel):
                 return torch.cat([joints, torch.sigmoid(raw[:, N_JOINTS:])], 1)
         finally:
             self.train(was_training)
+
+
+class GeneratedGoalSamples(torch.utils.data.Dataset):
+    """A goal generator's samples, laid out for an inverse model that reads imagined goals.
+
+    Items: ``robot_t`` (the full frame, cropped with its goal once the goal is imagined),
+    ``generator_input`` (the generator's ``input``), ``agent_pos_t``, ``target`` (the action
+    label ``a_{t+k}``), ``demo``, ``t``. The index, split and ``horizon`` are the wrapped
+    :class:`~baxter_imitate.data.loaders.GoalGeneratorDataset`'s (the normaliser reads them).
+    """
+
+    def __init__(self, samples: GoalGeneratorDataset) -> None:
+        self.samples = samples
+        for name in ("path", "split", "demo_names", "index", "horizon", "image_size", "task"):
+            setattr(self, name, getattr(samples, name))
+
+    def __len__(self) -> int:
+        return len(self.samples)
+
+    def __getitem__(self, i: int) -> dict:
+        item = self.samples[i]
+        return {
+            "robot_t": item["robot_t"],
+            "generator_input": item["input"],
+            "agent_pos_t": item["agent_pos_t"],
+            "target": item["action_tk"],
+            "demo": item["demo"],
+            "t": item["t"],
+        }
 
 
 # ---------------------------------------------------------------------------- benchmark

@@ -368,3 +368,68 @@ def test_normaliser_buffers_survive_state_dict_round_trip(path):
         model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"]),
         again.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"]),
     )
+
+
+# ------------------------------------------------- goals imagined by a frozen generator
+def _generator_checkpoint(tmp_path, path, **overrides):
+    """A tiny trained goal-generator checkpoint (32 px, from the first view, by phase)."""
+    from baxter_imitate.policies.goal_generator import GoalGenerator, GoalGeneratorConfig
+
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    fields = dict(image_size=SIZE, k=5, base_filters=4, disc_filters=4, loss="l1",
+                  batch_size=4, epochs=1, decay_epochs=0, num_workers=0, from_start=True,
+                  human_align="phase")  # fmt: skip
+    out = tmp_path / "gg"
+    train(GoalGenerator, GoalGeneratorConfig(**{**fields, **overrides}),
+          TrainOptions(data=path, out=out, threads=1, steps_per_epoch=2, val_batches=1,
+                       progress=False, log=None))  # fmt: skip
+    return out / "last.pt"
+
+
+def test_an_inverse_model_trains_on_the_goals_a_frozen_generator_imagines(path, tmp_path):
+    from baxter_imitate.policies.inverse_model import GeneratedGoalSamples
+
+    from baxter_imitate.data.loaders import GoalGeneratorDataset
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    gg_path = _generator_checkpoint(tmp_path, path)
+    model = InverseModel(tiny(k=5, use_state=True, predict_delta=True, goal_generator=str(gg_path)))
+    data = model.make_dataset(path, "train")
+    assert isinstance(data, GeneratedGoalSamples)
+    # the generator's own samples: its inputs (h_0, s_0, the phase-aligned h_t+k), full frames
+    samples = GoalGeneratorDataset(path, "train", k=5, augment=False, from_start=True,
+                                   human_align="phase")  # fmt: skip
+    item, expected = data[7], samples[7]
+    assert torch.equal(item["generator_input"], expected["input"])
+    assert torch.equal(item["target"], expected["action_tk"])
+    assert item["robot_t"].shape == (3, SIZE, SIZE)  # cropped with its goal, once imagined
+    source = model.goal_source()
+    frozen = {k: v.clone() for k, v in source.state_dict().items()}
+    batch = torch.utils.data.default_collate([data[i] for i in range(8)])
+    optimizers = model.configure_optimizers()
+    model.train()
+    start = model.train_step(batch, optimizers)["loss"]
+    for _ in range(30):
+        end = model.train_step(batch, optimizers)["loss"]
+    assert end < start
+    assert all(torch.equal(v, frozen[k]) for k, v in source.state_dict().items())
+    model.eval()  # validation reads the centre crop of both, deterministically
+    assert model.val_step(batch) == model.val_step(batch)
+    # trained through the one loop; its checkpoint holds the inverse model alone
+    out = tmp_path / "inv"
+    config = tiny(k=5, use_state=True, predict_delta=True, goal_generator=str(gg_path),
+                  num_workers=0, batch_size=4)  # fmt: skip
+    train(InverseModel, config, TrainOptions(data=path, out=out, threads=1, steps_per_epoch=2,
+                                             val_batches=1, progress=False, log=None))  # fmt: skip
+    ckpt = load_checkpoint(out / "last.pt", kind=InverseModel.kind)
+    assert not any(key.startswith("generator") or "_goal_source" in key for key in ckpt.model)
+    assert ckpt.build(InverseModel).config.goal_generator == str(gg_path)
+
+
+def test_a_goal_generator_of_another_horizon_is_refused(path, tmp_path):
+    gg_path = _generator_checkpoint(tmp_path, path, k=3)
+    model = InverseModel(tiny(k=5, goal_generator=str(gg_path)))
+    with pytest.raises(ValueError, match="k=3 steps ahead at 32 px.*set k=3"):
+        model.make_dataset(path, "train")
