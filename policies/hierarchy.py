@@ -7,8 +7,9 @@
    performance and the robot's (``T`` control steps of 0.1 s, recorded at 20 Hz) both to
    200 steps, so one env step corresponds to about ``200 / T`` dataset steps (1.38 for
    pouring, whose expert takes 145 steps; 1.74 for placing, 115). The policy advances its
-   human-video index by ``human_rate`` (default: that ratio for the task) per env step,
-   ``t_h(n) = min(199, round(n * human_rate))``.
+   human-video index by ``human_rate`` (default: that ratio for the task, or
+   :data:`PHASE_HUMAN_RATE` for a generator whose human frames are paired by phase, below)
+   per env step, ``t_h(n) = min(199, round(n * human_rate))``.
 2. **The sub-goal.** Every ``replan_every`` env steps the goal generator imagines the
    robot's view ``k`` dataset steps ahead (its configuration's ``k``, 10: about 0.7 s of
    robot motion): ``s_hat = G(h_t, s_t, h_{t+k})`` from the human frames at ``t_h`` and
@@ -40,6 +41,18 @@ departure): every goal is imagined from the first head image and the first human
 schedule; like them it does not wait for a robot that lags, and unlike them it does not
 feed the generator its own output. The policy reads the mode from the generator's
 configuration.
+
+**Human frames paired by phase** (a generator trained with ``human_align="phase"``, our
+departure): the paper pairs the person's frame and the robot's by dataset step, but the
+person keeps another pace than the robot, so by step a human frame stands beside robot
+views up to 30 steps apart and the generator cannot tell which to imagine. Trained on the
+robot view of the moment the human frame shows, it imagines the robot where the person is;
+the policy asks for goals on the same schedule, so the robot follows the person's pace
+(its pauses included) rather than the scripted robot's. The person's video holds pauses
+at both ends and a slower pace than the robot's, so such a generator's default
+``human_rate`` is :data:`PHASE_HUMAN_RATE`, faster than the dataset ratio (measured on
+pouring: 1.38, 1.6, 2.0 and 2.4 frames an env step poured 21, 23, 26 and 26 of 50 with the
+generator's second epoch).
 
 **A gripper cue** (``gripper_cue``, our departure): a
 :class:`~baxter_imitate.policies.gripper_cue.GripperCue` reads the two gripper commands from
@@ -79,6 +92,9 @@ HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
 # Dataset steps ahead of the policy's human frame at which a gripper cue's schedule is sent:
 # the best of the leads measured on placing (0, 20, 30, 40, 50; README, "Where it stands")
 GRIPPER_LEAD = 40
+# Dataset steps per env step for a generator trained with human_align="phase": the best of
+# the rates measured with one (README, "Where it stands")
+PHASE_HUMAN_RATE = {"pour": 2.0, "place": 200 / 115}
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
@@ -132,7 +148,9 @@ class HierarchicalPolicy(Policy):
             ``perfect_goals`` given at every reset).
         inverse_model: a trained :class:`~baxter_imitate.policies.inverse_model.InverseModel`.
         task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
-        human_rate: dataset steps of the human video per env step.
+        human_rate: dataset steps of the human video per env step (default: the task's
+            :data:`HUMAN_RATE`, or :data:`PHASE_HUMAN_RATE` for a generator trained with
+            ``human_align="phase"``).
         replan_every: env steps between sub-goals (1: every step).
         step_fraction: the part of the way to the inverse model's target commanded each
             env step (default ``min(1, human_rate / k_inv)``, see the module docstring);
@@ -195,7 +213,10 @@ class HierarchicalPolicy(Policy):
         self.inverse_model = inverse_model.eval().to(self.device)
         if self.goal_generator is not None:
             self.goal_generator.to(self.device)
-        self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
+        config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
+        by_phase = getattr(config, "human_align", "index") == "phase"
+        default_rate = (PHASE_HUMAN_RATE if by_phase else HUMAN_RATE)[task]
+        self.human_rate = float(default_rate if human_rate is None else human_rate)
         self.replan_every = int(replan_every)
         self.image_size = inverse_model.config.image_size
         for label, model in (("goal generator", goal_generator), ("gripper cue", gripper_cue)):
@@ -210,7 +231,6 @@ class HierarchicalPolicy(Policy):
         self.chain_goals = bool(chain_goals)
         if self.chain_goals and goal_generator is None:
             raise ValueError("chain_goals needs a goal generator (perfect goals need no chain)")
-        config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
         self.from_start = bool(getattr(config, "from_start", False))
         if self.chain_goals and self.from_start:
             raise ValueError(

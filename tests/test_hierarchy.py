@@ -173,6 +173,29 @@ def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
         HierarchicalPolicy(gg, inv, chain_goals=True)
 
 
+def test_a_generator_paired_by_phase_walks_the_video_at_the_phase_rate():
+    from baxter_imitate.policies.hierarchy import HUMAN_RATE, PHASE_HUMAN_RATE
+
+    gg, inv = _models()
+    by_phase = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "from_start": True,
+                                                    "human_align": "phase"}))  # fmt: skip
+    for task in ("pour", "place"):
+        assert HierarchicalPolicy(gg, inv, task=task).human_rate == HUMAN_RATE[task]
+        policy = HierarchicalPolicy(by_phase, inv, task=task)
+        assert policy.human_rate == PHASE_HUMAN_RATE[task]
+        assert policy.step_fraction == min(1.0, PHASE_HUMAN_RATE[task] / inv.config.k)
+        assert HierarchicalPolicy(by_phase, inv, task=task, human_rate=1.5).human_rate == 1.5
+    assert PHASE_HUMAN_RATE["pour"] > HUMAN_RATE["pour"]  # faster than the pairing ratio
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+    policy = HierarchicalPolicy(by_phase, inv, task="pour")
+    obs, info = env.reset(seed=3)
+    policy.reset(info["human_demo"], obs)
+    for step in range(4):
+        obs, *_ = env.step(policy.act(obs))
+        assert policy.human_index == min(199, round(step * PHASE_HUMAN_RATE["pour"]))
+    env.close()
+
+
 def test_gripper_commands_are_sent_as_the_datasets_zero_or_one():
     env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
     gg, inv = _models()
