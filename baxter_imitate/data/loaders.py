@@ -302,7 +302,7 @@ class GoalGeneratorDataset(_PairedDataset):
             shows the same moment of the task (:func:`phase_aligned_frames`, from the file's
             ``human/time_warp`` and ``robot/time``; our departure). The person keeps another
             pace than the robot (on pouring's train split the human frame of the robot's
-            moment lies 0-31 steps later, 14 on average, varying 4-7 steps between demos),
+            moment lies up to 31 steps later, 14 on average, varying 4-7 steps between demos),
             so by index the generator is asked for a robot view the human frame does not
             determine. ``h_0`` is frame 0 either way.
 
