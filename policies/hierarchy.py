@@ -52,7 +52,8 @@ the policy asks for goals on the same schedule, so the robot follows the person'
 at both ends and a slower pace than the robot's, so such a generator's default
 ``human_rate`` is :data:`PHASE_HUMAN_RATE`, faster than the dataset ratio (measured on
 pouring: 1.38, 1.6, 2.0 and 2.4 frames an env step poured 21, 23, 26 and 26 of 50 with the
-generator's second epoch).
+generator's second epoch, and 1.6, 2.0 and 2.4 poured 27, 30 and 33 of 50 with its fourth, the
+shipped one; 2.4 also poured 29 of the held-out seeds 50-99, against 26 at 2.0).
 
 **A gripper cue** (``gripper_cue``, our departure): a
 :class:`~baxter_imitate.policies.gripper_cue.GripperCue` reads the two gripper commands from
@@ -94,7 +95,7 @@ HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
 GRIPPER_LEAD = 40
 # Dataset steps per env step for a generator trained with human_align="phase": the best of
 # the rates measured with one (README, "Where it stands")
-PHASE_HUMAN_RATE = {"pour": 2.0, "place": 200 / 115}
+PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
