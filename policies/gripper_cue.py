@@ -52,7 +52,7 @@ import torch.nn.functional as F  # noqa: N812
 from baxter_imitate.policies.inverse_model import ResNetTrunk, check_trunk_config
 from torch import nn
 
-from baxter_imitate.data.loaders import CUE_LABELS, GripperCueDataset
+from baxter_imitate.data.loaders import CUE_LABELS, GripperCueDataset, crop_side
 from baxter_imitate.learning.model import AdamModel, choose_preset
 
 N_GRIPPERS = 2  # left, right: the action's last two values
@@ -120,7 +120,7 @@ class GripperCueConfig:
     @property
     def crop_size(self) -> int:
         """Side of the crops the model sees (the dataset's ``crop_size``)."""
-        return min(self.image_size, max(1, int(round(self.image_size * self.crop))))
+        return crop_side(self.image_size, self.crop)
 
 
 PRESETS: dict[str, GripperCueConfig] = {

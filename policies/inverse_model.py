@@ -77,7 +77,7 @@ import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
 from baxter_imitate.data import dataset as ds
-from baxter_imitate.data.loaders import GoalGeneratorDataset, InverseModelDataset
+from baxter_imitate.data.loaders import GoalGeneratorDataset, InverseModelDataset, crop_side
 from baxter_imitate.learning.model import AdamModel, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
@@ -205,7 +205,7 @@ class InverseModelConfig:
     @property
     def crop_size(self) -> int:
         """Side of the crops the model sees (the dataset's ``crop_size``)."""
-        return min(self.image_size, max(1, int(round(self.image_size * self.crop))))
+        return crop_side(self.image_size, self.crop)
 
 
 PRESETS: dict[str, InverseModelConfig] = {

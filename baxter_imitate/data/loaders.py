@@ -61,6 +61,11 @@ INVERSE_CROP = 0.85  # the paper's random-crop fraction
 CHUNK_CACHE = 128 * 1024  # bytes of chunk cache per open image dataset (frames are read once)
 
 
+def crop_side(image_size: int, crop: float) -> int:
+    """Side of a crop of ``crop`` of an ``image_size`` image's side (at least 1, at most all)."""
+    return min(image_size, max(1, int(round(image_size * crop))))
+
+
 def to_array(images: np.ndarray) -> np.ndarray:
     """``(N, H, W, 3)`` uint8 -> ``(3N, H, W)`` float32 in [-1, 1] (frame-major channels)."""
     n, h, w, c = images.shape
@@ -218,7 +223,7 @@ class _PairedDataset(Dataset):
     def _crop(self, images: np.ndarray, fraction: float) -> np.ndarray:
         """The same crop of ``fraction`` of the side from every image (random or centre)."""
         size = self.image_size
-        side = max(1, int(round(size * fraction)))
+        side = crop_side(size, fraction)
         if side >= size:
             return images
         slack = size - side
@@ -469,7 +474,7 @@ class _CroppedDataset(_PairedDataset):
     @property
     def crop_size(self) -> int:
         """Side of the returned images."""
-        return min(self.image_size, max(1, int(round(self.image_size * self.crop))))
+        return crop_side(self.image_size, self.crop)
 
 
 class InverseModelDataset(_CroppedDataset):
@@ -658,6 +663,7 @@ __all__ = [
     "GripperCueDataset",
     "InverseModelDataset",
     "UnpairedImageDataset",
+    "crop_side",
     "phase_aligned_frames",
     "to_array",
     "to_images",
