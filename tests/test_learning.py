@@ -87,6 +87,21 @@ def test_a_run_writes_logs_curves_and_checkpoints(data, tmp_path):
     assert raw["kind"] == "toy"
 
 
+def test_keep_epochs_keeps_every_epochs_checkpoint(data, tmp_path):
+    run = tmp_path / "run"
+    train(Toy, ToyConfig(epochs=3), _options(data, run, keep_epochs=True))
+    kept = sorted(p.name for p in run.glob("epoch_*.pt"))
+    assert kept == ["epoch_001.pt", "epoch_002.pt", "epoch_003.pt"]
+    assert [load_checkpoint(run / name).epoch for name in kept] == [1, 2, 3]
+    last, third = _weights(run / "last.pt"), _weights(run / "epoch_003.pt")
+    first = _weights(run / "epoch_001.pt")
+    assert all(torch.equal(last[k], third[k]) for k in last)
+    assert not all(torch.equal(last[k], first[k]) for k in last)
+    # without the option only last.pt and best.pt are written
+    train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "plain"))
+    assert not list((tmp_path / "plain").glob("epoch_*.pt"))
+
+
 def test_same_seed_same_weights_and_another_seed_differs(data, tmp_path):
     a = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "a", seed=3))
     b = train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "b", seed=3))

@@ -20,7 +20,7 @@ losses; this loop owns the rest:
   files in ``tb/`` when ``tensorboard`` is installed, ``curves.png`` (matplotlib, when
   installed), ``samples/epoch_<n>.png`` when the model draws samples, and the checkpoints
   ``last.pt`` (every epoch) and ``best.pt`` (lowest validation metric), written
-  atomically.
+  atomically, and with ``keep_epochs`` (``--keep-epochs``) every epoch's ``epoch_<n>.pt``.
 * **Progress**: a bar per epoch with the running losses.
 * **Devices**: ``"auto"`` takes CUDA when torch finds it, else the CPU; ``threads`` sets
   torch's CPU threads (default: the cores this process may use).
@@ -71,6 +71,9 @@ class TrainOptions:
         init: a checkpoint of the same kind and architecture whose weights a *new* run
             starts from (fine-tuning; its optimizer state and epochs are not taken). A run
             folder that holds a ``last.pt`` resumes from that instead.
+        keep_epochs: also keep every epoch's checkpoint as ``epoch_<n>.pt`` (the validation
+            metric need not rank checkpoints the way closed-loop success does: evaluate
+            each epoch's).
 
     """
 
@@ -84,6 +87,7 @@ class TrainOptions:
     progress: bool = True
     log: Callable[[str], None] | None = print
     init: Path | None = None
+    keep_epochs: bool = False
 
 
 def resolve_device(name: str) -> torch.device:
@@ -376,6 +380,9 @@ def train(model_class, config, options: TrainOptions) -> dict:
             save_checkpoint(last, model, optimizers, epoch + 1, best, history, dataset)
             if improved:
                 save_checkpoint(best_path, model, optimizers, epoch + 1, best, history, dataset)
+            if options.keep_epochs:
+                kept = out / f"epoch_{epoch + 1:03d}.pt"
+                save_checkpoint(kept, model, optimizers, epoch + 1, best, history, dataset)
             logs.write(history)
             if sample is not None:
                 from baxter_imitate import sheet
@@ -473,6 +480,7 @@ def _cmd_train(args) -> int:
         val_batches=args.val_batches,
         progress=not args.no_progress,
         init=args.init,
+        keep_epochs=args.keep_epochs,
     )
     summary = train(model_class, config, options)
     print(
@@ -530,6 +538,11 @@ def add_cli(subparsers) -> None:
         metavar="CKPT",
         help="start a new run from this checkpoint's weights (same model and architecture; "
         "fine-tuning, e.g. with another loss or more data); ignored when --out resumes",
+    )
+    p.add_argument(
+        "--keep-epochs",
+        action="store_true",
+        help="also keep each epoch's checkpoint as epoch_<n>.pt beside last.pt and best.pt",
     )
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=_cmd_train)
