@@ -58,7 +58,7 @@ import h5py
 import numpy as np
 import torch
 import torch.nn.functional as F  # noqa: N812
-from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize
+from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize, step_share
 from torch import nn
 from torch.func import functional_call
 
@@ -590,8 +590,10 @@ class DAMLPolicy(Policy):
     inner step(s) on a copy of the parameters. ``act`` maps the head image and
     ``agent_pos`` to the adapted policy's action. Its joint targets lie ``k`` dataset steps
     ahead and one env step covers ``human_rate`` of them (see
-    :mod:`baxter_imitate.policies.hierarchy`), so it commands that part of the way,
-    ``q + min(1, human_rate / k) (target - q)``.
+    :mod:`baxter_imitate.policies.hierarchy`), so it commands one step's share of the way,
+    ``q + min(1, human_rate / k) (target - q)``
+    (:func:`~baxter_imitate.policies.hierarchy.step_share` with lead 1: its figures were
+    measured so).
 
     Args:
         model: a trained :class:`DAML`.
@@ -617,7 +619,7 @@ class DAMLPolicy(Policy):
         self.model = model.eval().to(self.device)
         self.image_size = model.config.image_size
         self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
-        self.step_fraction = min(1.0, self.human_rate / model.config.k)
+        self.step_fraction = step_share(self.human_rate, model.config.k)
         self.params: dict | None = None
 
     @classmethod

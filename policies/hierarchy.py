@@ -17,12 +17,18 @@
 3. **The action.** The inverse model maps ``(s_t, s_hat)`` (and, if it was trained with
    ``use_state``, the current ``agent_pos``) to the 14 joint targets and 2 gripper commands
    that reach it. Its targets lie ``k_inv`` dataset steps ahead (its configuration's
-   ``k``); one env step covers ``human_rate`` of them, so the policy commands that part of
-   the way, ``q + min(1, human_rate / k_inv) (target - q)`` (the whole way for the paper's
+   ``k``); one env step covers ``human_rate`` of them, so one step's share of the way is
+   ``human_rate / k_inv``, and the policy commands ``lead`` steps' share,
+   ``q + min(1, lead * human_rate / k_inv) (target - q)`` (the whole way for the paper's
    ``k_inv = 1``). In env v1 the set-points slew toward those targets at Baxter's joint speed
-   limits, so a sub-goal 0.7 s ahead is approached, not jumped to, and the next step plans
-   again from where the robot really is (receding horizon; the paper's code instead ran the
-   controller a fixed 100 steps per goal and never checked it was reached).
+   limits and the servo trails them, so a sub-goal 0.7 s ahead is approached, not jumped to,
+   and the next step plans again from where the robot really is (receding horizon; the
+   paper's code instead ran the controller a fixed 100 steps per goal and never checked it
+   was reached). With one step's share (``lead`` 1) the arm trails its goals, the wrist
+   (a fast joint) less than the shoulder, so on pouring the cup tilted before it stood
+   beside the target and swung its mouth past it; :data:`COMMAND_LEAD` is 2.5 for pouring
+   (with the shipped weights, 33, 36, 39, 38 and 36 of 50 poured at step fractions 0.24, 0.4,
+   0.6, 0.8 and 1.0; 73 of the first 100 seeds at 0.6 against 62 at 0.24).
 
 **Chained goals** (``chain_goals=True``, our departure). The paper's generator re-renders
 the *current* view the way the human image changed, so its goal is relative: once the robot
@@ -96,6 +102,23 @@ GRIPPER_LEAD = 40
 # Dataset steps per env step for a generator trained with human_align="phase": the best of
 # the rates measured with one (README, "Where it stands")
 PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
+# How many env steps' share of the way to the inverse model's target the policy commands
+# each step (see step_share): the set-points slew at Baxter's speed limits and the servo
+# trails them, so one step's share leaves the arm behind its goals, the fast wrist ahead of
+# the slow shoulder (the cup tilts before it stands beside the target). Pour: the best of
+# the leads measured with the shipped weights; place: 1, at which its gripper cue's lead
+# was chosen (README, "Where it stands").
+COMMAND_LEAD = {"pour": 2.5, "place": 1.0}
+
+
+def step_share(human_rate: float, k: int, lead: float = 1.0) -> float:
+    """The part of the way to a target ``k`` dataset steps ahead commanded per env step.
+
+    One env step walks ``human_rate`` dataset steps of the video, so one step's share of
+    the way is ``human_rate / k``; ``lead`` steps' share is commanded (at most the whole
+    way), which makes up for a servo that trails its set-points.
+    """
+    return min(1.0, lead * human_rate / k)
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
@@ -154,8 +177,8 @@ class HierarchicalPolicy(Policy):
             ``human_align="phase"``).
         replan_every: env steps between sub-goals (1: every step).
         step_fraction: the part of the way to the inverse model's target commanded each
-            env step (default ``min(1, human_rate / k_inv)``, see the module docstring);
-            above it the policy leads the target, which makes up for a servo that lags.
+            env step (default :func:`step_share` with the task's :data:`COMMAND_LEAD`,
+            ``min(1, lead * human_rate / k_inv)``, see the module docstring).
         chain_goals: imagine each goal from the previous goal rather than the head image,
             one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
             then unused, as it is for a generator trained with ``from_start`` (whose goals
@@ -227,7 +250,7 @@ class HierarchicalPolicy(Policy):
                     f"inverse model on {self.image_size} px: train both at one size"
                 )
         if step_fraction is None:
-            step_fraction = min(1.0, self.human_rate / inverse_model.config.k)
+            step_fraction = step_share(self.human_rate, inverse_model.config.k, COMMAND_LEAD[task])
         self.step_fraction = float(step_fraction)
         self.chain_goals = bool(chain_goals)
         if self.chain_goals and goal_generator is None:
@@ -353,8 +376,8 @@ class HierarchicalPolicy(Policy):
         state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]
         action = self.inverse_model.predict(robot_t, self._goal_tensor, state.to(self.device))
         action = action[0].cpu().numpy().astype(np.float32)
-        # the inverse model's target lies k_inv dataset steps ahead; one env step covers
-        # human_rate of them: command the part of the way one step should go
+        # the inverse model's target lies k_inv dataset steps ahead: command step_fraction
+        # of the way (COMMAND_LEAD steps' share, see step_share)
         joints = state[0, :14].numpy()
         action[:14] = joints + self.step_fraction * (action[:14] - joints)
         if self.gripper_cue is not None:

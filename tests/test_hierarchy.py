@@ -60,6 +60,29 @@ def test_actions_are_valid_and_the_video_is_followed_at_the_human_rate():
     env.close()
 
 
+def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
+    from baxter_imitate.policies.hierarchy import COMMAND_LEAD, step_share
+
+    assert step_share(2.0, 10) == pytest.approx(0.2)  # one step's share of 10 steps
+    assert step_share(2.0, 10, lead=2.5) == pytest.approx(0.5)
+    assert step_share(2.0, 1) == 1.0 and step_share(2.0, 10, lead=9) == 1.0  # at most all
+    gg, inv = _models()
+    target = np.linspace(-0.5, 0.5, 16, dtype=np.float32)
+    inv.predict = lambda *_args: torch.from_numpy(target)[None]
+    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+    for task, lead in COMMAND_LEAD.items():
+        policy = HierarchicalPolicy(gg, inv, task=task, human_rate=2.0)
+        assert policy.step_fraction == pytest.approx(min(1.0, lead * 2.0 / inv.config.k))
+        obs, info = env.reset(seed=2)
+        policy.reset(info["human_demo"], obs)
+        joints = obs["agent_pos"][:14]
+        action = policy.act(obs)
+        expected = joints + policy.step_fraction * (target[:14] - joints)
+        np.testing.assert_allclose(action[:14], expected, atol=1e-6)
+    assert COMMAND_LEAD["pour"] > 1  # pouring leads its servo (README, "Where it stands")
+    env.close()
+
+
 def test_an_env_of_another_image_size_is_resized_to_the_models():
     env = gym.make("BaxterImitate/Place-v1", image_size=48)
     policy = HierarchicalPolicy(*_models(), task="place")
@@ -174,7 +197,7 @@ def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
 
 
 def test_a_generator_paired_by_phase_walks_the_video_at_the_phase_rate():
-    from baxter_imitate.policies.hierarchy import HUMAN_RATE, PHASE_HUMAN_RATE
+    from baxter_imitate.policies.hierarchy import COMMAND_LEAD, HUMAN_RATE, PHASE_HUMAN_RATE
 
     gg, inv = _models()
     by_phase = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "from_start": True,
@@ -183,7 +206,8 @@ def test_a_generator_paired_by_phase_walks_the_video_at_the_phase_rate():
         assert HierarchicalPolicy(gg, inv, task=task).human_rate == HUMAN_RATE[task]
         policy = HierarchicalPolicy(by_phase, inv, task=task)
         assert policy.human_rate == PHASE_HUMAN_RATE[task]
-        assert policy.step_fraction == min(1.0, PHASE_HUMAN_RATE[task] / inv.config.k)
+        lead = COMMAND_LEAD[task]
+        assert policy.step_fraction == min(1.0, lead * PHASE_HUMAN_RATE[task] / inv.config.k)
         assert HierarchicalPolicy(by_phase, inv, task=task, human_rate=1.5).human_rate == 1.5
     assert PHASE_HUMAN_RATE["pour"] > HUMAN_RATE["pour"]  # faster than the pairing ratio
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
