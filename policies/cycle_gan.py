@@ -36,7 +36,6 @@ import torch
 import torch.nn.functional as F  # noqa: N812
 from baxter_imitate.policies.goal_generator import (
     GANLoss,
-    GoalGenerator,
     PatchDiscriminator,
     UnetGenerator,
     _EvalMode,
@@ -46,7 +45,12 @@ from baxter_imitate.policies.goal_generator import (
 from torch import nn
 
 from baxter_imitate.data.loaders import GoalGeneratorDataset, UnpairedImageDataset, to_images
-from baxter_imitate.learning.model import TrainableModel, choose_preset
+from baxter_imitate.learning.model import (
+    LinearDecay,
+    TrainableModel,
+    check_decay_epochs,
+    choose_preset,
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -130,14 +134,11 @@ class CycleGANConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        for name in ("pool_size", "decay_epochs", "num_workers"):
+        for name in ("pool_size", "num_workers"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-        if self.decay_epochs > self.epochs:
-            raise ValueError(
-                f"decay_epochs ({self.decay_epochs}) cannot exceed epochs ({self.epochs})"
-            )
+        check_decay_epochs(self)
         if size < 2 ** (self.disc_layers + 2):
             raise ValueError(
                 f"a PatchGAN of disc_layers={self.disc_layers} needs image_size >= "
@@ -238,7 +239,7 @@ class ImagePool(nn.Module):
         return torch.stack(out)
 
 
-class CycleGAN(TrainableModel):
+class CycleGAN(LinearDecay, TrainableModel):
     """CycleGAN between human frames and robot views, used as a goal generator.
 
     ``gen_hs`` (``G: H -> S``) and ``gen_sh`` (``F: S -> H``): two
@@ -395,11 +396,6 @@ class CycleGAN(TrainableModel):
             l1, l2 = F.l1_loss(fakes["s"], s), F.mse_loss(fakes["s"], s)
         keep = ("loss", "cycle_h", "cycle_s")
         return {"l1": float(l1), "l2": float(l2), **{k: float(terms[k]) for k in keep}}
-
-    # CycleGAN's schedule is pix2pix's: constant, then linear toward 0 over the last
-    # decay_epochs, a function of the epoch alone (so a resumed run gets the same rates)
-    lr_factor = GoalGenerator.lr_factor
-    end_epoch = GoalGenerator.end_epoch
 
     # ---------------------------------------------------------------------- as a generator
     def translate(self, human: torch.Tensor) -> torch.Tensor:

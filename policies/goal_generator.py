@@ -26,7 +26,12 @@ import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
 from baxter_imitate.data.loaders import HUMAN_ALIGNS, GoalGeneratorDataset, to_images
-from baxter_imitate.learning.model import TrainableModel, choose_preset
+from baxter_imitate.learning.model import (
+    LinearDecay,
+    TrainableModel,
+    check_decay_epochs,
+    choose_preset,
+)
 
 LOSSES = ("gan+l1", "l1", "l2")  # Table 1: Goal-Gen (ours), L1 only, L2 only
 
@@ -155,14 +160,11 @@ class GoalGeneratorConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        for name in ("human_context", "decay_epochs", "num_workers"):
+        for name in ("human_context", "num_workers"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-        if self.decay_epochs > self.epochs:
-            raise ValueError(
-                f"decay_epochs ({self.decay_epochs}) cannot exceed epochs ({self.epochs})"
-            )
+        check_decay_epochs(self)
         if self.loss == "gan+l1" and size < 2 ** (self.disc_layers + 2):
             raise ValueError(
                 f"a PatchGAN of disc_layers={self.disc_layers} needs image_size >= "
@@ -493,7 +495,7 @@ def load_goal_reader(path, k: int, image_size: int):
 
 
 # ------------------------------------------------------------------------------------- model
-class GoalGenerator(TrainableModel):
+class GoalGenerator(LinearDecay, TrainableModel):
     """The paper's goal generator: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``, pix2pix style.
 
     ``generator`` is a :class:`UnetGenerator`; ``discriminator`` a conditional
@@ -733,26 +735,6 @@ class GoalGenerator(TrainableModel):
             out = self._summary([self._terms(step) for step in self._chain(batch)])
         out.pop("gan_g", None)
         return {k: float(v) for k, v in out.items()}
-
-    def lr_factor(self, epoch: int) -> float:
-        """The learning rate's multiplier during 0-based ``epoch`` (pix2pix's linear rule).
-
-        1 for the first ``epochs - decay_epochs`` epochs, then ``(epochs - epoch) /
-        (decay_epochs + 1)``: 100/101 .. 1/101 over the paper's last 100 epochs.
-        """
-        c = self.config
-        return min(1.0, max(1, c.epochs - epoch) / (c.decay_epochs + 1))
-
-    def end_epoch(self, epoch: int, optimizers: dict) -> None:
-        """Set every optimizer's lr for the next epoch (``epoch``: the 0-based one just ended).
-
-        The rate is a function of the epoch alone (not a running product), so a resumed run
-        gets the same schedule.
-        """
-        lr = self.config.lr * self.lr_factor(epoch + 1)
-        for optimizer in optimizers.values():
-            for group in optimizer.param_groups:
-                group["lr"] = lr
 
     def generate(self, inputs: torch.Tensor) -> torch.Tensor:
         """The imagined goal ``s_{t+k}``, ``(N, 3, S, S)`` in [-1, 1] (eval mode, no grad).

@@ -78,7 +78,7 @@ from torch import nn
 
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.loaders import GoalGeneratorDataset, InverseModelDataset, crop_side
-from baxter_imitate.learning.model import AdamModel, choose_preset
+from baxter_imitate.learning.model import AdamModel, LinearDecay, check_decay_epochs, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
 # gripper openings above this are open: a fully open hand reads 1.0, a hand closed on a
@@ -170,6 +170,9 @@ class InverseModelConfig:
         weight_decay: Adam weight decay.
         batch_size: samples per batch (the trainer reads it).
         epochs: training epochs (the trainer reads it).
+        decay_epochs: the last epochs over which the learning rate falls linearly to
+            ``lr / (decay_epochs + 1)`` (:class:`~baxter_imitate.learning.model.LinearDecay`,
+            the goal generator's rule; 0: constant, the paper's).
         num_workers: DataLoader worker processes (the trainer reads it).
 
     """
@@ -191,10 +194,12 @@ class InverseModelConfig:
     weight_decay: float = 1e-5  # paper 1e-5
     batch_size: int = 64  # paper: not given (pix2pix code uses 1 for the generator)
     epochs: int = 4  # paper: not given
+    decay_epochs: int = 0  # paper: none (constant lr)
     num_workers: int = 1  # not a paper setting
 
     def __post_init__(self) -> None:
         check_trunk_config(self, positive=("k",))
+        check_decay_epochs(self)
         if not self.gripper_weight >= 0:
             raise ValueError(f"gripper_weight must be >= 0, got {self.gripper_weight!r}")
         if not self.gripper_change_weight > 0:
@@ -316,7 +321,7 @@ class ResNetTrunk(nn.Module):
 
 
 # ---------------------------------------------------------------------------- model
-class InverseModel(AdamModel):
+class InverseModel(LinearDecay, AdamModel):
     """The paper's inverse model: ``(s_t, s_{t+k}[, r_t]) -> a_{t+k}`` (see the module doc).
 
     :meth:`forward` returns raw outputs (joints in the normalised units of the loss,

@@ -102,7 +102,11 @@ def test_trunk_feature_width_and_stems():
 
 @pytest.mark.parametrize(
     "options",
-    [{"use_state": True}, {"predict_delta": True}, {"use_state": True, "predict_delta": True}],
+    [
+        {"use_state": True},
+        {"predict_delta": True},
+        {"use_state": True, "predict_delta": True},
+    ],
 )
 def test_state_and_delta_variants(options):
     model = InverseModel(tiny(**options))
@@ -162,6 +166,17 @@ def test_optimizer_is_adam_with_config_values():
     assert group["lr"] == 3e-4 and group["weight_decay"] == 1e-4
 
 
+def test_learning_rate_decays_linearly_over_the_last_epochs_and_is_constant_by_default():
+    for decay, expected in ((0, [1e-3] * 4), (3, [1e-3, 7.5e-4, 5e-4, 2.5e-4])):
+        model = InverseModel(tiny(lr=1e-3, epochs=4, decay_epochs=decay))
+        opts = model.configure_optimizers()
+        lrs = []
+        for epoch in range(4):
+            lrs.append(opts["model"].param_groups[0]["lr"])
+            model.end_epoch(epoch, opts)
+        assert lrs == pytest.approx(expected)
+
+
 def test_gripper_change_weight_weighs_the_samples_that_open_or_close_the_gripper():
     from baxter_imitate.policies.inverse_model import GRIPPER_OPEN
 
@@ -210,6 +225,8 @@ def test_gripper_change_weight_weighs_the_samples_that_open_or_close_the_gripper
         ({"lr": 0.0}, "lr"),
         ({"gripper_weight": -1.0}, "gripper_weight"),
         ({"gripper_change_weight": 0.0}, "gripper_change_weight must be > 0"),
+        ({"decay_epochs": -1}, "decay_epochs must be a non-negative integer"),
+        ({"epochs": 2, "decay_epochs": 3}, r"decay_epochs \(3\) cannot exceed epochs \(2\)"),
         ({"image_size": 8}, "at least 8 px"),
     ],
 )

@@ -97,6 +97,46 @@ class TrainableModel(nn.Module, abc.ABC):
         return cls(cls.config_class(**data))
 
 
+class LinearDecay:
+    """pix2pix's learning-rate schedule, for a model whose config has ``decay_epochs``.
+
+    The rate is ``config.lr`` for the first ``epochs - decay_epochs`` epochs, then falls
+    linearly: ``(epochs - epoch) / (decay_epochs + 1)`` of it in 0-based ``epoch`` (100/101
+    .. 1/101 over the paper's last 100 epochs; 0 decay epochs: constant). Mix it in before
+    :class:`TrainableModel`; the trainer calls :meth:`end_epoch` after every epoch.
+    """
+
+    def lr_factor(self, epoch: int) -> float:
+        """The learning rate's multiplier during 0-based ``epoch``."""
+        c = self.config
+        return min(1.0, max(1, c.epochs - epoch) / (c.decay_epochs + 1))
+
+    def end_epoch(self, epoch: int, optimizers: dict) -> None:
+        """Set every optimizer's lr for the next epoch (``epoch``: the 0-based one just ended).
+
+        The rate is a function of the epoch alone (not a running product), so a resumed run
+        gets the same schedule.
+        """
+        lr = self.config.lr * self.lr_factor(epoch + 1)
+        for optimizer in optimizers.values():
+            for group in optimizer.param_groups:
+                group["lr"] = lr
+
+
+def check_decay_epochs(config) -> None:
+    """Check a config's ``decay_epochs`` against its ``epochs`` (see :class:`LinearDecay`).
+
+    Raises:
+        ValueError: for a negative or non-integer value, or more decay epochs than epochs.
+
+    """
+    value = config.decay_epochs
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ValueError(f"decay_epochs must be a non-negative integer, got {value!r}")
+    if value > config.epochs:
+        raise ValueError(f"decay_epochs ({value}) cannot exceed epochs ({config.epochs})")
+
+
 class AdamModel(TrainableModel):
     """A model trained by one Adam optimizer on one loss: most of this package's models.
 
