@@ -23,7 +23,9 @@ the 128 px image. Where we differ, and why:
 * **Optional departures**, off in both presets like the paper, both tested:
   ``use_state`` feeds the current observation ``agent_pos_t`` (14 joints, 2 gripper
   openings, standardised) into the head; ``predict_delta`` predicts the joint change
-  ``a_{t+k} - r_t`` (the gripper commands stay absolute) and adds ``r_t`` back.
+  ``a_{t+k} - r_t`` (the gripper commands stay absolute) and adds ``r_t`` back;
+  ``pool="spatial_softmax"`` pools the trunk's last map into learned keypoints' image
+  coordinates (:class:`SpatialSoftmax`) instead of averaging it away.
 * **Small images.** The ``cpu`` preset trains on 64 px datasets (54 px crops) with a 3x3
   stride-2 stem and no max-pool (ResNet's 7x7 stride-2 stem plus max-pool would shrink a
   54 px crop to 14 px before the first stage and to 2 px at the last one); the ``paper``
@@ -86,6 +88,7 @@ N_JOINTS = 14  # arm joints (radians), then the two gripper entries
 GRIPPER_OPEN = 0.9
 N_ACTION = 16
 STEMS = ("small", "resnet")
+POOLS = ("avg", "spatial_softmax")
 STD_FLOOR = 1e-3  # radians: a joint that never moves is not blown up by its tiny std
 
 
@@ -123,6 +126,9 @@ def check_trunk_config(config, positive: tuple[str, ...] = ()) -> None:
         raise ValueError(f"head must be positive layer sizes, got {config.head!r}")
     if config.stem not in STEMS:
         raise ValueError(f"stem must be one of {STEMS}, got {config.stem!r}")
+    pool = getattr(config, "pool", "avg")
+    if pool not in POOLS:
+        raise ValueError(f"pool must be one of {POOLS}, got {pool!r}")
     if not config.lr > 0:
         raise ValueError(f"lr must be > 0, got {config.lr!r}")
     if not config.weight_decay >= 0:
@@ -144,6 +150,10 @@ class InverseModelConfig:
         k: step offset from ``s_t`` to the goal image ``s_{t+k}``, in dataset steps.
         width: channels of the trunk's first stage (stages: w, 2w, 4w, 8w).
         blocks: BasicBlocks per stage (four stages).
+        pool: how the trunk turns its last feature map into a vector: ``"avg"`` (global
+            average pool, ResNet's and the paper's) or ``"spatial_softmax"`` (the expected
+            image coordinates of learned keypoints, :class:`SpatialSoftmax`; our departure,
+            for where things are rather than what they are).
         stem: ``"small"`` (3x3 stride-2 conv, no max-pool, for small crops) or
             ``"resnet"`` (7x7 stride-2 conv and 3x3 stride-2 max-pool).
         head: hidden sizes of the fully connected head (ReLU between layers).
@@ -183,6 +193,7 @@ class InverseModelConfig:
     width: int = 16  # paper 64 (ResNet-18)
     blocks: tuple[int, ...] = (2, 2, 2, 2)  # paper (2, 2, 2, 2) (ResNet-18)
     stem: str = "small"  # paper "resnet" (7x7/2 conv + max-pool)
+    pool: str = "avg"  # paper "avg" (ResNet-18's global average pool)
     head: tuple[int, ...] = (256, 128)  # paper code 512-256-128-64-32
     use_state: bool = False  # paper False
     predict_delta: bool = False  # paper False (absolute joint angles)
@@ -267,11 +278,47 @@ class BasicBlock(nn.Module):
         return F.relu(y + self.shortcut(x), inplace=True)
 
 
+class SpatialSoftmax(nn.Module):
+    """Learned keypoints of a feature map: ``(N, C, H, W) -> (N, 2 keypoints)``.
+
+    A 1x1 convolution makes ``keypoints`` maps; a softmax over each map's positions (with a
+    learned temperature) weighs a grid of image coordinates in [-1, 1], and the output is
+    each keypoint's expected ``(x, y)`` (Levine et al. 2016's spatial soft-argmax, as in
+    robomimic and LeRobot's visual encoders). Unlike an average pool it keeps *where* a
+    feature is, to a fraction of a cell.
+
+    Args:
+        channels: channels of the input map.
+        keypoints: number of keypoints.
+
+    """
+
+    def __init__(self, channels: int, keypoints: int) -> None:
+        super().__init__()
+        self.keypoints = nn.Conv2d(channels, keypoints, 1)
+        self.log_temperature = nn.Parameter(torch.zeros(()))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """``(N, C, H, W)`` features -> ``(N, 2 keypoints)`` coordinates, ``x`` then ``y``."""
+        maps = self.keypoints(x)
+        n, k, h, w = maps.shape
+        attention = torch.softmax(maps.flatten(2) / self.log_temperature.exp(), dim=-1)
+        ys, xs = torch.meshgrid(
+            torch.linspace(-1, 1, h, device=x.device, dtype=x.dtype),
+            torch.linspace(-1, 1, w, device=x.device, dtype=x.dtype),
+            indexing="ij",
+        )
+        grid = torch.stack([xs.flatten(), ys.flatten()], dim=-1)  # (H W, 2)
+        return (attention @ grid).reshape(n, 2 * k)
+
+
 class ResNetTrunk(nn.Module):
-    """A ResNet-18-style image encoder: stem, four stages, global average pool.
+    """A ResNet-18-style image encoder: stem, four stages, a pool.
 
     Stages have ``width, 2 width, 4 width, 8 width`` channels, stride 2 from the second;
-    the output is an ``8 width`` feature per image.
+    the output is an ``8 width`` feature per image: the global average of the last stage
+    (``pool="avg"``) or the ``(x, y)`` of ``4 width`` learned keypoints
+    (``"spatial_softmax"``, :class:`SpatialSoftmax`).
 
     Args:
         width: channels of the first stage.
@@ -279,11 +326,17 @@ class ResNetTrunk(nn.Module):
         stem: ``"small"`` or ``"resnet"`` (see :class:`InverseModelConfig`).
         in_channels: channels of the input images (3; more for frames stacked on the
             channel axis).
+        pool: ``"avg"`` or ``"spatial_softmax"``.
 
     """
 
     def __init__(
-        self, width: int, blocks: tuple[int, ...], stem: str = "small", in_channels: int = 3
+        self,
+        width: int,
+        blocks: tuple[int, ...],
+        stem: str = "small",
+        in_channels: int = 3,
+        pool: str = "avg",
     ) -> None:
         super().__init__()
         if stem == "resnet":
@@ -308,6 +361,7 @@ class ResNetTrunk(nn.Module):
             cin = cout
         self.stages = nn.Sequential(*stages)
         self.out_features = cin
+        self.pool = SpatialSoftmax(cin, cin // 2) if pool == "spatial_softmax" else None
         for m in self.modules():
             if isinstance(m, nn.Conv2d):
                 nn.init.kaiming_normal_(m.weight, mode="fan_out", nonlinearity="relu")
@@ -317,7 +371,8 @@ class ResNetTrunk(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """``(N, in_channels, H, W)`` images -> ``(N, 8 width)`` features."""
-        return self.stages(self.stem(x)).mean(dim=(2, 3))
+        maps = self.stages(self.stem(x))
+        return maps.mean(dim=(2, 3)) if self.pool is None else self.pool(maps)
 
 
 # ---------------------------------------------------------------------------- model
@@ -343,7 +398,7 @@ class InverseModel(LinearDecay, AdamModel):
         # images: how many images of a sample share the trunk (2: s_t and s_{t+k}); the
         # end-to-end baseline reuses this model with its human frames and s_t
         super().__init__(config)
-        self.trunk = ResNetTrunk(config.width, config.blocks, config.stem)
+        self.trunk = ResNetTrunk(config.width, config.blocks, config.stem, pool=config.pool)
         n_in = images * self.trunk.out_features + (N_ACTION if config.use_state else 0)
         layers: list[nn.Module] = []
         for n in config.head:

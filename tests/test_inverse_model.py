@@ -18,6 +18,7 @@ from baxter_imitate.policies.inverse_model import (
     PRESETS,
     InverseModel,
     InverseModelConfig,
+    SpatialSoftmax,
     preset,
 )
 from synthetic import write_synthetic
@@ -100,12 +101,34 @@ def test_trunk_feature_width_and_stems():
         assert model.trunk(x).shape == (2, 64)
 
 
+def test_spatial_softmax_gives_each_keypoints_expected_image_coordinates():
+    pool = SpatialSoftmax(channels=2, keypoints=2)
+    with torch.no_grad():  # keypoint j reads channel j; a low temperature makes it an argmax
+        pool.keypoints.weight.copy_(torch.eye(2).reshape(2, 2, 1, 1))
+        pool.keypoints.bias.zero_()
+        pool.log_temperature.fill_(-6.0)
+    maps = torch.zeros(1, 2, 5, 5)
+    maps[0, 0, 1, 4] = 1.0  # row 1 of 5 (y = -0.5), column 4 of 5 (x = 1)
+    maps[0, 1, 2, 0] = 1.0  # the centre row (y = 0), the first column (x = -1)
+    assert pool(maps)[0].tolist() == pytest.approx([1.0, -0.5, -1.0, 0.0], abs=1e-3)
+    flat = SpatialSoftmax(channels=2, keypoints=3)(torch.zeros(4, 2, 3, 3))
+    assert flat.shape == (4, 6) and torch.allclose(flat, torch.zeros(4, 6), atol=1e-6)
+
+
+def test_spatial_softmax_trunk_keeps_the_feature_width():
+    model = InverseModel(tiny(width=8, pool="spatial_softmax"))
+    assert model.trunk.out_features == 64
+    features = model.trunk(torch.rand(2, 3, CROP, CROP))
+    assert features.shape == (2, 64) and features.abs().max() <= 1.0  # coordinates in [-1, 1]
+
+
 @pytest.mark.parametrize(
     "options",
     [
         {"use_state": True},
         {"predict_delta": True},
         {"use_state": True, "predict_delta": True},
+        {"use_state": True, "predict_delta": True, "pool": "spatial_softmax"},
     ],
 )
 def test_state_and_delta_variants(options):
@@ -131,7 +154,9 @@ def test_delta_adds_the_current_joints_back():
 
 
 # ---------------------------------------------------------------------------- learning
-@pytest.mark.parametrize("options", [{}, {"use_state": True, "predict_delta": True}])
+@pytest.mark.parametrize(
+    "options", [{}, {"use_state": True, "predict_delta": True}, {"pool": "spatial_softmax"}]
+)
 def test_loss_decreases_on_a_fixed_batch(options):
     model = InverseModel(tiny(width=8, lr=1e-2, **options))  # memorise one batch quickly
     opts = model.configure_optimizers()
@@ -222,6 +247,7 @@ def test_gripper_change_weight_weighs_the_samples_that_open_or_close_the_gripper
         ({"blocks": (2, 0, 2, 2)}, "blocks"),
         ({"head": (16, 0)}, "head"),
         ({"stem": "big"}, "stem"),
+        ({"pool": "max"}, r"pool must be one of \('avg', 'spatial_softmax'\)"),
         ({"lr": 0.0}, "lr"),
         ({"gripper_weight": -1.0}, "gripper_weight"),
         ({"gripper_change_weight": 0.0}, "gripper_change_weight must be > 0"),
