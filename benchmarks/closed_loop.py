@@ -15,7 +15,8 @@ mean ``beads_in_target``. Rows:
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
   ``--place-inverse-model``), and with ``--place-gripper-cue`` a second row of the same
   hierarchy whose gripper commands come from a gripper cue read from the human video (our
-  departure, :mod:`baxter_imitate.policies.gripper_cue`);
+  departure, :mod:`baxter_imitate.policies.gripper_cue`); with none of them, the placing
+  weights the package ships with their cue (``shipped:hierarchy-place-cpu``);
 * ``--baseline NAME=CKPT`` (repeatable): any registered policy with its checkpoint, e.g.
   ``end_to_end=runs/pour_e2e/best.pt``, ``daml=runs/pour_daml/best.pt``,
   ``nearest=data/pour64.h5`` (trained on pouring: on placing it is the paper's protocol);
@@ -41,6 +42,7 @@ from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
 SHIPPED_HIERARCHY = "hierarchy-pour-cpu"  # the weights the package ships (assets/weights/)
+SHIPPED_PLACE_HIERARCHY = "hierarchy-place-cpu"  # placing's: generator, inverse model, cue
 
 PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
     ("hierarchy", "pour"): (0.75, 0.60),
@@ -209,6 +211,13 @@ def main() -> None:
                 label = "hierarchy + gripper cue, trained on place (ours)"
                 ckpts += (args.place_gripper_cue,)
                 plan.append((label, "hierarchy", ckpts, "place-cue"))
+        elif task == "place" and not (args.place_goal_generator or args.place_inverse_model):
+            if SHIPPED_PLACE_HIERARCHY in shipped_sets():
+                label = (
+                    f"hierarchy + gripper cue, trained on place (ours) [{SHIPPED_PLACE_HIERARCHY}]"
+                )
+                specs = (f"shipped:{SHIPPED_PLACE_HIERARCHY}",)
+                plan.append((label, "hierarchy", specs, SHIPPED_PLACE_HIERARCHY))
         for label, policy, ckpts, trained in plan:
             settings = EvalSettings(
                 policy=policy,

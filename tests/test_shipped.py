@@ -41,6 +41,22 @@ def test_export_writes_safetensors_and_a_manifest_that_names_the_command(run, tm
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
 
 
+def test_export_ships_a_kept_epoch_given_its_file(run, tmp_path):
+    epochs = tmp_path / "epochs"
+    data = json.loads((run / "run.json").read_text())["dataset"]["path"]
+    args = ["train", "inverse-model", "--data", str(data), "--out", str(epochs), "--epochs", "2",
+            "--image-size", str(SIZE), "--threads", "1", "--steps-per-epoch", "2",
+            "--no-progress", "--keep-epochs", *TINY]  # fmt: skip
+    assert main(args) == 0
+    (entry,) = shipped.export_set([epochs / "epoch_001.pt"], tmp_path / "set")["files"]
+    assert entry["epochs"] == 1 and "--set epochs=2" in entry["train_command"]
+    a = load_checkpoint(epochs / "epoch_001.pt").model
+    b = load_checkpoint(tmp_path / "set" / entry["file"], kind="inverse_model").model
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    with pytest.raises(CheckpointError, match="epoch_009.pt"):
+        shipped.export_set([epochs / "epoch_009.pt"], tmp_path / "missing")
+
+
 def test_the_recorded_command_retrains_the_same_weights(run, tmp_path):
     manifest = shipped.export_set([run], tmp_path / "set")
     command = manifest["files"][0]["train_command"]
@@ -87,22 +103,32 @@ def test_a_set_over_the_size_limit_is_refused_and_leaves_nothing(run, tmp_path):
         shipped.export_set([run, run], tmp_path / "twice")
 
 
-def test_the_shipped_hierarchy_is_whole_small_and_runs():
+SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place"}
+
+
+def test_the_package_ships_the_pour_and_place_sets():
+    assert shipped.shipped_sets() == sorted(SHIPPED_SETS)
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED_SETS))
+def test_the_shipped_hierarchy_is_whole_small_and_runs(name):
     import gymnasium as gym
 
     import baxter_imitate
     from baxter_imitate.evaluation.registry import make_policy
 
-    assert "hierarchy-pour-cpu" in shipped.shipped_sets()
-    folder = shipped.weights_root() / "hierarchy-pour-cpu"
+    task = SHIPPED_SETS[name]
+    folder = shipped.weights_root() / name
     manifest = json.loads((folder / shipped.MANIFEST).read_text())
     assert sum(f["bytes"] for f in manifest["files"]) <= 25e6
     for entry in manifest["files"]:  # the files are the ones the manifest describes
         assert file_sha256(folder / entry["file"]) == entry["sha256"], entry["file"]
         assert entry["train_command"].startswith("baxter-imitate train ")
+        assert entry["dataset"]["task"].split("+")[0] == task
     gym.register_envs(baxter_imitate)
-    env = gym.make("BaxterImitate/Pour-v1", image_size=64)
-    policy = make_policy("hierarchy", env, ["shipped:hierarchy-pour-cpu"])
+    env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=64)
+    policy = make_policy("hierarchy", env, [f"shipped:{name}"])
+    assert (policy.gripper_cue is not None) == (task == "place")  # placing's cue ships too
     obs, info = env.reset(seed=0)
     policy.reset(info["human_demo"], obs)
     for _ in range(3):

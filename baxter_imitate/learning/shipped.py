@@ -113,18 +113,25 @@ def train_command(run_config: dict) -> str:
 
 
 def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
-    """Write a shipped set from training run folders (their ``best.pt``) into ``out``.
+    """Write a shipped set from training runs into ``out``.
+
+    Each of ``runs`` is a run folder (its ``best.pt`` is shipped) or a checkpoint file in
+    one (``RUN/epoch_003.pt`` from ``--keep-epochs``: the epoch chosen in closed loop); the
+    run folder's ``run.json`` gives the training command.
 
     Raises:
-        CheckpointError: if a run has no ``best.pt``, two runs are of one kind, or the set
-            would exceed ``max_megabytes`` (git keeps every copy: ship small).
+        CheckpointError: if a run has no ``best.pt`` (or the file does not exist), two runs
+            are of one kind, or the set would exceed ``max_megabytes`` (git keeps every
+            copy: ship small).
 
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     files, kinds = [], set()
-    for run in map(Path, runs):
-        ckpt = load_checkpoint(run / "best.pt")
+    for source in map(Path, runs):
+        checkpoint_file = source.suffix == ".pt" or source.is_file()
+        run, path = (source.parent, source) if checkpoint_file else (source, source / "best.pt")
+        ckpt = load_checkpoint(path)
         if ckpt.kind in kinds:
             raise CheckpointError(f"two runs of kind {ckpt.kind!r}: a set holds one of each")
         kinds.add(ckpt.kind)
@@ -169,7 +176,12 @@ def add_cli(subparsers) -> None:
     p = subparsers.add_parser(
         "export-weights", help="write a shipped weight set (safetensors + manifest) from runs"
     )
-    p.add_argument("runs", nargs="+", type=Path, help="training run folders (their best.pt)")
+    p.add_argument(
+        "runs",
+        nargs="+",
+        type=Path,
+        help="training run folders (their best.pt) or checkpoint files in them (RUN/epoch_003.pt)",
+    )
     p.add_argument("--out", type=Path, required=True, help="the set's folder")
     p.add_argument("--max-megabytes", type=float, default=25.0)
     p.set_defaults(func=_cmd_export)
