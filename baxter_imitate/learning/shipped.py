@@ -11,7 +11,8 @@ versions. Wherever a checkpoint path is taken (``eval``, ``demo``, the benchmark
     baxter-imitate eval --policy hierarchy --checkpoint shipped:hierarchy-pour-cpu --task pour
 
 evaluates the shipped hierarchy without any training. ``baxter-imitate export-weights``
-writes a set from training run folders (``best.pt`` of each).
+writes a set from training run folders (``best.pt`` of each) or kept epochs
+(``RUN/epoch_003.pt``).
 """
 
 from __future__ import annotations
