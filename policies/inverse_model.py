@@ -126,9 +126,6 @@ def check_trunk_config(config, positive: tuple[str, ...] = ()) -> None:
         raise ValueError(f"head must be positive layer sizes, got {config.head!r}")
     if config.stem not in STEMS:
         raise ValueError(f"stem must be one of {STEMS}, got {config.stem!r}")
-    pool = getattr(config, "pool", "avg")
-    if pool not in POOLS:
-        raise ValueError(f"pool must be one of {POOLS}, got {pool!r}")
     if not config.lr > 0:
         raise ValueError(f"lr must be > 0, got {config.lr!r}")
     if not config.weight_decay >= 0:
@@ -211,6 +208,8 @@ class InverseModelConfig:
     def __post_init__(self) -> None:
         check_trunk_config(self, positive=("k",))
         check_decay_epochs(self)
+        if self.pool not in POOLS:
+            raise ValueError(f"pool must be one of {POOLS}, got {self.pool!r}")
         if not self.gripper_weight >= 0:
             raise ValueError(f"gripper_weight must be >= 0, got {self.gripper_weight!r}")
         if not self.gripper_change_weight > 0:
