@@ -11,7 +11,7 @@ from torch import nn
 
 from baxter_imitate.data.loaders import InverseModelDataset
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
-from baxter_imitate.learning.model import TrainableModel
+from baxter_imitate.learning.model import LinearDecay, TrainableModel
 from baxter_imitate.learning.trainer import TrainOptions, train
 
 SIZE = 16
@@ -136,6 +136,36 @@ def test_an_interrupted_run_resumes_and_ends_where_an_uninterrupted_one_does(dat
     assert summary["resumed_from"] == 1 and summary["epochs"] == 3
     whole, cut = _weights(tmp_path / "whole" / "last.pt"), _weights(tmp_path / "cut" / "last.pt")
     assert all(torch.equal(whole[k], cut[k]) for k in whole)
+
+
+def test_a_finished_run_extended_by_epochs_ends_where_a_longer_run_does(data, tmp_path):
+    train(Toy, ToyConfig(epochs=3), _options(data, tmp_path / "whole"))
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "short"))
+    messages = []
+    options = dataclasses.replace(_options(data, tmp_path / "short"), log=messages.append)
+    summary = train(Toy, ToyConfig(epochs=3), options)
+    assert summary["resumed_from"] == 1 and summary["epochs"] == 3
+    assert "after epoch 1 of 3 (extended from 1)" in messages[0]
+    whole, extended = (_weights(tmp_path / x / "last.pt") for x in ("whole", "short"))
+    assert all(torch.equal(whole[k], extended[k]) for k in whole)
+    with pytest.raises(CheckpointError, match="already trained 3 epochs; --epochs 2 asks"):
+        train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "short"))
+
+
+@dataclasses.dataclass(frozen=True)
+class DecayConfig(ToyConfig):
+    decay_epochs: int = 1
+
+
+class DecayToy(LinearDecay, Toy):
+    config_class = DecayConfig
+
+
+def test_an_extension_that_changes_a_trained_epochs_learning_rate_is_refused(data, tmp_path):
+    # 2 epochs, the last at half the rate: as a 3-epoch run, epoch 2 would have run at full
+    train(DecayToy, DecayConfig(epochs=2), _options(data, tmp_path / "run"))
+    with pytest.raises(CheckpointError, match="learning rate of epoch 2.*--init"):
+        train(DecayToy, DecayConfig(epochs=3), _options(data, tmp_path / "run"))
 
 
 def test_resume_refuses_another_configuration_or_kind(data, tmp_path):

@@ -108,8 +108,7 @@ class LinearDecay:
 
     def lr_factor(self, epoch: int) -> float:
         """The learning rate's multiplier during 0-based ``epoch``."""
-        c = self.config
-        return min(1.0, max(1, c.epochs - epoch) / (c.decay_epochs + 1))
+        return decay_factor(self.config.epochs, self.config.decay_epochs, epoch)
 
     def end_epoch(self, epoch: int, optimizers: dict) -> None:
         """Set every optimizer's lr for the next epoch (``epoch``: the 0-based one just ended).
@@ -121,6 +120,11 @@ class LinearDecay:
         for optimizer in optimizers.values():
             for group in optimizer.param_groups:
                 group["lr"] = lr
+
+
+def decay_factor(epochs: int, decay_epochs: int, epoch: int) -> float:
+    """:class:`LinearDecay`'s multiplier during 0-based ``epoch`` of an ``epochs`` run."""
+    return min(1.0, max(1, epochs - epoch) / (decay_epochs + 1))
 
 
 def check_decay_epochs(config) -> None:

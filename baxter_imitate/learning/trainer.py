@@ -13,6 +13,10 @@ losses; this loop owns the rest:
   augmentation and dropout are drawn from generators seeded by ``(seed, epoch)``, so a
   run resumed from its ``last`` checkpoint ends exactly where an uninterrupted run would
   (same seed, same data, one thread: the same weights).
+* **Extending**: a run resumed with another ``epochs`` (``--epochs``), all else the same,
+  trains on to the new count and ends where an uninterrupted run of that length would; a
+  count below the epochs already trained, or one that changes the learning rate of an
+  epoch already trained (``decay_epochs``), is refused.
 * **Fine-tuning**: ``init`` (``--init CKPT``) starts a new run from another checkpoint's
   weights of the same kind and architecture (its path and sha256 go into ``run.json``).
 * **Outputs** in ``out/``: ``run.json`` (the resolved configuration, data and versions),
@@ -49,6 +53,7 @@ from baxter_imitate.learning.checkpoint import (
     save_checkpoint,
     versions,
 )
+from baxter_imitate.learning.model import decay_factor
 
 RUN_FILE = "run.json"
 
@@ -243,8 +248,10 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
         )
     # compared as the checkpoint stores it: JSON turns the config's tuples into lists
     asked = json.loads(json.dumps(model.config_dict()))
-    if ckpt.config != asked:
-        diff = {k: (ckpt.config.get(k), v) for k, v in asked.items() if ckpt.config.get(k) != v}
+    diff = {k: (ckpt.config.get(k), v) for k, v in asked.items() if ckpt.config.get(k) != v}
+    if set(diff) == {"epochs"}:
+        _check_extension(ckpt, asked)
+    elif diff:
         raise CheckpointError(
             f"{ckpt.path} was trained with another configuration ("
             + ", ".join(f"{k}: run {a!r}, asked {b!r}" for k, (a, b) in diff.items())
@@ -256,6 +263,35 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
                 f"{ckpt.path} was trained on a {key} {ckpt.dataset.get(key)!r} dataset, "
                 f"{dataset['path']} has {key} {dataset[key]!r}: resume on the same data, "
                 "or choose another --out"
+            )
+
+
+def _check_extension(ckpt, asked: dict) -> None:
+    """Allow a run to be resumed for another number of epochs when its past is unchanged.
+
+    The trained epochs, their data order (seeded by epoch) and the learning rate they and
+    the next epoch ran at must be what a run of the asked length would have had, so that the
+    extended run ends where an uninterrupted run of that length would.
+    """
+    planned, wanted = int(ckpt.config["epochs"]), int(asked["epochs"])
+    if wanted < ckpt.epoch:
+        raise CheckpointError(
+            f"{ckpt.path} has already trained {ckpt.epoch} epochs; --epochs {wanted} asks for "
+            f"fewer: pass --epochs {ckpt.epoch} or more, or use its epoch_<n>.pt (--keep-epochs)"
+        )
+    decay = asked.get("decay_epochs")
+    if decay:
+        changed = [
+            e + 1
+            for e in range(ckpt.epoch + 1)
+            if decay_factor(planned, decay, e) != decay_factor(wanted, decay, e)
+        ]
+        if changed:
+            raise CheckpointError(
+                f"{ckpt.path} was trained for {planned} epochs with decay_epochs={decay}: "
+                f"{wanted} epochs would change the learning rate of epoch {changed[0]}, "
+                f"which it has trained or set: rerun with --epochs {planned}, or start a "
+                f"new run from its weights with --init {ckpt.path}"
             )
 
 
@@ -337,7 +373,9 @@ def train(model_class, config, options: TrainOptions) -> dict:
         for name, opt in optimizers.items():
             opt.load_state_dict(ckpt.optimizers[name])
         start_epoch, best, history = ckpt.epoch, ckpt.best, ckpt.history
-        say(f"resuming {out} after epoch {start_epoch} of {config.epochs}")
+        planned = ckpt.config["epochs"]
+        extended = f" (extended from {planned})" if planned != config.epochs else ""
+        say(f"resuming {out} after epoch {start_epoch} of {config.epochs}{extended}")
     elif options.init is not None:
         _load_init(model, options.init)
         say(f"starting from the weights of {options.init}")
