@@ -20,8 +20,10 @@ mean ``beads_in_target``. Rows:
 * ``--baseline NAME=CKPT`` (repeatable): any registered policy with its checkpoint, e.g.
   ``end_to_end=runs/pour_e2e/best.pt``, ``daml=runs/pour_daml/best.pt``,
   ``nearest=data/pour64.h5`` (trained on pouring: on placing it is the paper's protocol);
-* with ``--oracle-data FILE``, the inverse model given perfect goals (the test demos' own
-  robot frames) on the file's test demos replayed in the env.
+* with ``--oracle-data FILE`` (repeatable), the inverse model trained on the file's task
+  given perfect goals (the test demos' own robot frames) on its test demos replayed in the
+  env; on placing also with the placing hierarchy's gripper cue (the low level's ceiling
+  with a learned release).
 
 Results are cached in ``--out/<row>/`` (a rerun resumes); the paper's real-robot figures
 stand beside ours.
@@ -56,16 +58,22 @@ PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success
 PAPER_NAMES = {"end_to_end": "end-to-end", "daml": "DAML", "hierarchy": "hierarchy"}
 
 
-def oracle_goals(data: str, inverse_model: str, episodes: int, **policy_options) -> dict:
+def oracle_goals(
+    data: str, inverse_model: str, episodes: int, gripper_cue: str | None = None, **policy_options
+) -> dict:
     """The inverse model given perfect goals: the paper's "given perfect information" row.
 
     Episodes are the data file's test demos replayed in the env (their configuration and
     stored human video); the goals are the demo's own robot frames, ``k`` steps ahead of
-    where the policy is in the video, so the goal generator is out of the loop.
-    ``policy_options`` go to :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`.
+    where the policy is in the video, so the goal generator is out of the loop. With
+    ``gripper_cue`` (a checkpoint) the gripper commands come from that cue, read from the
+    human video, as in the placing hierarchy: the ceiling of the low level with a learned
+    release. ``policy_options`` go to
+    :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`.
     """
     import gymnasium as gym
     import h5py
+    from baxter_imitate.policies.gripper_cue import GripperCue
     from baxter_imitate.policies.hierarchy import HierarchicalPolicy
     from baxter_imitate.policies.inverse_model import InverseModel
 
@@ -81,7 +89,10 @@ def oracle_goals(data: str, inverse_model: str, episodes: int, **policy_options)
         n = min(episodes, int(f["data/test"].attrs["num_demos"]))
         robot_videos = [f[f"data/test/demo_{i}/robot/images"][()] for i in range(n)]
     env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=size, object_set="novel")
-    policy = HierarchicalPolicy(None, inv, task=task, **policy_options)
+    cue = None
+    if gripper_cue is not None:
+        cue = load_checkpoint(gripper_cue, kind=GripperCue.kind).build(GripperCue)
+    policy = HierarchicalPolicy(None, inv, task=task, gripper_cue=cue, **policy_options)
     records = []
     for i in range(n):
         obs, info = env.reset(options=replay_options(data, "test", i))
@@ -125,14 +136,22 @@ def table4_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def _inverse_model_of(checkpoints) -> str | None:
-    """The inverse-model file among checkpoint specs (``shipped:`` names expanded)."""
+def checkpoint_of(checkpoints, kind: str) -> str | None:
+    """The file of ``kind`` among checkpoint specs (``shipped:`` names expanded), or None."""
     from baxter_imitate.learning.checkpoint import load_checkpoint
 
     for path in expand_checkpoints(checkpoints):
-        if load_checkpoint(path).kind == "inverse_model":
+        if load_checkpoint(path).kind == kind:
             return path
     return None
+
+
+def data_task(path: str) -> str:
+    """The task a dataset file was generated for (its ``task`` attribute)."""
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        return str(f.attrs["task"])
 
 
 def main() -> None:
@@ -169,7 +188,10 @@ def main() -> None:
     parser.add_argument("--json")
     parser.add_argument(
         "--oracle-data",
-        help="a dataset file: add the inverse model with perfect goals on its test demos",
+        action="append",
+        default=[],
+        help="a dataset file: add its task's inverse model with perfect goals on its test "
+        "demos (on placing, with and without the gripper cue; repeatable)",
     )
     args = parser.parse_args()
     from baxter_imitate.learning.trainer import parse_key_value
@@ -189,6 +211,24 @@ def main() -> None:
             tag = "-".join(s.split(":", 1)[1] for s in specs)
         elif specs:
             tag = "pour-" + hashlib.sha256(" ".join(specs).encode()).hexdigest()[:8]
+    # the place-trained checkpoints: the rows' and the perfect-goal row's inverse model and cue
+    if bool(args.place_goal_generator) != bool(args.place_inverse_model):
+        parser.error("give both --place-goal-generator and --place-inverse-model")
+    if args.place_goal_generator:
+        place_hierarchy = (args.place_goal_generator, args.place_inverse_model)
+        place_hierarchy += (args.place_gripper_cue,) if args.place_gripper_cue else ()
+    elif SHIPPED_PLACE_HIERARCHY in shipped_sets():
+        place_hierarchy = (f"shipped:{SHIPPED_PLACE_HIERARCHY}",)
+    else:
+        place_hierarchy = ()
+    oracles = []  # (data, task, inverse model, cue or None): checked before any episode
+    for data in args.oracle_data:
+        task = data_task(data)
+        trained = place_hierarchy if task == "place" else pour_hierarchy
+        inverse = checkpoint_of(trained, "inverse_model")
+        if inverse is None:
+            parser.error(f"--oracle-data {data}: no {task}-trained inverse model to give goals to")
+        oracles.append((data, task, inverse, checkpoint_of(trained, "gripper_cue")))
     rows = []
     for task in args.tasks:
         plan = [("scripted expert (privileged)", "expert", (), "-"),
@@ -204,20 +244,15 @@ def main() -> None:
                 parser.error(f"--baseline {spec!r}: give NAME=CHECKPOINT")
             label = f"{name}, trained on pour" + (" (paper protocol)" if task == "place" else "")
             plan.append((label, name, (ckpt,), "pour"))
-        if task == "place" and args.place_goal_generator and args.place_inverse_model:
+        if task == "place" and args.place_goal_generator:
             ckpts = (args.place_goal_generator, args.place_inverse_model)
             plan.append(("hierarchy, trained on place", "hierarchy", ckpts, "place"))
             if args.place_gripper_cue:
                 label = "hierarchy + gripper cue, trained on place (ours)"
-                ckpts += (args.place_gripper_cue,)
-                plan.append((label, "hierarchy", ckpts, "place-cue"))
-        elif task == "place" and not (args.place_goal_generator or args.place_inverse_model):
-            if SHIPPED_PLACE_HIERARCHY in shipped_sets():
-                label = (
-                    f"hierarchy + gripper cue, trained on place (ours) [{SHIPPED_PLACE_HIERARCHY}]"
-                )
-                specs = (f"shipped:{SHIPPED_PLACE_HIERARCHY}",)
-                plan.append((label, "hierarchy", specs, SHIPPED_PLACE_HIERARCHY))
+                plan.append((label, "hierarchy", place_hierarchy, "place-cue"))
+        elif task == "place" and place_hierarchy:
+            label = f"hierarchy + gripper cue, trained on place (ours) [{SHIPPED_PLACE_HIERARCHY}]"
+            plan.append((label, "hierarchy", place_hierarchy, SHIPPED_PLACE_HIERARCHY))
         for label, policy, ckpts, trained in plan:
             settings = EvalSettings(
                 policy=policy,
@@ -246,11 +281,13 @@ def main() -> None:
             rows.append({"task": task, "method": label, "aggregate": info["aggregate"],
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip
 
-    inverse = args.inverse_model or _inverse_model_of(pour_hierarchy)
-    if args.oracle_data and inverse:
-        oracle = oracle_goals(args.oracle_data, inverse, args.episodes)
-        rows.append({"task": oracle["task"], "method": "inverse model, perfect goals (test demos)",
-                     "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
+    for data, task, inverse, cue in oracles:
+        for with_cue in (None, cue) if cue else (None,):
+            oracle = oracle_goals(data, inverse, args.episodes, gripper_cue=with_cue,
+                                  **dict(options))  # fmt: skip
+            label = f"inverse model, trained on {task}, perfect goals (test demos)"
+            rows.append({"task": task, "method": label + (" + gripper cue" if with_cue else ""),
+                         "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
     print()
     print(table4_markdown(rows))
     if args.json:

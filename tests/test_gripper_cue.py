@@ -5,6 +5,7 @@ Tiny networks (width 4, 32 px) on the synthetic fixture files of ``tests/synthet
 
 from __future__ import annotations
 
+import json
 import math
 
 import gymnasium as gym
@@ -27,6 +28,7 @@ from benchmark_scripts import load_benchmark
 from synthetic import write_synthetic
 
 import baxter_imitate
+from baxter_imitate.cli import main as cli_main
 from baxter_imitate.data.loaders import COLOR_GAIN, GripperCueDataset, to_array
 from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.rollout import run_episode
@@ -300,3 +302,48 @@ def test_the_benchmark_scores_a_cue_checkpoint_per_step_and_fitted(place, tmp_pa
     assert fitted["accuracy"] == pytest.approx(((schedule > 0.5) == (truth > 0.5)).mean())
     releases = sum(release_step(truth[:, g]) is not None for g in range(2))
     assert per_step["releases"] == fitted["releases"] == releases
+
+
+def test_the_closed_loop_benchmark_gives_placing_perfect_goals_with_and_without_the_cue(
+    tmp_path, monkeypatch, capsys
+):
+    data = tmp_path / "place.h5"
+    generate = ["generate", "--task", "place", "--n-train", "1", "--n-val", "1", "--n-test", "1",
+                "--image-size", str(SIZE), "--seed", "7", "--no-progress"]  # fmt: skip
+    assert cli_main([*generate, "--workers", "1", "--out", str(data)]) == 0
+    gg, inv, cue_path, cue = _hierarchy_files(tmp_path, tiny())
+    built = []  # the gripper cue each policy the benchmark builds is given
+    real_init = HierarchicalPolicy.__init__
+
+    def recording_init(self, *args, **kwargs):
+        built.append(kwargs.get("gripper_cue"))
+        real_init(self, *args, **kwargs)
+
+    monkeypatch.setattr(HierarchicalPolicy, "__init__", recording_init)
+    bench = load_benchmark("closed_loop")
+    out, report = tmp_path / "results", tmp_path / "rows.json"
+    argv = ["closed_loop.py", "--tasks", "place", "--episodes", "1", "--workers", "1",
+            "--videos", "0", "--image-size", str(SIZE), "--hierarchy", str(gg), str(inv),
+            "--place-goal-generator", str(gg), "--place-inverse-model", str(inv),
+            "--place-gripper-cue", str(cue_path), "--oracle-data", str(data),
+            "--out", str(out), "--json", str(report)]  # fmt: skip
+    monkeypatch.setattr("sys.argv", argv)
+    bench.main()
+    rows = {r["method"]: r for r in json.loads(report.read_text())["rows"]}
+    oracle = "inverse model, trained on place, perfect goals (test demos)"
+    assert {
+        oracle,
+        oracle + " + gripper cue",
+        "hierarchy + gripper cue, trained on place (ours)",
+    } <= set(rows)
+    assert all(r["aggregate"]["episodes"] == 1 for r in rows.values())
+    # the last two policies built are the perfect-goal rows: without the cue, then with it
+    assert built[-2] is None and isinstance(built[-1], GripperCue)
+    weights = built[-1].state_dict()
+    assert all(torch.equal(weights[k], v) for k, v in cue.state_dict().items())
+    assert oracle + " + gripper cue" in capsys.readouterr().out  # the printed table
+
+    monkeypatch.setattr("sys.argv", ["closed_loop.py", "--place-goal-generator", str(gg)])
+    with pytest.raises(SystemExit):
+        bench.main()
+    assert "give both --place-goal-generator and --place-inverse-model" in capsys.readouterr().err
