@@ -76,6 +76,17 @@ does (dataset step 114-145 against 113), and the arm, which follows the robot's 
 is over the box well before the person's release (opening at the person's true release
 step minus 15, 30 and 40 dropped 18, 26 and 26 of 50).
 
+**An ensemble of goal generators** (several given, our departure): each imagines its goal
+from the same inputs on the same schedule (each chains from its own previous goal), the
+inverse model reads every goal in one batch and the policy commands the mean of its
+targets. Generators trained apart (another seed or recipe, against one inverse model) err
+in different directions, and the mean of their targets spreads less than either: on
+pouring, the shipped generator and the one-run recipe's (seed 0, epoch 3) poured 42 and 38
+of seeds 0-49 and 50-99 together, against 39 and 34 for the shipped one alone and 42 and 35
+for the other (README, "Where it stands"). The members must agree on the image size and
+on what sets the schedule (``k``, ``from_start``, ``human_align``, ``human_context``);
+:attr:`HierarchicalPolicy.subgoal` is the first member's goal.
+
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -163,13 +174,30 @@ def goal_generator_of(ckpt):
     )
 
 
+# what a goal generator's configuration says about the goal schedule: an ensemble's members
+# must agree on it (a CycleGAN's configuration has none of them: the defaults)
+SCHEDULE_FIELDS = {"k": 10, "from_start": False, "human_align": "index", "human_context": 0}
+
+
+def _check_members(members) -> None:
+    """Refuse an ensemble whose members would ask for goals on different schedules."""
+    for field, default in SCHEDULE_FIELDS.items():
+        values = [getattr(m.config, field, default) for m in members]
+        if len(set(values)) > 1:
+            raise ValueError(
+                f"the ensemble's goal generators differ in {field} ({', '.join(map(repr, values))}"
+                "): its members must share the goal schedule; train them with one value"
+            )
+
+
 class HierarchicalPolicy(Policy):
     """Goal generator + inverse model (see the module docstring).
 
     Args:
         goal_generator: a trained :class:`~baxter_imitate.policies.goal_generator.GoalGenerator`
-            or :class:`~baxter_imitate.policies.cycle_gan.CycleGAN` (or ``None`` with
-            ``perfect_goals`` given at every reset).
+            or :class:`~baxter_imitate.policies.cycle_gan.CycleGAN`, a sequence of them (an
+            ensemble, see the module docstring), or ``None`` with ``perfect_goals`` given at
+            every reset.
         inverse_model: a trained :class:`~baxter_imitate.policies.inverse_model.InverseModel`.
         task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
         human_rate: dataset steps of the human video per env step (default: the task's
@@ -198,7 +226,10 @@ class HierarchicalPolicy(Policy):
         device: where the networks run.
 
     Attributes:
-        subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first).
+        subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first;
+            an ensemble's first member's).
+        goal_generators: the ensemble's members (one for a single generator; none for
+            perfect goals); ``goal_generator`` is the first.
         human_index: the human frame the policy is at.
         gripper_schedule: with a gripper cue and ``gripper_fit``, the ``(T, 2)`` 0/1
             commands fitted to the cue over the episode's human video at ``reset``.
@@ -233,17 +264,27 @@ class HierarchicalPolicy(Policy):
         if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:
             raise ValueError(f"step_fraction must be in (0, 2], got {step_fraction}")
         self.device = torch.device(device)
-        self.goal_generator = None if goal_generator is None else goal_generator.eval()
+        if goal_generator is None:
+            members = []
+        elif isinstance(goal_generator, list | tuple):
+            members = list(goal_generator)
+        else:
+            members = [goal_generator]
+        if goal_generator is not None and not members:
+            raise ValueError("an ensemble of goal generators needs at least one member")
+        self.goal_generators = [g.eval().to(self.device) for g in members]
+        self.goal_generator = self.goal_generators[0] if members else None
+        _check_members(self.goal_generators)
         self.inverse_model = inverse_model.eval().to(self.device)
-        if self.goal_generator is not None:
-            self.goal_generator.to(self.device)
+        goal_generator = self.goal_generator
         config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
         by_phase = getattr(config, "human_align", "index") == "phase"
         default_rate = (PHASE_HUMAN_RATE if by_phase else HUMAN_RATE)[task]
         self.human_rate = float(default_rate if human_rate is None else human_rate)
         self.replan_every = int(replan_every)
         self.image_size = inverse_model.config.image_size
-        for label, model in (("goal generator", goal_generator), ("gripper cue", gripper_cue)):
+        checked = [("goal generator", g) for g in self.goal_generators]
+        for label, model in checked + [("gripper cue", gripper_cue)]:
             if model is not None and model.config.image_size != self.image_size:
                 raise ValueError(
                     f"the {label} works on {model.config.image_size} px images and the "
@@ -270,17 +311,23 @@ class HierarchicalPolicy(Policy):
 
     @classmethod
     def from_checkpoints(
-        cls, goal_generator: str, inverse_model: str, gripper_cue: str | None = None, **kwargs
+        cls, goal_generator, inverse_model: str, gripper_cue: str | None = None, **kwargs
     ):
         """Build the policy from checkpoint files (see :func:`load_goal_generator`).
 
-        ``gripper_cue`` is an optional third file, a ``gripper_cue`` checkpoint.
+        ``goal_generator`` is a file or a list of files (an ensemble); ``gripper_cue`` is an
+        optional ``gripper_cue`` checkpoint.
         """
         from baxter_imitate.policies.gripper_cue import GripperCue
         from baxter_imitate.policies.inverse_model import InverseModel
 
         # no goal generator: the oracle ablation, whose goals come with each reset
-        gg = None if goal_generator is None else load_goal_generator(goal_generator)
+        if goal_generator is None:
+            gg = None
+        elif isinstance(goal_generator, list | tuple):
+            gg = [load_goal_generator(path) for path in goal_generator]
+        else:
+            gg = load_goal_generator(goal_generator)
         inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
         cue = None
         if gripper_cue is not None:
@@ -332,17 +379,19 @@ class HierarchicalPolicy(Policy):
         return torch.from_numpy(to_array(frames))[None].to(self.device)
 
     def _imagine(self, now: int, robot: torch.Tensor, ahead: int) -> torch.Tensor:
-        """``G(h_now, robot, h_ahead)``: the goal generator's view at human frame ``ahead``."""
+        """``G(h_now, robot, h_ahead)``: each member's view at human frame ``ahead``.
+
+        ``robot`` is one view for every member or one per member (chained goals); the
+        result holds one goal per member, ``(members, 3, S, S)``.
+        """
         context = self.goal_generator.config.human_context
-        inputs = torch.cat(
-            [
-                self._tensor(self._human_frames(now, context)),
-                robot,
-                self._tensor(self._human_frames(ahead, context)),
-            ],
-            dim=1,
-        )
-        return self.goal_generator.generate(inputs)
+        now_frames = self._tensor(self._human_frames(now, context))
+        ahead_frames = self._tensor(self._human_frames(ahead, context))
+        goals = []
+        for i, member in enumerate(self.goal_generators):
+            view = robot[i : i + 1] if len(robot) > 1 else robot
+            goals.append(member.generate(torch.cat([now_frames, view, ahead_frames], dim=1)))
+        return torch.cat(goals)
 
     @torch.no_grad()
     def act(self, observation: dict) -> np.ndarray:
@@ -374,8 +423,12 @@ class HierarchicalPolicy(Policy):
             self._goal_tensor = goal
             self.subgoal = to_images(goal[0])[0]
         state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]
-        action = self.inverse_model.predict(robot_t, self._goal_tensor, state.to(self.device))
-        action = action[0].cpu().numpy().astype(np.float32)
+        goals = self._goal_tensor  # one per ensemble member: their targets are averaged
+        n = len(goals)
+        targets = self.inverse_model.predict(
+            robot_t.expand(n, -1, -1, -1), goals, state.to(self.device).expand(n, -1)
+        )
+        action = targets.mean(dim=0).cpu().numpy().astype(np.float32)
         # the inverse model's target lies k_inv dataset steps ahead: command step_fraction
         # of the way (COMMAND_LEAD steps' share, see step_share)
         joints = state[0, :14].numpy()

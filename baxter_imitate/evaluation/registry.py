@@ -11,7 +11,9 @@ A name is looked up in this order:
    * ``hierarchy``: the paper's goal generator + inverse model, from a ``goal_generator``
      and an ``inverse_model`` checkpoint (given in any order: checkpoints say what they
      are), and optionally a ``gripper_cue`` checkpoint whose commands, read from the human
-     video, replace the inverse model's; options ``human_rate``, ``replan_every``...
+     video, replace the inverse model's; several ``goal_generator`` checkpoints make an
+     ensemble (the mean of the inverse model's targets for their goals); options
+     ``human_rate``, ``replan_every``...
    * each learned policy and baseline, as it lands.
 
 2. An entry point of the group :data:`ENTRY_POINT_GROUP` (``baxter_imitate.policies``)
@@ -60,11 +62,17 @@ def _hierarchy(env, checkpoints, options):
     from baxter_imitate.learning.checkpoint import load_checkpoint
     from baxter_imitate.policies.hierarchy import HierarchicalPolicy
 
-    by_kind = {}
+    by_kind: dict[str, list[str]] = {}
     for path in checkpoints:
         kind = load_checkpoint(path).kind
         # a CycleGAN translates h_t+k into the sub-goal: it fills the goal generator's slot
-        by_kind["goal_generator" if kind == "cycle_gan" else kind] = str(path)
+        by_kind.setdefault("goal_generator" if kind == "cycle_gan" else kind, []).append(str(path))
+    for kind in ("inverse_model", "gripper_cue"):  # several goal generators: an ensemble
+        if len(by_kind.get(kind, [])) > 1:
+            raise ValueError(
+                f"the hierarchy takes one {kind} checkpoint (several goal generators make an "
+                f"ensemble); got {len(by_kind[kind])}: {', '.join(by_kind[kind])}"
+            )
     if "oracle" in options:  # perfect goals are a dataset demo's robot video: no env has one
         raise ValueError(
             "the hierarchy with perfect goals runs on a dataset's test demos, not on protocol "
@@ -82,10 +90,11 @@ def _hierarchy(env, checkpoints, options):
             f"got a {sorted(unknown)[0]} checkpoint"
         )
     options.setdefault("task", env.unwrapped.task)
+    generators = by_kind["goal_generator"]
     return HierarchicalPolicy.from_checkpoints(
-        by_kind["goal_generator"],
-        by_kind["inverse_model"],
-        gripper_cue=by_kind.get("gripper_cue"),
+        generators[0] if len(generators) == 1 else generators,
+        by_kind["inverse_model"][0],
+        gripper_cue=by_kind.get("gripper_cue", [None])[0],
         **options,
     )
 
