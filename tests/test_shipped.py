@@ -99,8 +99,49 @@ def test_a_set_over_the_size_limit_is_refused_and_leaves_nothing(run, tmp_path):
     with pytest.raises(CheckpointError, match="over the 0.001 MB limit"):
         shipped.export_set([run], tmp_path / "set", max_megabytes=0.001)
     assert not list((tmp_path / "set").iterdir())
-    with pytest.raises(CheckpointError, match="two runs of kind 'inverse_model'"):
+    with pytest.raises(CheckpointError, match="two runs are of kind .inverse_model."):
         shipped.export_set([run, run], tmp_path / "twice")
+    assert not (tmp_path / "twice").exists()  # refused before anything is written
+
+
+def test_an_ensemble_set_extends_a_shipped_one_with_more_goal_generators(
+    run, tmp_path, monkeypatch
+):
+    data = json.loads((run / "run.json").read_text())["dataset"]["path"]
+    generators = []
+    for seed in (0, 1):
+        out = tmp_path / f"gg{seed}"
+        args = ["train", "goal-generator", "--data", str(data), "--out", str(out), "--epochs",
+                "1", "--image-size", str(SIZE), "--threads", "1", "--steps-per-epoch", "2",
+                "--no-progress", "--seed", str(seed), "--set", "base_filters=4",
+                "--set", "disc_filters=4", "--set", "loss=l1"]  # fmt: skip
+        assert main(args) == 0
+        generators.append(out)
+    weights = tmp_path / "weights"
+    monkeypatch.setattr(shipped, "weights_root", lambda: weights)
+    shipped.export_set([run, generators[0]], weights / "base")
+    manifest = shipped.export_set([generators[1]], weights / "more", extends="base")
+    assert manifest["extends"] == "base" and [f["kind"] for f in manifest["files"]] == [
+        "goal_generator"
+    ]
+    # the extended set's files first, then its own: one inverse model, two generators
+    assert shipped.expand_checkpoints(["shipped:more"]) == [
+        str(weights / "base" / "inverse_model.safetensors"),
+        str(weights / "base" / "goal_generator.safetensors"),
+        str(weights / "more" / "goal_generator.safetensors"),
+    ]
+    # several generators in one set are numbered
+    both = shipped.export_set(generators, tmp_path / "both")["files"]
+    assert [f["file"] for f in both] == [
+        "goal_generator.safetensors",
+        "goal_generator_2.safetensors",
+    ]
+    assert both[0]["sha256"] != both[1]["sha256"]
+    with pytest.raises(CheckpointError, match="the extended set 'base' has a kind 'inverse_model'"):
+        shipped.export_set([run], tmp_path / "clash", extends="base")
+    with pytest.raises(CheckpointError, match="no shipped weights 'nope'"):
+        shipped.export_set([run], tmp_path / "orphan", extends="nope")
+    assert not (tmp_path / "clash").exists() and not (tmp_path / "orphan").exists()
 
 
 SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place"}

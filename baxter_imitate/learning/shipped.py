@@ -13,6 +13,12 @@ versions. Wherever a checkpoint path is taken (``eval``, ``demo``, the benchmark
 evaluates the shipped hierarchy without any training. ``baxter-imitate export-weights``
 writes a set from training run folders (``best.pt`` of each) or kept epochs
 (``RUN/epoch_003.pt``).
+
+A set holds one model of each kind, except goal generators: several are an ensemble
+(``goal_generator.safetensors``, ``goal_generator_2.safetensors``, ...). A set may
+*extend* another (``--extends NAME``, ``"extends"`` in its manifest): its name then stands
+for the other set's files followed by its own, so an ensemble that adds a generator to a
+shipped hierarchy ships only the new file.
 """
 
 from __future__ import annotations
@@ -67,8 +73,14 @@ def expand_checkpoints(specs) -> list[str]:
                 f"no shipped weights {name!r}; the package ships {shipped_sets() or 'none'}"
             )
         manifest = json.loads((folder / MANIFEST).read_text())
+        if manifest.get("extends"):  # the set it extends comes first
+            out.extend(expand_checkpoints([PREFIX + manifest["extends"]]))
         out.extend(str(folder / entry["file"]) for entry in manifest["files"])
     return out
+
+
+# the kinds a set may hold more than one of: goal generators, as an ensemble
+ENSEMBLE_KINDS = ("goal_generator",)
 
 
 def train_command(run_config: dict) -> str:
@@ -113,31 +125,47 @@ def train_command(run_config: dict) -> str:
     return " ".join(words)
 
 
-def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
+def export_set(
+    runs, out: str | Path, max_megabytes: float = 25.0, extends: str | None = None
+) -> dict:
     """Write a shipped set from training runs into ``out``.
 
     Each of ``runs`` is a run folder (its ``best.pt`` is shipped) or a checkpoint file in
     one (``RUN/epoch_003.pt`` from ``--keep-epochs``: the epoch chosen in closed loop); the
-    run folder's ``run.json`` gives the training command.
+    run folder's ``run.json`` gives the training command. With ``extends`` (a shipped set's
+    name) the new set stands for that set's files and its own (see the module docstring).
 
     Raises:
         CheckpointError: if a run has no ``best.pt`` (or the file does not exist), two runs
-            are of one kind, or the set would exceed ``max_megabytes`` (git keeps every
-            copy: ship small).
+            (or a run and the extended set) are of one kind other than a goal generator,
+            the extended set does not exist, or the set would exceed ``max_megabytes`` (git
+            keeps every copy: ship small).
 
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    files, kinds = [], set()
+    base: set[str] = set()  # the kinds of the set it extends
+    if extends is not None:
+        for path in expand_checkpoints([PREFIX + extends]):  # refuses a set that is not there
+            base.add(load_checkpoint(path).kind)
+    sources, names = [], []  # every run checked before anything is written
     for source in map(Path, runs):
         checkpoint_file = source.suffix == ".pt" or source.is_file()
         run, path = (source.parent, source) if checkpoint_file else (source, source / "best.pt")
         ckpt = load_checkpoint(path)
-        if ckpt.kind in kinds:
-            raise CheckpointError(f"two runs of kind {ckpt.kind!r}: a set holds one of each")
-        kinds.add(ckpt.kind)
+        own = sum(c.kind == ckpt.kind for _, c in sources)  # this set's earlier ones
+        if ckpt.kind not in ENSEMBLE_KINDS and (own or ckpt.kind in base):
+            where = "two runs are of" if own else f"the extended set {extends!r} has a"
+            raise CheckpointError(
+                f"{where} kind {ckpt.kind!r}: a set holds one of each (goal generators "
+                "excepted: several are an ensemble)"
+            )
+        sources.append((run, ckpt))
+        names.append(f"{ckpt.kind}_{own + 1}" if own else ckpt.kind)
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    for (run, ckpt), name in zip(sources, names, strict=True):
         run_config = json.loads((run / "run.json").read_text())
-        target = export_safetensors(ckpt, out / f"{ckpt.kind}.safetensors")
+        target = export_safetensors(ckpt, out / f"{name}.safetensors")
         files.append({
             "file": target.name,
             "kind": ckpt.kind,
@@ -160,12 +188,14 @@ def export_set(runs, out: str | Path, max_megabytes: float = 25.0) -> dict:
             "train smaller models or ship fewer"
         )
     manifest = {"files": files, "megabytes": round(total / 1e6, 2)}
+    if extends is not None:
+        manifest["extends"] = extends
     (out / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
     return manifest
 
 
 def _cmd_export(args) -> int:
-    manifest = export_set(args.runs, args.out, args.max_megabytes)
+    manifest = export_set(args.runs, args.out, args.max_megabytes, args.extends)
     for f in manifest["files"]:
         print(f"{args.out}/{f['file']}: {f['kind']}, {f['bytes'] / 1e6:.1f} MB, {f['sha256'][:12]}")
     print(f"wrote {args.out}/{MANIFEST} ({manifest['megabytes']} MB in all)")
@@ -185,4 +215,9 @@ def add_cli(subparsers) -> None:
     )
     p.add_argument("--out", type=Path, required=True, help="the set's folder")
     p.add_argument("--max-megabytes", type=float, default=25.0)
+    p.add_argument(
+        "--extends",
+        metavar="NAME",
+        help="a shipped set this one adds to (e.g. a second goal generator: an ensemble)",
+    )
     p.set_defaults(func=_cmd_export)
