@@ -10,8 +10,9 @@ mean ``beads_in_target``. Rows:
 * the hierarchy trained on pouring, on pouring, and on placing (the paper's protocol: it
   was trained on pouring only and evaluated on placing): ``--goal-generator`` and
   ``--inverse-model``, or ``--hierarchy`` with checkpoint specs; with neither, the weights
-  the package ships (``shipped:hierarchy-pour-cpu``), so the README's first command
-  scores the paper's method with no training;
+  the package ships (``shipped:hierarchy-pour-ensemble-cpu``: the paper's method with two
+  goal generators, our departure; ``--hierarchy shipped:hierarchy-pour-cpu`` is the one
+  generator), so the README's first command scores the method with no training;
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
   ``--place-inverse-model``), and with ``--place-gripper-cue`` a second row of the same
   hierarchy whose gripper commands come from a gripper cue read from the human video (our
@@ -43,7 +44,9 @@ from baxter_imitate.doctor import versions
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
-SHIPPED_HIERARCHY = "hierarchy-pour-cpu"  # the weights the package ships (assets/weights/)
+# the pouring weights the package ships (assets/weights/): hierarchy-pour-cpu and a second
+# goal generator, an ensemble (78 of the first 100 seeds poured, against 73 with one)
+SHIPPED_HIERARCHY = "hierarchy-pour-ensemble-cpu"
 SHIPPED_PLACE_HIERARCHY = "hierarchy-place-cpu"  # placing's: generator, inverse model, cue
 
 PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success

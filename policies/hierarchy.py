@@ -80,10 +80,11 @@ step minus 15, 30 and 40 dropped 18, 26 and 26 of 50).
 from the same inputs on the same schedule (each chains from its own previous goal), the
 inverse model reads every goal in one batch and the policy commands the mean of its
 targets. Generators trained apart (another seed or recipe, against one inverse model) err
-in different directions, and the mean of their targets spreads less than either: on
-pouring, the shipped generator and the one-run recipe's (seed 0, epoch 3) poured 42 and 38
-of seeds 0-49 and 50-99 together, against 39 and 34 for the shipped one alone and 42 and 35
-for the other (README, "Where it stands"). The members must agree on the image size and
+in different directions, and the mean of their targets can spread less than either: on
+pouring, the shipped generator and the one-run recipe's (seed 0, epoch 3) poured 42 and 36
+of seeds 0-49 and 50-99 together (78 of 100, 95 reached), against 39 and 34 for the shipped
+one alone and 42 and 35 for the other (``shipped:hierarchy-pour-ensemble-cpu``; within
+noise of the better member, README "Where it stands"). The members must agree on the image size and
 on what sets the schedule (``k``, ``from_start``, ``human_align``, ``human_context``);
 :attr:`HierarchicalPolicy.subgoal` is the first member's goal.
 

@@ -144,10 +144,12 @@ def test_an_ensemble_set_extends_a_shipped_one_with_more_goal_generators(
     assert not (tmp_path / "clash").exists() and not (tmp_path / "orphan").exists()
 
 
-SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place"}
+SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place",
+                "hierarchy-pour-ensemble-cpu": "pour"}  # fmt: skip
+GENERATORS = {"hierarchy-pour-ensemble-cpu": 2}  # an ensemble's members (else one)
 
 
-def test_the_package_ships_the_pour_and_place_sets():
+def test_the_package_ships_the_pour_place_and_pour_ensemble_sets():
     assert shipped.shipped_sets() == sorted(SHIPPED_SETS)
 
 
@@ -170,6 +172,7 @@ def test_the_shipped_hierarchy_is_whole_small_and_runs(name):
     env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=64)
     policy = make_policy("hierarchy", env, [f"shipped:{name}"])
     assert (policy.gripper_cue is not None) == (task == "place")  # placing's cue ships too
+    assert len(policy.goal_generators) == GENERATORS.get(name, 1)
     obs, info = env.reset(seed=0)
     policy.reset(info["human_demo"], obs)
     for _ in range(3):
