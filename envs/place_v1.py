@@ -43,8 +43,10 @@ class PlaceEnvV1(BaxterImitateEnv):
         (horizontally) of the box centre while above the box's rim; ``info["dropped"]``
         latches once the released object (touching neither finger) has come to rest inside
         the box with its centre within 5 cm (horizontally) of the box centre;
-        ``info["is_success"] = dropped``. Thresholds: :mod:`baxter_imitate.tasks.success`.
-        Reward: ``float(is_success)``; no termination.
+        ``info["is_success"] = dropped``; ``info["closest_m"]`` and
+        ``info["release_offset_m"]`` measure, in metres, how near the object came to the
+        box centre and how far from it it was let go (``None`` until measured). Thresholds:
+        :mod:`baxter_imitate.tasks.success`. Reward: ``float(is_success)``; no termination.
 
     Version History:
         * v1: Baxter's joint speed limits enforced (above); the acting arm starts with

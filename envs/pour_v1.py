@@ -43,7 +43,9 @@ class PourEnvV1(BaxterImitateEnv):
         (horizontally) of the target cup's axis while above its rim; ``info["poured"]``
         latches once the held cup is tilted past 90 degrees from upright while its mouth is
         within those 5 cm; ``info["is_success"] = poured``; ``info["beads_in_target"]`` is
-        the fraction of beads resting inside the target cup. Thresholds:
+        the fraction of beads resting inside the target cup; ``info["closest_m"]`` and
+        ``info["tilt_offset_m"]`` measure, in metres, how near the mouth came and where it
+        was when the cup first tilted past 90 degrees (``None`` until measured). Thresholds:
         :mod:`baxter_imitate.tasks.success`. Reward: ``float(is_success)``; no termination.
 
     Version History:

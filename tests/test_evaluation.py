@@ -10,7 +10,7 @@ import pytest
 import baxter_imitate
 from baxter_imitate.evaluation.protocol import episode_seeds
 from baxter_imitate.evaluation.registry import make_policy
-from baxter_imitate.evaluation.runner import EvalSettings, evaluate, wilson_interval
+from baxter_imitate.evaluation.runner import EvalSettings, aggregate, evaluate, wilson_interval
 from baxter_imitate.policy import HoldStill
 
 gym.register_envs(baxter_imitate)
@@ -76,8 +76,27 @@ def test_results_follow_the_documented_schema(serial):
         assert ep["index"] == i and ep["seed"] == episode_seeds("place", "novel", 3)[i]
         assert ep["steps"] == 200 and set(ep["flags"]) == {"reached", "dropped", "is_success"}
         assert json.loads(ep["task_config"])["task"] == "place"
+        # held still, the object never reaches the box or leaves the hand
+        assert set(ep["measures"]) == {"closest_m", "release_offset_m"}
+        assert ep["measures"]["release_offset_m"] is None
+        assert ep["measures"]["closest_m"] is None or ep["measures"]["closest_m"] > 0.05
+    assert agg["measures"]["release_offset_m"] == {"median": None, "measured": 0}
     assert (out / "videos" / "episode_000.mp4").stat().st_size > 1000
     assert not (out / "videos" / "episode_001.mp4").exists()
+
+
+def test_the_aggregate_gives_each_measures_median_over_the_episodes_that_measured_it():
+    def record(closest, release="absent"):
+        measures = {"closest_m": closest}
+        if release != "absent":
+            measures["release_offset_m"] = release
+        return {"flags": {"reached": False}, "steps": 200, "measures": measures}
+
+    records = [record(0.04, 0.06), record(0.01, None), record(0.03), record(None, 0.02)]
+    records.append({"flags": {}, "steps": 200})  # written before the measures existed
+    measures = aggregate("place", records)["measures"]
+    assert measures["closest_m"] == {"median": pytest.approx(0.03), "measured": 3}
+    assert measures["release_offset_m"] == {"median": pytest.approx(0.04), "measured": 2}
 
 
 def test_the_result_does_not_depend_on_the_number_of_workers(serial, tmp_path):

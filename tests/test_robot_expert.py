@@ -54,8 +54,13 @@ def test_expert_succeeds(planned, key):
         sim.step(expert.act({}))
     info = sim.success_info()
     assert info["reached"] and info["is_success"], info
+    # the measures: the expert tilts the cup with its mouth 1.1-1.3 cm from the target's
+    # axis (the tilt swings it in), and carries the object to the box centre and lets go there
     if key[0] == "pour":
         assert info["beads_in_target"] >= 0.8, info
+        assert info["closest_m"] < 0.02 and info["tilt_offset_m"] < 0.02, info
+    else:
+        assert info["closest_m"] < 0.002 and info["release_offset_m"] < 0.002, info
 
 
 def test_trajectory_shape_and_limits(planned):

@@ -86,6 +86,44 @@ def test_place_drop_edge_at_5_cm_and_at_rest():
     assert not drop(1.0, inside=False).dropped  # e.g. on the rim
 
 
+def test_pour_measures_the_closest_approach_and_where_the_cup_first_tilted():
+    flags = PourFlags()
+    assert flags.measures() == {"closest_m": None, "tilt_offset_m": None}  # nothing yet
+    path = [  # (offset cm, above the rim, tilt deg)
+        (20.0, True, 0), (0.5, False, 0), (6.0, True, 0), (5.5, True, 95), (3.0, True, 120),
+        (8.0, True, 10),
+    ]  # fmt: skip
+    for offset, above, tilt in path:
+        z = RIM_Z + 0.03 if above else RIM_Z - 0.01
+        flags = success.update_pour(flags, _mouth(offset, z=z), _tilted(tilt), TARGET_XY, RIM_Z)
+    measures = flags.measures()
+    # 0.5 cm was below the rim: not an approach; 3 cm was, tilted, so it poured too
+    assert measures["closest_m"] == pytest.approx(0.03)
+    assert measures["tilt_offset_m"] == pytest.approx(0.055)  # the first tilted step's, kept
+    assert flags.reached and flags.poured
+    # reached is exactly "closest_m within 5 cm"
+    for offset in (4.9, 5.1):
+        one = success.update_pour(PourFlags(), _mouth(offset), UPRIGHT, TARGET_XY, RIM_Z)
+        assert one.reached == (one.measures()["closest_m"] <= success.REACH_RADIUS)
+
+
+def test_place_measures_the_closest_approach_and_where_it_was_let_go():
+    def step(flags, offset_cm, z, released):
+        return success.update_place(flags, _obj(offset_cm, z), 0.3, released, False, BOX_XY,
+                                    BOX_RIM)  # fmt: skip
+
+    loose = step(PlaceFlags(), 2.0, 0.9, released=True)  # never held: no release to measure
+    assert loose.measures() == {"closest_m": pytest.approx(0.02), "release_offset_m": None}
+    flags = PlaceFlags()
+    for offset, z, released in [(30, 0.80, False), (7, 0.9, False), (4, 0.9, False),
+                                (6, 0.9, True), (1, 0.82, True), (9, 0.9, False)]:  # fmt: skip
+        flags = step(flags, offset, z, released)
+    measures = flags.measures()
+    assert measures["closest_m"] == pytest.approx(0.04)  # 1 cm was below the rim
+    assert measures["release_offset_m"] == pytest.approx(0.06)  # the first let-go, kept
+    assert flags.reached and flags.held
+
+
 def test_tilt_and_distance_helpers():
     assert success.tilt_angle(UPRIGHT) == 0.0
     assert np.rad2deg(success.tilt_angle(_tilted(120))) == pytest.approx(120)

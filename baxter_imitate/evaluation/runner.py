@@ -6,12 +6,14 @@ set, in worker processes (``spawn``; each builds one env and one policy and runs
 torch thread), and writes to ``out/``:
 
 * ``episodes.jsonl``: one JSON record per finished episode, appended as it finishes
-  (index, seed, task configuration JSON, flags, ``beads_in_target``, steps, wall time);
+  (index, seed, task configuration JSON, flags, ``beads_in_target``, the success module's
+  continuous measures, steps, wall time);
 * ``settings.json``: what was asked (a rerun with other settings is refused; the same
   command resumes, keeping the finished episodes);
 * ``eval_info.json``: the settings, versions (package, MuJoCo, torch), protocol version,
   each checkpoint's sha256, every episode, and the aggregate: rates of every flag with
-  Wilson 95% intervals, mean ``beads_in_target``, mean steps (every key, its type and
+  Wilson 95% intervals, mean ``beads_in_target``, mean steps, the median of each measure
+  (``closest_m`` and ``tilt_offset_m`` / ``release_offset_m``) (every key, its type and
   meaning: the JSON Schema :data:`baxter_imitate.evaluation.schema.EVAL_INFO_SCHEMA`);
 * ``videos/episode_<i>.mp4`` for the first ``videos`` episodes (H.264: human demo | robot
   view | the policy's sub-goal when it has one).
@@ -37,6 +39,8 @@ from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
 from baxter_imitate.parallel import Backend
 
 FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
+# the continuous measures of the success module (metres), recorded beside the flags
+MEASURES = {"pour": ("closest_m", "tilt_offset_m"), "place": ("closest_m", "release_offset_m")}
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -134,12 +138,14 @@ def _episode(out: str, index: int, seed: int, video: str | None) -> dict:
     flags = {
         k: bool(final[k]) for k in ("reached", "poured", "dropped", "is_success") if k in final
     }
+    measures = {k: final.get(k) for k in MEASURES[env.unwrapped.task]}
     return {
         "index": index,
         "seed": seed,
         "task_config": env.unwrapped.task_config.to_json(),
         "flags": flags,
         "beads_in_target": float(final["beads_in_target"]) if "beads_in_target" in final else None,
+        "measures": measures,
         "steps": rollout.steps,
         "wall_s": time.perf_counter() - start,
         "video": None if video is None else Path(video).name,
@@ -157,6 +163,16 @@ def aggregate(task: str, records: list[dict]) -> dict:
     beads = [r["beads_in_target"] for r in records if r.get("beads_in_target") is not None]
     out["mean_beads_in_target"] = sum(beads) / len(beads) if beads else None
     out["mean_steps"] = sum(r["steps"] for r in records) / n if n else 0.0
+    out["measures"] = {}
+    for name in MEASURES[task]:  # records written before the measures existed have none
+        values = sorted(
+            r["measures"][name] for r in records if r.get("measures", {}).get(name) is not None
+        )
+        median = None
+        if values:
+            mid = len(values) // 2
+            median = values[mid] if len(values) % 2 else (values[mid - 1] + values[mid]) / 2
+        out["measures"][name] = {"median": median, "measured": len(values)}
     return out
 
 
@@ -287,6 +303,11 @@ def evaluate(
             f", beads {agg['mean_beads_in_target']:.2f}"
             if agg["mean_beads_in_target"] is not None
             else ""
+        )
+        + "".join(
+            f", median {name[:-2].replace('_', ' ')} {m['median'] * 100:.1f} cm"
+            for name, m in agg["measures"].items()
+            if m["median"] is not None
         )
     )
     return info

@@ -36,6 +36,12 @@ _FLAG_DOCS = {
     "dropped": "place: the released object came to rest inside the box (latched)",
     "is_success": "the task's success flag: poured (pour), dropped (place)",
 }
+_MEASURE_DOCS = {  # baxter_imitate.tasks.success's continuous measures
+    "closest_m": "the least horizontal distance to the target while above its rim",
+    "tilt_offset_m": "pour: the mouth's distance from the target's axis when it first tilted "
+    "past 90 degrees",
+    "release_offset_m": "place: the object's distance from the box centre when it was let go",
+}
 
 EVAL_INFO_SCHEMA = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -118,6 +124,20 @@ EVAL_INFO_SCHEMA = {
                     "for place)",
                 },
                 "mean_steps": _NUMBER,
+                "measures": {
+                    "type": "object",
+                    "description": "each continuous measure of the task: its median over the "
+                    "episodes that measured it (null: none did) and how many did",
+                    "additionalProperties": {
+                        "type": "object",
+                        "properties": {
+                            "median": {"type": ["number", "null"], "minimum": 0},
+                            "measured": {"type": "integer", "minimum": 0},
+                        },
+                        "required": ["median", "measured"],
+                        "additionalProperties": False,
+                    },
+                },
             },
             "required": [
                 "episodes",
@@ -125,6 +145,7 @@ EVAL_INFO_SCHEMA = {
                 "is_success",
                 "mean_beads_in_target",
                 "mean_steps",
+                "measures",
             ],
             "additionalProperties": False,
         },
@@ -153,6 +174,17 @@ EVAL_INFO_SCHEMA = {
                         "additionalProperties": False,
                     },
                     "beads_in_target": {"type": ["number", "null"], "minimum": 0, "maximum": 1},
+                    "measures": {
+                        "type": "object",
+                        "description": "the success module's continuous measures at the "
+                        "episode's end, metres (null: not measured; absent in records written "
+                        "before the measures existed)",
+                        "properties": {
+                            name: {"type": ["number", "null"], "minimum": 0, "description": doc}
+                            for name, doc in _MEASURE_DOCS.items()
+                        },
+                        "additionalProperties": False,
+                    },
                     "steps": {"type": "integer", "minimum": 0},
                     "wall_s": {"type": "number", "minimum": 0, "description": "seconds"},
                     "video": {

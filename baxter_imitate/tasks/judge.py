@@ -90,7 +90,11 @@ class SuccessJudge:
         )
 
     def info(self, data: mujoco.MjData) -> dict:
-        """The flags as an ``info`` dict: reached, poured/dropped, is_success (+ beads)."""
+        """The flags and measures as an ``info`` dict.
+
+        reached, poured/dropped, is_success (+ beads), and the continuous measures
+        (``closest_m``, ``tilt_offset_m`` / ``release_offset_m``).
+        """
         flags = self.flags
         info = {"reached": flags.reached, "is_success": flags.is_success}
         if self.task == "pour":
@@ -98,4 +102,5 @@ class SuccessJudge:
             info["beads_in_target"] = self.beads_in_target(data)
         else:
             info["dropped"] = flags.dropped
+        info.update(flags.measures())
         return info

@@ -22,11 +22,25 @@ Place (the held *source* object, the target *box*):
   gripper), has come to rest (slower than :data:`OBJECT_REST_SPEED`) inside the box with
   its centre within :data:`DROP_RADIUS` (5 cm), horizontally, of the box centre.
 * ``is_success = dropped``.
+
+Two continuous measures go with the flags, so that a near miss is told from a wild one
+(the flags only say which side of 5 cm an episode fell):
+
+* ``closest_m``, both tasks: the least horizontal distance, in metres, from the source's
+  point (the cup's mouth; the object's centre) to the target (the target cup's axis; the
+  box's centre) at any step the point was above the target's rim; ``None`` if it never was.
+  ``reached`` is exactly ``closest_m <= 0.05``.
+* ``tilt_offset_m``, pour: that horizontal distance at the first step the cup's tilt
+  reached :data:`POUR_ANGLE`, wherever the mouth was; ``None`` if it never tilted that far.
+* ``release_offset_m``, place: the object centre's horizontal distance from the box's
+  centre at the first step it was out of the hand after having been held; ``None`` if it
+  never was.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -65,30 +79,51 @@ def object_over_box(object_pos, box_center_xy, box_rim_z: float) -> bool:
     )
 
 
+def _metres(value: float | None) -> float | None:
+    """A distance for ``info`` (``inf``, never measured, becomes ``None``)."""
+    return None if value is None or math.isinf(value) else float(value)
+
+
 @dataclasses.dataclass(frozen=True)
 class PourFlags:
-    """Latched pouring progress."""
+    """Latched pouring progress, and the continuous measures (see the module docstring)."""
 
     reached: bool = False
     poured: bool = False
+    closest: float = math.inf  # metres; inf until the mouth is above the target's rim
+    tilt_offset: float | None = None  # metres, at the first step tilted past POUR_ANGLE
 
     @property
     def is_success(self) -> bool:
         """The paper's pouring success: the pour happened over the target."""
         return self.poured
 
+    def measures(self) -> dict:
+        """``closest_m`` and ``tilt_offset_m`` (``None`` where not yet measured)."""
+        return {"closest_m": _metres(self.closest), "tilt_offset_m": _metres(self.tilt_offset)}
+
 
 @dataclasses.dataclass(frozen=True)
 class PlaceFlags:
-    """Latched placing progress."""
+    """Latched placing progress, and the continuous measures (see the module docstring)."""
 
     reached: bool = False
     dropped: bool = False
+    closest: float = math.inf  # metres; inf until the object is above the box's rim
+    held: bool = False  # the object has been in the hand
+    release_offset: float | None = None  # metres, at the first step out of the hand after
 
     @property
     def is_success(self) -> bool:
         """The paper's placing success: the object was dropped into the box near its centre."""
         return self.dropped
+
+    def measures(self) -> dict:
+        """``closest_m`` and ``release_offset_m`` (``None`` where not yet measured)."""
+        return {
+            "closest_m": _metres(self.closest),
+            "release_offset_m": _metres(self.release_offset),
+        }
 
 
 def update_pour(
@@ -105,8 +140,16 @@ def update_pour(
 
     """
     near = mouth_over_target(mouth_pos, target_axis_xy, target_rim_z)
-    pouring = near and tilt_angle(source_axis) >= POUR_ANGLE
-    return PourFlags(reached=bool(flags.reached or near), poured=bool(flags.poured or pouring))
+    tilted = tilt_angle(source_axis) >= POUR_ANGLE
+    distance = horizontal_distance(mouth_pos, target_axis_xy)
+    above = float(mouth_pos[2]) > target_rim_z
+    first_tilt = distance if tilted and flags.tilt_offset is None else flags.tilt_offset
+    return PourFlags(
+        reached=bool(flags.reached or near),
+        poured=bool(flags.poured or (near and tilted)),
+        closest=min(flags.closest, distance) if above else flags.closest,
+        tilt_offset=first_tilt,
+    )
 
 
 def update_place(
@@ -131,14 +174,17 @@ def update_place(
 
     """
     over = object_over_box(object_pos, box_center_xy, box_rim_z)
+    distance = horizontal_distance(object_pos, box_center_xy)
     resting_in_box = (
-        released
-        and inside_box
-        and object_speed < OBJECT_REST_SPEED
-        and horizontal_distance(object_pos, box_center_xy) <= DROP_RADIUS
+        released and inside_box and object_speed < OBJECT_REST_SPEED and distance <= DROP_RADIUS
     )
+    let_go = released and flags.held and flags.release_offset is None
     return PlaceFlags(
-        reached=bool(flags.reached or over), dropped=bool(flags.dropped or resting_in_box)
+        reached=bool(flags.reached or over),
+        dropped=bool(flags.dropped or resting_in_box),
+        closest=min(flags.closest, distance) if float(object_pos[2]) > box_rim_z else flags.closest,
+        held=bool(flags.held or not released),
+        release_offset=distance if let_go else flags.release_offset,
     )
 
 
