@@ -142,6 +142,14 @@ def test_an_ensemble_set_extends_a_shipped_one_with_more_goal_generators(
     with pytest.raises(CheckpointError, match="no shipped weights 'nope'"):
         shipped.export_set([run], tmp_path / "orphan", extends="nope")
     assert not (tmp_path / "clash").exists() and not (tmp_path / "orphan").exists()
+    # a set written over the one it extends would stand for itself: refused, not a hang
+    manifest_file = weights / "base" / shipped.MANIFEST
+    looped = json.loads(manifest_file.read_text()) | {"extends": "more"}
+    manifest_file.write_text(json.dumps(looped))
+    with pytest.raises(
+        CheckpointError, match="in a loop: more -> base -> more; fix the .extends. of base/"
+    ):
+        shipped.expand_checkpoints(["shipped:more"])
 
 
 SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place",

@@ -53,11 +53,12 @@ def shipped_sets() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / MANIFEST).is_file())
 
 
-def expand_checkpoints(specs) -> list[str]:
+def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
     """Checkpoint paths with every ``shipped:<name>`` replaced by the files of that set.
 
     Raises:
-        CheckpointError: for a shipped name that does not exist (the message lists them).
+        CheckpointError: for a shipped name that does not exist (the message lists them),
+            or sets that extend each other in a loop.
 
     """
     out: list[str] = []
@@ -74,7 +75,13 @@ def expand_checkpoints(specs) -> list[str]:
             )
         manifest = json.loads((folder / MANIFEST).read_text())
         if manifest.get("extends"):  # the set it extends comes first
-            out.extend(expand_checkpoints([PREFIX + manifest["extends"]]))
+            chain = (*_extending, name)
+            if manifest["extends"] in chain:
+                raise CheckpointError(
+                    f"shipped sets extend each other in a loop: {' -> '.join(chain)} -> "
+                    f'{manifest["extends"]}; fix the "extends" of {name}/{MANIFEST}'
+                )
+            out.extend(expand_checkpoints([PREFIX + manifest["extends"]], chain))
         out.extend(str(folder / entry["file"]) for entry in manifest["files"])
     return out
 
