@@ -30,6 +30,7 @@ import dataclasses
 import json
 import math
 import os
+import statistics
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -37,10 +38,9 @@ from pathlib import Path
 from baxter_imitate import parallel
 from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
 from baxter_imitate.parallel import Backend
+from baxter_imitate.tasks.success import MEASURES
 
 FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
-# the continuous measures of the success module (metres), recorded beside the flags
-MEASURES = {"pour": ("closest_m", "tilt_offset_m"), "place": ("closest_m", "release_offset_m")}
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -165,13 +165,10 @@ def aggregate(task: str, records: list[dict]) -> dict:
     out["mean_steps"] = sum(r["steps"] for r in records) / n if n else 0.0
     out["measures"] = {}
     for name in MEASURES[task]:  # records written before the measures existed have none
-        values = sorted(
+        values = [
             r["measures"][name] for r in records if r.get("measures", {}).get(name) is not None
-        )
-        median = None
-        if values:
-            mid = len(values) // 2
-            median = values[mid] if len(values) % 2 else (values[mid - 1] + values[mid]) / 2
+        ]
+        median = statistics.median(values) if values else None
         out["measures"][name] = {"median": median, "measured": len(values)}
     return out
 

@@ -79,9 +79,17 @@ def object_over_box(object_pos, box_center_xy, box_rim_z: float) -> bool:
     )
 
 
-def _metres(value: float | None) -> float | None:
-    """A distance for ``info`` (``inf``, never measured, becomes ``None``)."""
-    return None if value is None or math.isinf(value) else float(value)
+# each task's continuous measures, as ``info`` names them: ``<field>_m`` is its flags' field
+MEASURES = {"pour": ("closest_m", "tilt_offset_m"), "place": ("closest_m", "release_offset_m")}
+
+
+def _measures(flags, task: str) -> dict:
+    """A flags object's measures for ``info``, in metres (``None``: never measured)."""
+    out = {}
+    for name in MEASURES[task]:
+        value = getattr(flags, name.removesuffix("_m"))
+        out[name] = None if value is None or math.isinf(value) else float(value)
+    return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,7 +108,7 @@ class PourFlags:
 
     def measures(self) -> dict:
         """``closest_m`` and ``tilt_offset_m`` (``None`` where not yet measured)."""
-        return {"closest_m": _metres(self.closest), "tilt_offset_m": _metres(self.tilt_offset)}
+        return _measures(self, "pour")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,10 +128,7 @@ class PlaceFlags:
 
     def measures(self) -> dict:
         """``closest_m`` and ``release_offset_m`` (``None`` where not yet measured)."""
-        return {
-            "closest_m": _metres(self.closest),
-            "release_offset_m": _metres(self.release_offset),
-        }
+        return _measures(self, "place")
 
 
 def update_pour(
