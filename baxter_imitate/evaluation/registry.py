@@ -90,9 +90,8 @@ def _hierarchy(env, checkpoints, options):
             f"got a {sorted(unknown)[0]} checkpoint"
         )
     options.setdefault("task", env.unwrapped.task)
-    generators = by_kind["goal_generator"]
     return HierarchicalPolicy.from_checkpoints(
-        generators[0] if len(generators) == 1 else generators,
+        by_kind["goal_generator"],  # one member or several: an ensemble
         by_kind["inverse_model"][0],
         gripper_cue=by_kind.get("gripper_cue", [None])[0],
         **options,
