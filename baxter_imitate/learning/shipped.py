@@ -154,23 +154,22 @@ def export_set(
     if extends is not None:
         for path in expand_checkpoints([PREFIX + extends]):  # refuses a set that is not there
             base.add(load_checkpoint(path).kind)
-    sources, names = [], []  # every run checked before anything is written
+    sources = []  # (run folder, checkpoint, file name): every run checked before writing
     for source in map(Path, runs):
         checkpoint_file = source.suffix == ".pt" or source.is_file()
         run, path = (source.parent, source) if checkpoint_file else (source, source / "best.pt")
         ckpt = load_checkpoint(path)
-        own = sum(c.kind == ckpt.kind for _, c in sources)  # this set's earlier ones
+        own = sum(c.kind == ckpt.kind for _, c, _ in sources)  # this set's earlier ones
         if ckpt.kind not in ENSEMBLE_KINDS and (own or ckpt.kind in base):
             where = "two runs are of" if own else f"the extended set {extends!r} has a"
             raise CheckpointError(
                 f"{where} kind {ckpt.kind!r}: a set holds one of each (goal generators "
                 "excepted: several are an ensemble)"
             )
-        sources.append((run, ckpt))
-        names.append(f"{ckpt.kind}_{own + 1}" if own else ckpt.kind)
+        sources.append((run, ckpt, f"{ckpt.kind}_{own + 1}" if own else ckpt.kind))
     out.mkdir(parents=True, exist_ok=True)
     files = []
-    for (run, ckpt), name in zip(sources, names, strict=True):
+    for run, ckpt, name in sources:
         run_config = json.loads((run / "run.json").read_text())
         target = export_safetensors(ckpt, out / f"{name}.safetensors")
         files.append({
