@@ -206,6 +206,8 @@ def checkpoint_row(data, split: str, path, limit: int | None = None, reader=None
         method = f"goal generator, {cfg.loss}" + (", residual" if cfg.residual else "")
         if cfg.inverse_weight:
             method += f", + {cfg.inverse_weight:g} x inverse-model loss"
+            if cfg.reader_crop == "random":
+                method += " at random crops"
         if cfg.unroll > 1:
             method += f", unrolled over {cfg.unroll} goals"
         if cfg.from_start:

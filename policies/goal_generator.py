@@ -34,6 +34,9 @@ from baxter_imitate.learning.model import (
 )
 
 LOSSES = ("gan+l1", "l1", "l2")  # Table 1: Goal-Gen (ours), L1 only, L2 only
+# where the inverse_weight term's inverse model reads the goals: its evaluation crop, or a
+# random crop per sample as in its own training
+READER_CROPS = ("centre", "random")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,6 +95,12 @@ class GoalGeneratorConfig:
             table, so a goal can score well on L1 and still show no motion; this term
             asks the goal to carry what the low level needs). Read only for training.
         inverse_weight: the weight of that term (0: the paper's losses alone).
+        reader_crop: where that term's inverse model reads its two images: ``"centre"``
+            (its evaluation crop, the one the hierarchy acts on) or ``"random"`` (our
+            departure: a random crop per sample, the same in both images, as the inverse
+            model was trained; a generator trained through the one centre crop can paint
+            colour noise that reads as the right action there and only there, and the
+            random crop asks for goals that read the same wherever they are cropped).
         unroll: goals in each training chain (1: the paper's one goal per sample; ``u``:
             each sample also imagines ``u - 1`` further goals ``k`` steps apart, each from
             the generator's own previous goal instead of the recorded ``s``, and the losses
@@ -137,6 +146,7 @@ class GoalGeneratorConfig:
     residual: bool = False  # paper False; True: predict the change from s_t (our departure)
     inverse_model: str = ""  # paper: none; a frozen inverse model that reads goals (ours)
     inverse_weight: float = 0.0  # paper: 0; weight of that model's loss on the imagined goal
+    reader_crop: str = "centre"  # paper: none; "random": that loss over random crops (ours)
     unroll: int = 1  # paper: 1; u > 1: train on chains of u goals, each from the last (ours)
     from_start: bool = False  # paper: False (h_t, s_t); True: goals from h_0, s_0 (ours)
     human_align: str = "index"  # paper: "index" (same dataset step); "phase" (ours)
@@ -183,6 +193,11 @@ class GoalGeneratorConfig:
             raise ValueError(f"dropout must be in [0, 1), got {self.dropout!r}")
         if not self.inverse_weight >= 0:
             raise ValueError(f"inverse_weight must be >= 0, got {self.inverse_weight!r}")
+        if self.reader_crop not in READER_CROPS:
+            raise ValueError(
+                f"reader_crop must be one of {', '.join(READER_CROPS)} (where the inverse model "
+                f"reads the goals of the inverse_weight term), got {self.reader_crop!r}"
+            )
         if self.human_align not in HUMAN_ALIGNS:
             raise ValueError(
                 f"human_align must be one of {', '.join(HUMAN_ALIGNS)} (the paper's pairing "
@@ -605,7 +620,11 @@ class GoalGenerator(LinearDecay, TrainableModel):
         reader = self.goal_reader()
         if reader is not None:
             out["inverse"] = reader.action_loss(
-                step["robot"], fake, step["agent_pos"], step["action"]
+                step["robot"],
+                fake,
+                step["agent_pos"],
+                step["action"],
+                random_crop=c.reader_crop == "random" and self.training,
             )
             loss = loss + c.inverse_weight * out["inverse"]
         out["loss"] = loss

@@ -224,6 +224,9 @@ class HierarchicalPolicy(Policy):
             commands are (the env's gripper servo takes a value in between as a partial
             opening, which loosens a held object); ``None`` sends the probability itself
             (the behaviour before this option, and the figures measured before it).
+        inverse_crops: crop positions the inverse model's actions are averaged over (1,
+            5 or 9; see :func:`~baxter_imitate.policies.inverse_model.crop_offsets`); 1 is
+            the centre crop alone, as in validation.
         device: where the networks run.
 
     Attributes:
@@ -252,6 +255,7 @@ class HierarchicalPolicy(Policy):
         gripper_lead: int = GRIPPER_LEAD,
         gripper_fit: bool = True,
         gripper_threshold: float | None = 0.5,
+        inverse_crops: int = 1,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
@@ -262,6 +266,10 @@ class HierarchicalPolicy(Policy):
                 f"{gripper_threshold}"
             )
         self.gripper_threshold = None if gripper_threshold is None else float(gripper_threshold)
+        from baxter_imitate.policies.inverse_model import crop_offsets
+
+        crop_offsets(0, int(inverse_crops))  # refuses a number of crops it does not take
+        self.inverse_crops = int(inverse_crops)
         if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:
             raise ValueError(f"step_fraction must be in (0, 2], got {step_fraction}")
         self.device = torch.device(device)
@@ -427,7 +435,10 @@ class HierarchicalPolicy(Policy):
         goals = self._goal_tensor  # one per ensemble member: their targets are averaged
         n = len(goals)
         targets = self.inverse_model.predict(
-            robot_t.expand(n, -1, -1, -1), goals, state.to(self.device).expand(n, -1)
+            robot_t.expand(n, -1, -1, -1),
+            goals,
+            state.to(self.device).expand(n, -1),
+            crops=self.inverse_crops,
         )
         action = targets.mean(dim=0).cpu().numpy().astype(np.float32)
         # the inverse model's target lies k_inv dataset steps ahead: command step_fraction

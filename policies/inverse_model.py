@@ -583,15 +583,22 @@ class InverseModel(LinearDecay, AdamModel):
         if not self.training:
             robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
             return self(robot_t, goal, agent_pos)
-        side = self.config.crop_size
-        slack = self.config.image_size - side
-        offsets = torch.randint(0, slack + 1, (len(goal), 2)).tolist()
+        return self(*self._random_crops(robot_t, goal), agent_pos)
+
+    def _random_crops(self, robot_t: torch.Tensor, goal: torch.Tensor):
+        """One random crop per sample, the same in both full-size images (torch's generator)."""
+        size, side = self.config.image_size, self.config.crop_size
+        if robot_t.shape[-2:] != (size, size) or goal.shape[-2:] != (size, size):
+            raise ValueError(
+                f"random crops take {size}x{size} images, got {tuple(robot_t.shape[-2:])} and "
+                f"{tuple(goal.shape[-2:])}"
+            )
+        offsets = torch.randint(0, size - side + 1, (len(goal), 2)).tolist()
         pairs = [
             (r[:, y : y + side, x : x + side], g[:, y : y + side, x : x + side])
             for r, g, (y, x) in zip(robot_t, goal, offsets, strict=True)
         ]
-        robot_t, goal = (torch.stack(images) for images in zip(*pairs, strict=True))
-        return self(robot_t, goal, agent_pos)
+        return tuple(torch.stack(images) for images in zip(*pairs, strict=True))
 
     @property
     def _label(self) -> str:
@@ -625,7 +632,12 @@ class InverseModel(LinearDecay, AdamModel):
         return self._loss_of(self._raw(batch, agent_pos), batch["target"].float(), agent_pos)
 
     def action_loss(
-        self, robot_t: torch.Tensor, goal: torch.Tensor, agent_pos: torch.Tensor, target
+        self,
+        robot_t: torch.Tensor,
+        goal: torch.Tensor,
+        agent_pos: torch.Tensor,
+        target,
+        random_crop: bool = False,
     ) -> torch.Tensor:
         """The training loss of the actions this model reads from ``(robot_t, goal)``.
 
@@ -638,8 +650,13 @@ class InverseModel(LinearDecay, AdamModel):
             goal: ``(N, 3, H, W)`` goal images.
             agent_pos: ``(N, 16)`` observations ``r_t``.
             target: ``(N, 16)`` action labels ``a_{t+k}``.
+            random_crop: read each sample at a random crop (the same in both images, drawn
+                from torch's generator, as in this model's training) instead of the centre
+                crop; needs full-size images.
 
         """
+        if random_crop:
+            robot_t, goal = self._random_crops(robot_t, goal)
         robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
         agent_pos = agent_pos.float()
         return self._loss_of(self(robot_t, goal, agent_pos), target.float(), agent_pos)[0]
@@ -693,7 +710,11 @@ class InverseModel(LinearDecay, AdamModel):
         )
 
     def predict(
-        self, robot_t: torch.Tensor, goal: torch.Tensor, agent_pos: torch.Tensor | None = None
+        self,
+        robot_t: torch.Tensor,
+        goal: torch.Tensor,
+        agent_pos: torch.Tensor | None = None,
+        crops: int = 1,
     ) -> torch.Tensor:
         """Actions ``(N, 16)``: 14 joint targets in radians, 2 gripper commands in [0, 1].
 
@@ -704,14 +725,34 @@ class InverseModel(LinearDecay, AdamModel):
             goal: goal images ``s_{t+k}``, the same way.
             agent_pos: observations ``r_t`` ``(N, 16)``; needed with ``use_state`` or
                 ``predict_delta``.
+            crops: how many crop positions (:func:`crop_offsets`) the actions are averaged
+                over, the same position in both images as in training (test-time
+                augmentation); 1 is the centre crop alone. Needs full-size images.
 
         Raises:
-            ValueError: for images of another size (the message names the sizes taken) or a
-                missing ``agent_pos``.
+            ValueError: for images of another size (the message names the sizes taken), a
+                missing ``agent_pos`` or a ``crops`` that :func:`crop_offsets` does not take.
 
         """
-        robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
-        return self._act([robot_t, goal], agent_pos)
+        if crops == 1:
+            robot_t, goal = self._to_crop(robot_t, "robot_t"), self._to_crop(goal, "goal")
+            return self._act([robot_t, goal], agent_pos)
+        size, side = self.config.image_size, self.config.crop_size
+        offsets = crop_offsets(size - side, crops)
+        full = [x[None] if x.dim() == 3 else x for x in (robot_t, goal)]
+        for name, images in zip(("robot_t", "goal"), full, strict=True):
+            if tuple(images.shape[-2:]) != (size, size):
+                raise ValueError(
+                    f"{name} is {tuple(images.shape[-2:])} px: averaging over {crops} crops "
+                    f"takes the full {size}x{size} images"
+                )
+        n = len(full[0])
+        cut = [torch.cat([x[:, :, y : y + side, o : o + side] for y, o in offsets]) for x in full]
+        if agent_pos is not None:
+            pos = torch.as_tensor(agent_pos, dtype=torch.float32).reshape(-1, N_ACTION)
+            agent_pos = pos.repeat(len(offsets), 1)
+        actions = self._act(cut, agent_pos)
+        return actions.reshape(len(offsets), n, N_ACTION).mean(0)
 
     def _act(self, images: list[torch.Tensor], agent_pos) -> torch.Tensor:
         """:meth:`predict` on cropped images that share the trunk (see :meth:`_head_on`)."""
@@ -762,6 +803,29 @@ class GeneratedGoalSamples(torch.utils.data.Dataset):
             "demo": item["demo"],
             "t": item["t"],
         }
+
+
+def crop_offsets(slack: int, crops: int) -> list[tuple[int, int]]:
+    """``crops`` crop positions ``(y, x)`` in an image with ``slack`` px to spare per side.
+
+    1: the centre; 5: the centre and the four corners; 9: a 3x3 grid over the slack (the
+    centre, the corners and the edges' middles). The positions a training crop takes at
+    random, spread evenly, for test-time averaging.
+
+    Raises:
+        ValueError: for another number of crops.
+
+    """
+    centre = slack // 2
+    if crops == 1:
+        return [(centre, centre)]
+    corners = [(0, 0), (0, slack), (slack, 0), (slack, slack)]
+    if crops == 5:
+        return [(centre, centre), *corners]
+    if crops == 9:
+        edges = [(0, centre), (centre, 0), (centre, slack), (slack, centre)]
+        return [(centre, centre), *corners, *edges]
+    raise ValueError(f"crops must be 1, 5 or 9 (crop positions to average over), got {crops}")
 
 
 # ---------------------------------------------------------------------------- benchmark

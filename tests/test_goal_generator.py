@@ -451,6 +451,29 @@ def test_the_goal_reader_trains_the_generator_and_stays_frozen_and_unsaved(path,
     assert plain.goal_reader() is None and "inverse" not in plain.val_step(batch)
 
 
+def test_a_random_crop_reader_reads_each_goal_at_a_random_crop_in_training_only(path, tmp_path):
+    reader_path = _reader_checkpoint(tmp_path, path)
+    with pytest.raises(ValueError, match="reader_crop must be one of centre, random.*'edge'"):
+        tiny(reader_crop="edge")
+    fields = {"image_size": SIZE, "k": 5, "loss": "l1", "inverse_weight": 10.0,
+              "inverse_model": str(reader_path)}  # fmt: skip
+    centre, random = (GoalGenerator(tiny(**fields, reader_crop=c)) for c in ("centre", "random"))
+    random.load_state_dict(centre.state_dict())
+    batch = next(iter(DataLoader(centre.make_dataset(path, "train"), batch_size=4)))
+    centre.goal_reader(), random.goal_reader()
+    centre.train(), random.train()
+
+    def inverse(model, seed):
+        torch.manual_seed(seed)  # the dropout's and the crops' draws
+        with torch.no_grad():
+            return float(model._terms(model._chain(batch)[0])["inverse"])
+
+    assert inverse(random, 1) == inverse(random, 1)  # seeded: the same crops
+    assert inverse(random, 1) != inverse(centre, 1)
+    centre.eval(), random.eval()  # validation reads the centre crop either way
+    assert inverse(random, 1) == pytest.approx(inverse(centre, 1), rel=1e-5)
+
+
 def test_a_goal_reader_of_another_horizon_is_refused(path, tmp_path):
     reader_path = _reader_checkpoint(tmp_path, path, k=3)
     model = GoalGenerator(tiny(image_size=SIZE, k=5, loss="l1", inverse_weight=1.0,

@@ -68,7 +68,7 @@ def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
     assert step_share(2.0, 1) == 1.0 and step_share(2.0, 10, lead=9) == 1.0  # at most all
     gg, inv = _models()
     target = np.linspace(-0.5, 0.5, 16, dtype=np.float32)
-    inv.predict = lambda *_args: torch.from_numpy(target)[None]
+    inv.predict = lambda *_args, **_options: torch.from_numpy(target)[None]
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
     for task, lead in COMMAND_LEAD.items():
         policy = HierarchicalPolicy(gg, inv, task=task, human_rate=2.0)
@@ -81,6 +81,24 @@ def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
         np.testing.assert_allclose(action[:14], expected, atol=1e-6)
     assert COMMAND_LEAD["pour"] > 1  # pouring leads its servo (README, "Where it stands")
     env.close()
+
+
+def test_the_inverse_models_actions_can_be_averaged_over_crop_positions():
+    gg, inv = _models()
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    obs, info = env.reset(seed=4)
+    centre, averaged = (HierarchicalPolicy(gg, inv, task="place", inverse_crops=n) for n in (1, 5))
+    seen = []
+    predict = inv.predict
+    inv.predict = lambda *args, **options: seen.append(options) or predict(*args, **options)
+    for policy in (centre, averaged):
+        policy.reset(info["human_demo"], obs)
+    first, second = centre.act(obs), averaged.act(obs)
+    env.close()
+    assert seen == [{"crops": 1}, {"crops": 5}]
+    assert not np.allclose(first[:14], second[:14])  # other crops read the goal otherwise
+    with pytest.raises(ValueError, match="crops must be 1, 5 or 9"):
+        HierarchicalPolicy(gg, inv, inverse_crops=3)
 
 
 def test_an_env_of_another_image_size_is_resized_to_the_models():

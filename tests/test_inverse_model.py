@@ -19,6 +19,7 @@ from baxter_imitate.policies.inverse_model import (
     InverseModel,
     InverseModelConfig,
     SpatialSoftmax,
+    crop_offsets,
     preset,
 )
 from synthetic import write_synthetic
@@ -307,6 +308,37 @@ def test_predict_centre_crops_full_size_images():
     assert torch.allclose(full, cropped)
     one = model.predict(b["robot_t"][0], b["robot_tk"][0])  # a single (3, H, W) image
     assert torch.allclose(one, full[:1], atol=1e-6)
+
+
+def test_crop_offsets_spread_over_the_slack():
+    assert crop_offsets(10, 1) == [(5, 5)]
+    five, nine = crop_offsets(10, 5), crop_offsets(10, 9)
+    assert five[0] == (5, 5) and set(five) < set(nine) and len(set(nine)) == 9
+    assert all(0 <= y <= 10 and 0 <= x <= 10 for y, x in nine)
+    with pytest.raises(ValueError, match="crops must be 1, 5 or 9.*got 4"):
+        crop_offsets(10, 4)
+
+
+def test_predict_averages_the_actions_over_crop_positions():
+    model = InverseModel(tiny(use_state=True, predict_delta=True))
+    b = _batch(2, side=SIZE)
+    each = [
+        model.predict(
+            b["robot_t"][:, :, y : y + CROP, x : x + CROP],
+            b["robot_tk"][:, :, y : y + CROP, x : x + CROP],
+            b["agent_pos_t"],
+        )
+        for y, x in crop_offsets(SIZE - CROP, 5)
+    ]
+    averaged = model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"], crops=5)
+    assert torch.allclose(averaged, torch.stack(each).mean(0), atol=1e-6)
+    assert torch.equal(
+        model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"], crops=1),
+        model.predict(b["robot_t"], b["robot_tk"], b["agent_pos_t"]),
+    )
+    small = _batch(2)  # already cropped: nothing to move the crop over
+    with pytest.raises(ValueError, match="averaging over 5 crops takes the full 32x32"):
+        model.predict(small["robot_t"], small["robot_tk"], small["agent_pos_t"], crops=5)
 
 
 def test_predict_matches_the_dataset_centre_crop(path):
