@@ -747,7 +747,10 @@ class InverseModel(LinearDecay, AdamModel):
                     f"takes the full {size}x{size} images"
                 )
         n = len(full[0])
-        cut = [torch.cat([x[:, :, y : y + side, o : o + side] for y, o in offsets]) for x in full]
+        cut = [
+            torch.cat([x[:, :, top : top + side, left : left + side] for top, left in offsets])
+            for x in full
+        ]
         if agent_pos is not None:
             pos = torch.as_tensor(agent_pos, dtype=torch.float32).reshape(-1, N_ACTION)
             agent_pos = pos.repeat(len(offsets), 1)
