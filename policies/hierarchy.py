@@ -102,7 +102,7 @@ import cv2
 import numpy as np
 import torch
 
-from baxter_imitate.data.loaders import to_array, to_images
+from baxter_imitate.data.loaders import crop_offsets, to_array, to_images
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 from baxter_imitate.policy import Policy
 
@@ -225,7 +225,7 @@ class HierarchicalPolicy(Policy):
             opening, which loosens a held object); ``None`` sends the probability itself
             (the behaviour before this option, and the figures measured before it).
         inverse_crops: crop positions the inverse model's actions are averaged over (1,
-            5 or 9; see :func:`~baxter_imitate.policies.inverse_model.crop_offsets`); 1 is
+            5 or 9; see :func:`~baxter_imitate.data.loaders.crop_offsets`); 1 is
             the centre crop alone, as in validation.
         device: where the networks run.
 
@@ -266,8 +266,6 @@ class HierarchicalPolicy(Policy):
                 f"{gripper_threshold}"
             )
         self.gripper_threshold = None if gripper_threshold is None else float(gripper_threshold)
-        from baxter_imitate.policies.inverse_model import crop_offsets
-
         crop_offsets(0, int(inverse_crops))  # refuses a number of crops it does not take
         self.inverse_crops = int(inverse_crops)
         if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:

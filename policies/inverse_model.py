@@ -79,7 +79,12 @@ import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
 from baxter_imitate.data import dataset as ds
-from baxter_imitate.data.loaders import GoalGeneratorDataset, InverseModelDataset, crop_side
+from baxter_imitate.data.loaders import (
+    GoalGeneratorDataset,
+    InverseModelDataset,
+    crop_offsets,
+    crop_side,
+)
 from baxter_imitate.learning.model import AdamModel, LinearDecay, check_decay_epochs, choose_preset
 
 N_JOINTS = 14  # arm joints (radians), then the two gripper entries
@@ -702,8 +707,8 @@ class InverseModel(LinearDecay, AdamModel):
         if h == w == side:
             return images
         if h == w == size:
-            o = (size - side) // 2  # the dataset's evaluation (centre) crop
-            return images[:, :, o : o + side, o : o + side]
+            top, left = crop_offsets(size - side, 1)[0]  # the datasets' evaluation crop
+            return images[:, :, top : top + side, left : left + side]
         raise ValueError(
             f"{name} is {h}x{w} px: this {self._label} takes {size}x{size} images (centre-"
             f"cropped to {side}x{side}) or {side}x{side} crops"
@@ -806,29 +811,6 @@ class GeneratedGoalSamples(torch.utils.data.Dataset):
             "demo": item["demo"],
             "t": item["t"],
         }
-
-
-def crop_offsets(slack: int, crops: int) -> list[tuple[int, int]]:
-    """``crops`` crop positions ``(y, x)`` in an image with ``slack`` px to spare per side.
-
-    1: the centre; 5: the centre and the four corners; 9: a 3x3 grid over the slack (the
-    centre, the corners and the edges' middles). The positions a training crop takes at
-    random, spread evenly, for test-time averaging.
-
-    Raises:
-        ValueError: for another number of crops.
-
-    """
-    centre = slack // 2
-    if crops == 1:
-        return [(centre, centre)]
-    corners = [(0, 0), (0, slack), (slack, 0), (slack, slack)]
-    if crops == 5:
-        return [(centre, centre), *corners]
-    if crops == 9:
-        edges = [(0, centre), (centre, 0), (centre, slack), (slack, centre)]
-        return [(centre, centre), *corners, *edges]
-    raise ValueError(f"crops must be 1, 5 or 9 (crop positions to average over), got {crops}")
 
 
 # ---------------------------------------------------------------------------- benchmark

@@ -66,6 +66,30 @@ def crop_side(image_size: int, crop: float) -> int:
     return min(image_size, max(1, int(round(image_size * crop))))
 
 
+def crop_offsets(slack: int, crops: int) -> list[tuple[int, int]]:
+    """``crops`` crop positions ``(y, x)`` in an image with ``slack`` px to spare per side.
+
+    1: the centre (the evaluation crop of these datasets and of the inverse model's
+    ``predict``); 5: the centre and the four corners; 9: a 3x3 grid over the slack (the
+    centre, the corners and the edges' middles): the positions a training crop takes at
+    random, spread evenly, for test-time averaging.
+
+    Raises:
+        ValueError: for another number of crops.
+
+    """
+    centre = slack // 2
+    if crops == 1:
+        return [(centre, centre)]
+    corners = [(0, 0), (0, slack), (slack, 0), (slack, slack)]
+    if crops == 5:
+        return [(centre, centre), *corners]
+    if crops == 9:
+        edges = [(0, centre), (centre, 0), (centre, slack), (slack, centre)]
+        return [(centre, centre), *corners, *edges]
+    raise ValueError(f"crops must be 1, 5 or 9 (crop positions to average over), got {crops}")
+
+
 def to_array(images: np.ndarray) -> np.ndarray:
     """``(N, H, W, 3)`` uint8 -> ``(3N, H, W)`` float32 in [-1, 1] (frame-major channels)."""
     n, h, w, c = images.shape
@@ -227,7 +251,7 @@ class _PairedDataset(Dataset):
         if side >= size:
             return images
         slack = size - side
-        y, x = (_randint(slack), _randint(slack)) if self.augment else (slack // 2, slack // 2)
+        y, x = (_randint(slack), _randint(slack)) if self.augment else crop_offsets(slack, 1)[0]
         return images[:, y : y + side, x : x + side]
 
     def _jitter(self, images: np.ndarray) -> np.ndarray:
@@ -663,6 +687,7 @@ __all__ = [
     "GripperCueDataset",
     "InverseModelDataset",
     "UnpairedImageDataset",
+    "crop_offsets",
     "crop_side",
     "phase_aligned_frames",
     "to_array",
