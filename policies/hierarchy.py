@@ -88,6 +88,26 @@ noise of the better member, README "Where it stands"). The members must agree on
 on what sets the schedule (``k``, ``from_start``, ``human_align``, ``human_context``);
 :attr:`HierarchicalPolicy.subgoal` is the first member's goal.
 
+**Hands held as the task holds them** (``hold_wrist``, our departure). The inverse model
+reads the arm from 64 px images, where the wrist is a few pixels, yet the wrist pitch (w1)
+of a hand that holds an object 25 cm out moves the object 8-10 cm for 20 degrees. On
+placing, given perfect goals, the inverse model drifted the wrist 14-24 degrees from the
+demo while the shoulder and elbow followed it within a few degrees, and those episodes
+stalled 5-12 cm short of the box, most often where the box stands at the far side of the
+table (5 of 10 such test demos dropped, 19 of 20 of the others). The experts carry the
+object as grasped (placing's plan holds the object's orientation from start to release;
+pouring's turns it only about the approach axis), so the policy can hold the same
+invariant with its own kinematics: :class:`~baxter_imitate.world.robot.WristHold`
+keeps the shoulder and elbow of each commanded target as the inverse model gives them and
+re-solves the three wrist joints so the hand keeps the orientation it had at ``reset``
+(``"orientation"``, placing's default) or keeps its approach axis and takes the inverse
+model's roll about it (``"approach"``, pouring's default: the roll is the pour). It
+needs only the robot's own joint angles. Measured on protocol v0's first 100 novel seeds
+with the shipped weights (README, "Where it stands"): placing reached 88 and dropped 83,
+against 74 and 61 without it; pouring reached 97 and poured 87, against 95 and 78; with
+perfect goals, placing dropped 28 of 30 test demos, against 24. ``hold_wrist="off"`` is
+the policy before it (every figure above this paragraph was measured that way).
+
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -105,6 +125,7 @@ import torch
 from baxter_imitate.data.loaders import crop_offsets, to_array, to_images
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 from baxter_imitate.policy import Policy
+from baxter_imitate.world.robot import WristHold
 
 # Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
 HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
@@ -121,6 +142,11 @@ PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
 # the leads measured with the shipped weights; place: 1, at which its gripper cue's lead
 # was chosen (README, "Where it stands").
 COMMAND_LEAD = {"pour": 2.5, "place": 1.0}
+# How the policy holds each hand's orientation (WristHold): "orientation", all of it (placing's
+# experts carry the object as grasped); "approach", the approach axis with the roll about it
+# left to the inverse model (pouring's tilt the cup about that axis); "off"
+HOLD_WRIST_MODES = ("off", "orientation", "approach")
+HOLD_WRIST = {"pour": "approach", "place": "orientation"}
 
 
 def step_share(human_rate: float, k: int, lead: float = 1.0) -> float:
@@ -227,6 +253,11 @@ class HierarchicalPolicy(Policy):
         inverse_crops: crop positions the inverse model's actions are averaged over (1,
             5 or 9; see :func:`~baxter_imitate.data.loaders.crop_offsets`); 1 is
             the centre crop alone, as in validation.
+        hold_wrist: re-solve each arm's wrist in the commanded targets so the hand keeps
+            the orientation it has at ``reset`` (:class:`~baxter_imitate.world.robot.
+            WristHold`; see the module docstring): ``"orientation"`` all of it,
+            ``"approach"`` its approach axis (the roll about it, which tilts a cup, is the
+            inverse model's), ``"off"``; default: the task's :data:`HOLD_WRIST`.
         device: where the networks run.
 
     Attributes:
@@ -256,6 +287,7 @@ class HierarchicalPolicy(Policy):
         gripper_fit: bool = True,
         gripper_threshold: float | None = 0.5,
         inverse_crops: int = 1,
+        hold_wrist: str | None = None,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
@@ -315,6 +347,14 @@ class HierarchicalPolicy(Policy):
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
+        self.hold_wrist = HOLD_WRIST[task] if hold_wrist is None else hold_wrist
+        if self.hold_wrist not in HOLD_WRIST_MODES:
+            raise ValueError(
+                f"hold_wrist must be one of {', '.join(HOLD_WRIST_MODES)}, got {hold_wrist!r}"
+            )
+        self.wrist_hold = None
+        if self.hold_wrist != "off":
+            self.wrist_hold = WristHold(free_roll=self.hold_wrist == "approach")
 
     @classmethod
     def from_checkpoints(
@@ -364,6 +404,8 @@ class HierarchicalPolicy(Policy):
         self._goal_tensor = None
         self._goal_index = 0  # the human frame the chained goal stands for
         self._start_view = None  # the first head image (the from_start generator's s_0)
+        if self.wrist_hold is not None:
+            self.wrist_hold.reset(observation["agent_pos"])
         self.gripper_schedule = None
         if self.gripper_cue is not None and self.gripper_fit:
             from baxter_imitate.policies.gripper_cue import fit_schedule
@@ -443,6 +485,8 @@ class HierarchicalPolicy(Policy):
         # of the way (COMMAND_LEAD steps' share, see step_share)
         joints = state[0, :14].numpy()
         action[:14] = joints + self.step_fraction * (action[:14] - joints)
+        if self.wrist_hold is not None:
+            action[:14] = self.wrist_hold(action[:14])
         if self.gripper_cue is not None:
             at = min(last, max(0, self.human_index + self.gripper_lead))
             if self.gripper_schedule is not None:

@@ -432,3 +432,39 @@ def test_robot_helper_round_trip_and_prefix(model):
 def test_model_folder_has_readme_and_license():
     for name in ("README.md", "LICENSE", "baxter.urdf", "scene.xml"):
         assert asset_path("baxter", name).stat().st_size > 0
+
+
+def test_wrist_hold_keeps_the_hand_orientation_and_the_shoulder_and_elbow():
+    from baxter_imitate.world.kinematics import quat_angle_between, rotate_vector
+
+    start = robot.HOME_QPOS.copy()
+    hold = robot.WristHold()
+    with pytest.raises(RuntimeError, match="reset"):
+        hold(start)
+    hold.reset(np.concatenate([start, [0.0, 1.0]]))  # agent_pos: the joints, then grippers
+    target = start + np.array([0.1, -0.15, 0.05, 0.2, 0.3, -0.25, 0.2] * 2)
+    out = hold(target.astype(np.float32))
+    assert out.dtype == np.float32 and out.shape == (14,)
+    np.testing.assert_array_equal(
+        out[np.r_[0:4, 7:11]], target[np.r_[0:4, 7:11]].astype(np.float32)
+    )
+    for quat, held in zip(hold.hand_orientations(out), hold.orientations, strict=True):
+        assert quat_angle_between(quat, held) < 2e-3
+    # the wrist alone moved: holding the orientation puts it back where it was
+    wrist_only = start.copy()
+    wrist_only[[4, 5, 6, 11, 12, 13]] += [0.2, -0.3, 0.1, -0.1, 0.2, 0.3]
+    np.testing.assert_allclose(hold(wrist_only), start, atol=3e-3)
+    # free_roll: the roll about the approach axis (w2 at the home pose) is the target's
+    rolling = robot.WristHold(free_roll=True)
+    rolling.reset(start)
+    rolled = start.copy()
+    rolled[[5, 6]] += [0.3, 0.5]  # a pitch, which is undone, and a roll, which is kept
+    out = rolling(rolled)
+    np.testing.assert_allclose(out[6], start[6] + 0.5, atol=3e-3)
+    np.testing.assert_allclose(out[5], start[5], atol=3e-3)
+    for quat, held in zip(rolling.hand_orientations(out), rolling.orientations, strict=True):
+        np.testing.assert_allclose(
+            rotate_vector(quat, [0, 0, 1]), rotate_vector(held, [0, 0, 1]), atol=2e-3
+        )
+    with pytest.raises(ValueError, match="14 arm joint angles"):
+        hold(start[:7])

@@ -71,7 +71,7 @@ def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
     inv.predict = lambda *_args, **_options: torch.from_numpy(target)[None]
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
     for task, lead in COMMAND_LEAD.items():
-        policy = HierarchicalPolicy(gg, inv, task=task, human_rate=2.0)
+        policy = HierarchicalPolicy(gg, inv, task=task, human_rate=2.0, hold_wrist="off")
         assert policy.step_fraction == pytest.approx(min(1.0, lead * 2.0 / inv.config.k))
         obs, info = env.reset(seed=2)
         policy.reset(info["human_demo"], obs)
@@ -81,6 +81,50 @@ def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
         np.testing.assert_allclose(action[:14], expected, atol=1e-6)
     assert COMMAND_LEAD["pour"] > 1  # pouring leads its servo (README, "Where it stands")
     env.close()
+
+
+def test_the_wrist_is_resolved_to_hold_the_hand_as_the_task_asks():
+    from baxter_imitate.policies.hierarchy import HOLD_WRIST
+
+    from baxter_imitate.world import kinematics
+    from baxter_imitate.world.robot import WristHold
+
+    gg, inv = _models()
+    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    obs, info = env.reset(seed=2)
+    joints = obs["agent_pos"][:14]
+    # a target up to 0.3 rad from the joints: the hand turns unless the wrist makes up for it
+    target = np.concatenate([joints + np.linspace(-0.3, 0.3, 14), [0, 1]]).astype(np.float32)
+    inv.predict = lambda *_args, **_options: torch.from_numpy(target)[None]
+    actions = {}
+    for mode in ("off", "orientation", "approach"):
+        policy = HierarchicalPolicy(gg, inv, task="place", hold_wrist=mode)
+        policy.reset(info["human_demo"], obs)
+        actions[mode] = policy.act(obs)
+    env.close()
+    arm = np.r_[0:4, 7:11]  # s0..e1 of both arms: the inverse model's, whatever the mode
+    for mode in ("orientation", "approach"):
+        np.testing.assert_array_equal(actions[mode][arm], actions["off"][arm])
+        np.testing.assert_array_equal(actions[mode][14:], actions["off"][14:])
+    # the commanded hand keeps the orientation it had at reset: all of it, or its approach
+    # axis with the inverse model's roll about it
+    held = WristHold().hand_orientations(joints)
+    for mode in ("off", "orientation", "approach"):
+        for quat, start in zip(WristHold().hand_orientations(actions[mode]), held, strict=True):
+            turned = kinematics.quat_angle_between(quat, start)
+            approach = kinematics.rotate_vector(quat, [0, 0, 1])
+            tilt = np.linalg.norm(approach - kinematics.rotate_vector(start, [0, 0, 1]))
+            if mode == "off":  # the inverse model's own wrist turns the hand
+                assert turned > 0.05
+            elif mode == "orientation":
+                assert turned < 2e-3
+            else:
+                assert tilt < 2e-3
+    assert not np.allclose(actions["approach"][4:7], actions["orientation"][4:7])  # the roll
+    assert HOLD_WRIST == {"pour": "approach", "place": "orientation"}
+    assert HierarchicalPolicy(gg, inv, task="pour").hold_wrist == "approach"
+    with pytest.raises(ValueError, match="hold_wrist must be one of off, orientation, approach"):
+        HierarchicalPolicy(gg, inv, task="place", hold_wrist="yes")
 
 
 def test_the_inverse_models_actions_can_be_averaged_over_crop_positions():

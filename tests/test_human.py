@@ -377,6 +377,17 @@ def test_solve_ik_planar_position_and_orientation_match_analytic():
     assert res.qpos[1] < 0
 
 
+def test_solve_ik_orientation_only_turns_the_last_joint_to_the_heading():
+    model, data = planar()
+    data.qpos[[0, 1]] = [0.4, -0.3]  # j1, j2 held where they are
+    quat = kinematics.quat_from_axis_angle([0, 0, 1], 0.9)
+    res = kinematics.solve_ik(model, data, "tip", None, quat, joints=["j3"], tol_rot=1e-6)
+    assert res.success and res.pos_error == 0.0 and res.rot_error < 1e-6
+    np.testing.assert_allclose(res.qpos, [0.9 - 0.4 + 0.3], atol=1e-6)
+    with pytest.raises(ValueError, match="needs a target"):
+        kinematics.solve_ik(model, data, "tip", None, None, joints=["j3"])
+
+
 def test_solve_ik_respects_joint_limits_and_reports_failure():
     model, data = planar(j2_lo=-1.0, j2_hi=1.0)
     # Close to the base: needs |j2| > 2.5, beyond the +-1 rad limit.

@@ -94,6 +94,26 @@ def test_idle_arm_holds_and_gripper_follows_plan(planned):
             assert grip[-1] == 1.0 and np.all(np.diff(grip) >= 0)  # released once
 
 
+def test_the_hand_keeps_what_the_hierarchys_wrist_hold_assumes(planned):
+    # HierarchicalPolicy's hold_wrist defaults rest on it: placing carries the object as
+    # grasped; pouring turns the hand only about its approach axis (the grip site's z)
+    from baxter_imitate.policies.hierarchy import HOLD_WRIST
+
+    from baxter_imitate.world.kinematics import quat_angle_between, rotate_vector
+
+    hold = robot.WristHold()
+    for (task, _, _), (sim, trajectory) in planned.items():
+        arm = robot.ARMS.index(sim.config.arm)
+        quats = np.array([hold.hand_orientations(row[:14])[arm] for row in trajectory])
+        axes = np.array([rotate_vector(q, [0, 0, 1]) for q in quats])
+        turned = max(quat_angle_between(q, quats[0]) for q in quats)
+        assert np.degrees(np.arccos(np.clip(axes @ axes[0], -1, 1))).max() < 0.5
+        if HOLD_WRIST[task] == "orientation":
+            assert np.degrees(turned) < 0.5
+        else:
+            assert np.degrees(turned) > 90  # the pour's roll, which the policy leaves free
+
+
 def test_arm_clears_table_and_target(planned):
     for key, (sim, traj) in planned.items():
         # Row 0 can be near the target when the start pose reaches over it.

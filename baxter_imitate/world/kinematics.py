@@ -164,7 +164,8 @@ class IKResult:
 
     Attributes:
         qpos: the solved values of the requested joints, in the order they were given.
-        pos_error: distance (m) from the site to the target position at ``qpos``.
+        pos_error: distance (m) from the site to the target position at ``qpos`` (0 when
+            no position target was given).
         rot_error: angle (rad) between the site's and the target orientation at ``qpos``
             (0 when no orientation target was given).
         success: whether both errors are within tolerance.
@@ -248,7 +249,7 @@ def joint_limits(model: mujoco.MjModel, ids: Sequence[int]) -> tuple[np.ndarray,
 
 
 def _errors(data, sid, target_pos, target_quat, cur_quat, res3):
-    pos_err = target_pos - data.site_xpos[sid]
+    pos_err = None if target_pos is None else target_pos - data.site_xpos[sid]
     if target_quat is None:
         return pos_err, None
     mujoco.mju_mat2Quat(cur_quat, data.site_xmat[sid])
@@ -306,7 +307,8 @@ def solve_ik(
         model: the model.
         data: supplies the configuration of every joint (and mocap body) not solved for.
         site: the site to move, by name or id.
-        target_pos: world position (3,) for the site.
+        target_pos: world position (3,) for the site, or ``None`` to solve for
+            orientation only.
         target_quat: world orientation ``(w, x, y, z)`` for the site, or ``None`` to
             solve for position only.
         joints: the hinge/slide joints to move, by name or id.
@@ -344,7 +346,10 @@ def solve_ik(
     dadr = model.jnt_dofadr[list(ids)]
     lo, hi = joint_limits(model, ids)
 
-    target_pos = np.asarray(target_pos, dtype=float).reshape(3)
+    if target_pos is None and target_quat is None:
+        raise ValueError("solve_ik needs a target: give target_pos, target_quat or both")
+    if target_pos is not None:
+        target_pos = np.asarray(target_pos, dtype=float).reshape(3)
     if target_quat is not None:
         target_quat = np.asarray(target_quat, dtype=float).reshape(4).copy()
         if np.linalg.norm(target_quat) < 1e-9:
@@ -374,7 +379,7 @@ def solve_ik(
     jacr = np.zeros((3, model.nv))
     cur_quat = np.empty(4)
     res3 = np.empty(3)
-    rows = 3 if target_quat is None else 6
+    rows = 6 if target_pos is not None and target_quat is not None else 3
 
     best = None  # (cost, q, pos_err, rot_err); cost -1 marks an iterate within tolerance
     iters = 0
@@ -383,7 +388,7 @@ def solve_ik(
         d.qpos[qadr] = q
         mujoco.mj_kinematics(model, d)
         pos_err, rot_err = _errors(d, sid, target_pos, target_quat, cur_quat, res3)
-        perr = float(np.linalg.norm(pos_err))
+        perr = 0.0 if pos_err is None else float(np.linalg.norm(pos_err))
         rerr = 0.0 if rot_err is None else float(np.linalg.norm(rot_err))
         cost = perr + rot_weight * rerr
         ok = perr <= tol_pos and rerr <= tol_rot
@@ -402,6 +407,9 @@ def solve_ik(
         if rot_err is None:
             J = jacp[:, dadr]
             e = pos_err
+        elif pos_err is None:
+            J = jacr[:, dadr]
+            e = rot_err
         else:
             J = np.vstack([jacp[:, dadr], rot_weight * jacr[:, dadr]])
             e = np.concatenate([pos_err, rot_weight * rot_err])

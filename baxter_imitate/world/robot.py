@@ -26,6 +26,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from baxter_imitate.world import kinematics
+from baxter_imitate.world.paths import asset_path
+
 ARMS = ("left", "right")
 JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
@@ -260,3 +263,91 @@ class Baxter:
     def grip_pose(self, data: mujoco.MjData, arm: str) -> tuple[np.ndarray, np.ndarray]:
         """Return the world pose (position, rotation) of the ``<arm>_grip`` site."""
         return self.site_pose(data, self.grip_site_ids[self.arm_index(arm)])
+
+
+class WristHold:
+    """Keeps each hand at one orientation by re-solving the wrist of a joint target.
+
+    Baxter's wrist (w0, w1, w2) turns the hand almost without moving it: the wrist's centre
+    is where s0..e1 put it, and w1 sits 1 cm off the w0 axis. :meth:`__call__` keeps the
+    shoulder and elbow of a 14-joint target as given and re-solves each arm's three wrist
+    joints (orientation-only IK on :func:`grip_site`) so the hand has the orientation it
+    had at :meth:`reset`. A policy that reads the arm from camera images sees the wrist
+    least: the pitch w1 of a hand holding an object is a few pixels at 64 px, yet 20
+    degrees of it move the held object 8-10 cm. Where the task holds the hand's
+    orientation fixed (placing: the experts carry the object as grasped), holding it
+    removes that error. Where the task turns the hand about its approach axis (pouring
+    tilts the cup by rolling w2), ``free_roll`` holds the approach axis alone and keeps the
+    target's roll about it.
+
+    The kinematics come from ``assets/baxter/baxter.xml`` compiled on its own, so a policy
+    needs nothing from the env but its own joint angles.
+
+    Args:
+        free_roll: hold the approach axis (the grip site's z) and leave the roll about it
+            to the target, rather than hold the whole orientation.
+
+    """
+
+    def __init__(self, free_roll: bool = False) -> None:
+        self.model = mujoco.MjModel.from_xml_path(str(asset_path("baxter", "baxter.xml")))
+        self.baxter = Baxter(self.model)
+        self._data = mujoco.MjData(self.model)
+        self._scratch = mujoco.MjData(self.model)
+        self._wrists = [arm_joints(arm)[4:] for arm in ARMS]
+        self.orientations: np.ndarray | None = None  # (2, 4) wxyz, left and right hands
+        self.free_roll = bool(free_roll)
+
+    def _arm_joints(self, joints) -> np.ndarray:
+        q = np.asarray(joints, dtype=float)
+        if q.shape[-1] < 14:
+            raise ValueError(f"expected the 14 arm joint angles first, got shape {q.shape}")
+        return q[:14]
+
+    def hand_orientations(self, joints) -> np.ndarray:
+        """The ``(2, 4)`` orientations (wxyz) of the left and right grip sites at ``joints``."""
+        self.baxter.set_arm_qpos(self._data, self._arm_joints(joints))
+        mujoco.mj_kinematics(self.model, self._data)
+        sites = self.baxter.grip_site_ids
+        return np.array([kinematics.quat_from_mat(self._data.site_xmat[s]) for s in sites])
+
+    def reset(self, agent_pos) -> None:
+        """Hold the hand orientations that the joints ``agent_pos[:14]`` give."""
+        self.orientations = self.hand_orientations(agent_pos)
+
+    def __call__(self, joint_targets) -> np.ndarray:
+        """``joint_targets`` (14 or more values) with each arm's wrist re-solved; a copy."""
+        if self.orientations is None:
+            raise RuntimeError("WristHold.reset(agent_pos) must come before the first call")
+        out = np.array(joint_targets, dtype=np.float64)
+        targets = self.orientations
+        if self.free_roll:
+            wanted = self.hand_orientations(out)
+            targets = np.array([_keep_roll(h, w) for h, w in zip(targets, wanted, strict=True)])
+        else:
+            self.baxter.set_arm_qpos(self._data, self._arm_joints(out))
+        for k in range(len(ARMS)):
+            result = kinematics.solve_ik(
+                self.model,
+                self._data,
+                self.baxter.grip_site_ids[k],
+                None,
+                targets[k],
+                joints=self._wrists[k],
+                q_init=out[7 * k + 4 : 7 * k + 7],
+                max_iters=20,
+                tol_rot=1e-3,
+                scratch=self._scratch,
+            )
+            out[7 * k + 4 : 7 * k + 7] = result.qpos
+        return out.astype(np.asarray(joint_targets).dtype, copy=False)
+
+
+def _keep_roll(held: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """``held`` turned by ``wanted``'s roll about the hand's approach axis (z), as wxyz."""
+    change = kinematics.quat_mul(kinematics.quat_conj(held), wanted)  # in the held hand's frame
+    twist = np.array([change[0], 0.0, 0.0, change[3]])  # its part about the hand's z
+    norm = np.linalg.norm(twist)
+    if norm < 1e-9:  # a half turn about an axis across the approach: no roll to keep
+        return held
+    return kinematics.quat_mul(held, twist / norm)
