@@ -319,7 +319,7 @@ def test_an_ensemble_commands_the_mean_of_its_members_targets():
     obs, info = env.reset(seed=6)
     single = HierarchicalPolicy([gg], inv, task="pour", chain_goals=True)
     alone = HierarchicalPolicy(gg, inv, task="pour", chain_goals=True)
-    ensemble = HierarchicalPolicy([gg, other], inv, task="pour", chain_goals=True)
+    ensemble = HierarchicalPolicy([gg, other], inv, task="pour", chain_goals=True, hold_wrist="off")
     for policy in (single, alone, ensemble):
         policy.reset(info["human_demo"], obs)
     np.testing.assert_array_equal(single.act(obs), alone.act(obs))  # a one-member ensemble
