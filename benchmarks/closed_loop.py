@@ -45,7 +45,8 @@ from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
 # the pouring weights the package ships (assets/weights/): hierarchy-pour-cpu and a second
-# goal generator, an ensemble (78 of the first 100 seeds poured, against 73 with one)
+# goal generator, an ensemble (87 of the first 100 seeds poured at the policy defaults; 78
+# against 73 with one generator, both with hold_wrist off)
 SHIPPED_HIERARCHY = "hierarchy-pour-ensemble-cpu"
 SHIPPED_PLACE_HIERARCHY = "hierarchy-place-cpu"  # placing's: generator, inverse model, cue
 
