@@ -1,5 +1,8 @@
 """Baxter as the rest of the code sees it: joint names and limits, sites, actuators.
 
+:class:`WristHold` is the one piece of kinematics here, for policies: it re-solves the wrist
+of a joint target so the hand keeps an orientation.
+
 Every number below comes from the joint table of ``shared/reference/baxter.md`` (Rethink
 Robotics' ``baxter_description``) unless a comment says otherwise; ``assets/baxter/baxter.xml``
 and ``baxter.urdf`` are built from the same table and ``tests/test_baxter_model.py`` checks
