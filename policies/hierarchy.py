@@ -95,9 +95,9 @@ placing, given perfect goals, the inverse model drifted the wrist 14-24 degrees 
 demo while the shoulder and elbow followed it within a few degrees, and those episodes
 stalled 5-12 cm short of the box, most often where the box stands more than 28 cm to the
 side of the midline (5 of 10 such test demos dropped, 19 of 20 of the others). The
-experts carry the object as grasped (placing's plan holds the object's orientation from start to release;
-pouring's turns it only about the approach axis), so the policy can hold the same
-invariant with its own kinematics: :class:`~baxter_imitate.world.robot.WristHold`
+experts carry the object as grasped (placing's plan holds the object's orientation from
+start to release; pouring's turns it only about the approach axis), so the policy can hold
+the same invariant with its own kinematics: :class:`~baxter_imitate.world.robot.WristHold`
 keeps the shoulder and elbow of each commanded target as the inverse model gives them and
 re-solves the three wrist joints so the hand keeps the orientation it had at ``reset``
 (``"orientation"``, placing's default) or keeps its approach axis and takes the inverse
