@@ -135,3 +135,8 @@ def test_a_policy_that_refuses_its_env_fails_with_its_own_message(tmp_path, work
     # built in a worker process, the policy's refusal must not read "a worker process died"
     with pytest.raises(ValueError, match="holds 'pour' demos but the env's task is 'place'"):
         evaluate(settings, tmp_path / "out", workers=workers, progress=False, log=None)
+    # and it leaves no settings behind: the corrected command may use the same folder
+    assert not (tmp_path / "out" / "settings.json").exists()
+    fixed = EvalSettings(policy="hold_still", task="place", episodes=1, image_size=32)
+    info = evaluate(fixed, tmp_path / "out", workers=workers, progress=False, log=None)
+    assert info["aggregate"]["episodes"] == 1 and (tmp_path / "out" / "settings.json").exists()

@@ -8,8 +8,8 @@ torch thread), and writes to ``out/``:
 * ``episodes.jsonl``: one JSON record per finished episode, appended as it finishes
   (index, seed, task configuration JSON, flags, ``beads_in_target``, the success module's
   continuous measures, steps, wall time);
-* ``settings.json``: what was asked (a rerun with other settings is refused; the same
-  command resumes, keeping the finished episodes);
+* ``settings.json``: what was asked, written with the first finished episode (a rerun with
+  other settings is refused; the same command resumes, keeping the finished episodes);
 * ``eval_info.json``: the settings, versions (package, MuJoCo, torch), protocol version,
   each checkpoint's sha256, every episode, and the aggregate: rates of every flag with
   Wilson 95% intervals, mean ``beads_in_target``, mean steps, the median of each measure
@@ -236,8 +236,9 @@ def evaluate(
                 f"{out} holds an evaluation with other settings ({', '.join(diff)}); rerun "
                 "the same command to finish it, or choose another --out"
             )
-    else:
-        marker.write_text(json.dumps(wanted, indent=1, sort_keys=True))
+    # written with the first finished episode, so a run that fails before one (a policy
+    # that cannot be built from these options) leaves nothing to refuse its corrected command
+    unmarked = not marker.exists()
     journal = out / "episodes.jsonl"
     done = _finished(journal)
     todo = [(i, s) for i, s in enumerate(seeds) if i not in done]
@@ -254,6 +255,10 @@ def evaluate(
             return f"episode_{i:03d}.mp4" if i < videos else None
 
         def record(result: dict) -> None:
+            nonlocal unmarked
+            if unmarked:
+                marker.write_text(json.dumps(wanted, indent=1, sort_keys=True))
+                unmarked = False
             done[result["index"]] = result
             with open(journal, "a") as f:
                 f.write(json.dumps(result) + "\n")
