@@ -593,11 +593,8 @@ class InverseModel(LinearDecay, AdamModel):
     def _random_crops(self, robot_t: torch.Tensor, goal: torch.Tensor):
         """One random crop per sample, the same in both full-size images (torch's generator)."""
         size, side = self.config.image_size, self.config.crop_size
-        if robot_t.shape[-2:] != (size, size) or goal.shape[-2:] != (size, size):
-            raise ValueError(
-                f"random crops take {size}x{size} images, got {tuple(robot_t.shape[-2:])} and "
-                f"{tuple(goal.shape[-2:])}"
-            )
+        robot_t = self._full_size(robot_t, "robot_t", "a random crop")
+        goal = self._full_size(goal, "goal", "a random crop")
         offsets = torch.randint(0, size - side + 1, (len(goal), 2)).tolist()
         pairs = [
             (r[:, y : y + side, x : x + side], g[:, y : y + side, x : x + side])
@@ -695,14 +692,30 @@ class InverseModel(LinearDecay, AdamModel):
         return out
 
     # ------------------------------------------------------------------ inference
-    def _to_crop(self, images: torch.Tensor, name: str) -> torch.Tensor:
-        size, side = self.config.image_size, self.config.crop_size
+    @staticmethod
+    def _batch(images: torch.Tensor, name: str) -> torch.Tensor:
+        """``images`` as ``(N, 3, H, W)`` (one ``(3, H, W)`` image becomes a batch of one)."""
         if images.dim() == 3:
             images = images[None]
         if images.dim() != 4 or images.shape[1] != 3:
             raise ValueError(
                 f"{name} must be (N, 3, H, W) images in [-1, 1], got {tuple(images.shape)}"
             )
+        return images
+
+    def _full_size(self, images: torch.Tensor, name: str, purpose: str) -> torch.Tensor:
+        """:meth:`_batch`, refused unless the images are full size (``purpose`` crops them)."""
+        images, size = self._batch(images, name), self.config.image_size
+        if tuple(images.shape[-2:]) != (size, size):
+            raise ValueError(
+                f"{name} is {tuple(images.shape[-2:])} px: {purpose} takes the full "
+                f"{size}x{size} images"
+            )
+        return images
+
+    def _to_crop(self, images: torch.Tensor, name: str) -> torch.Tensor:
+        size, side = self.config.image_size, self.config.crop_size
+        images = self._batch(images, name)
         h, w = images.shape[-2:]
         if h == w == side:
             return images
@@ -744,13 +757,11 @@ class InverseModel(LinearDecay, AdamModel):
             return self._act([robot_t, goal], agent_pos)
         size, side = self.config.image_size, self.config.crop_size
         offsets = crop_offsets(size - side, crops)
-        full = [x[None] if x.dim() == 3 else x for x in (robot_t, goal)]
-        for name, images in zip(("robot_t", "goal"), full, strict=True):
-            if tuple(images.shape[-2:]) != (size, size):
-                raise ValueError(
-                    f"{name} is {tuple(images.shape[-2:])} px: averaging over {crops} crops "
-                    f"takes the full {size}x{size} images"
-                )
+        purpose = f"averaging over {crops} crops"
+        full = [
+            self._full_size(robot_t, "robot_t", purpose),
+            self._full_size(goal, "goal", purpose),
+        ]
         n = len(full[0])
         cut = [
             torch.cat([x[:, :, top : top + side, left : left + side] for top, left in offsets])
