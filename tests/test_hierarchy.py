@@ -108,9 +108,10 @@ def test_the_wrist_is_resolved_to_hold_the_hand_as_the_task_asks():
         np.testing.assert_array_equal(actions[mode][14:], actions["off"][14:])
     # the commanded hand keeps the orientation it had at reset: all of it, or its approach
     # axis with the inverse model's roll about it
-    held = WristHold().hand_orientations(joints)
+    kinematic = WristHold()  # read for its forward kinematics only
+    held = kinematic.hand_orientations(joints)
     for mode in ("off", "orientation", "approach"):
-        for quat, start in zip(WristHold().hand_orientations(actions[mode]), held, strict=True):
+        for quat, start in zip(kinematic.hand_orientations(actions[mode]), held, strict=True):
             turned = kinematics.quat_angle_between(quat, start)
             approach = kinematics.rotate_vector(quat, [0, 0, 1])
             tilt = np.linalg.norm(approach - kinematics.rotate_vector(start, [0, 0, 1]))
