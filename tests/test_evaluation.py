@@ -22,10 +22,32 @@ def test_protocol_v0_seeds_are_published_and_fixed():
     assert episode_seeds("place", "novel", 2) == [1166260805, 279593848]
     assert episode_seeds("pour", "train", 1) == [4221558276]
     assert len(set(episode_seeds("pour", "novel"))) == 100
-    with pytest.raises(ValueError, match="100 episodes per task"):
+    with pytest.raises(ValueError, match="100 test episodes per task"):
         episode_seeds("pour", "novel", 101)
     with pytest.raises(ValueError, match="no evaluation protocol version 3"):
         episode_seeds("pour", "novel", 5, version=3)
+
+
+def test_every_protocol_group_is_disjoint_from_every_other():
+    from baxter_imitate.evaluation.protocol import SPLIT_EPISODES, groups
+
+    seen: dict[int, tuple] = {}
+    for g in groups():
+        key = (g["task"], g["object_set"], g["split"], g["person_set"])
+        seeds = episode_seeds(g["task"], g["object_set"], split=g["split"],
+                              person_set=g["person_set"])  # fmt: skip
+        assert len(seeds) == len(set(seeds)) == SPLIT_EPISODES[g["split"]]
+        for s in seeds:
+            assert seen.setdefault(s, key) == key, f"seed {s} is in {seen[s]} and {key}"
+    assert len(groups()) == 16 and SPLIT_EPISODES == {"test": 100, "val": 50}
+    # the validation group's first seeds are published too
+    assert episode_seeds("pour", "novel", 2, split="val") == [1265305294, 3644074672]
+    with pytest.raises(ValueError, match="50 val episodes"):
+        episode_seeds("pour", "novel", 51, split="val")
+    with pytest.raises(ValueError, match="split must be one of test, val, got 'train'"):
+        episode_seeds("pour", "novel", 5, split="train")
+    with pytest.raises(ValueError, match="person_set must be one of train, novel"):
+        episode_seeds("pour", "novel", 5, person_set="odd")
 
 
 def test_wilson_interval():
