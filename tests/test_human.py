@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 
@@ -150,6 +151,71 @@ def test_sample_appearance_is_seeded():
     lo, hi = human.SAMPLED_STATURE_RANGE
     assert all(lo <= x.height <= hi for x in apps)
     assert len({x.skin_rgb for x in apps}) == 50
+
+
+# Drawn by sample_appearance(default_rng(2024)) before person sets existed: "train" (the
+# default) must keep drawing exactly this.
+TRAIN_APPEARANCE_2024 = human.HumanAppearance(
+    skin_rgb=(0.9514593920742955, 0.9061671218529015, 0.8336679658064899),
+    shirt_rgb=(0.409748125931928, 0.19853390891680311, 0.49472353202571995),
+    pants_rgb=(0.35157881350136105, 0.23017715498242292, 0.17532555893238383),
+    hair_rgb=(0.06700845082942669, 0.02632314078490254, 0.053943863061549836),
+    shoes_rgb=(0.6979071519645292, 0.5785373318577123, 0.3779657063070898),
+    height=1.7790467100112355,
+)
+
+
+def test_train_person_set_draws_what_it_always_drew():
+    assert human.sample_appearance(np.random.default_rng(2024)) == TRAIN_APPEARANCE_2024
+    assert human.sample_appearance(np.random.default_rng(2024), "train") == TRAIN_APPEARANCE_2024
+    # Both sets make the same calls, so what a caller draws next does not depend on the set.
+    after = {}
+    for person_set in human.PERSON_SETS:
+        rng = np.random.default_rng(2024)
+        human.sample_appearance(rng, person_set)
+        after[person_set] = rng.bit_generator.state
+    assert after["train"] == after["novel"]
+
+
+def test_novel_colours_stay_clear_of_train_colours_however_jittered():
+    jitter, clearance = human.COLOUR_JITTER, human.NOVEL_COLOUR_CLEARANCE
+    assert clearance > jitter
+    for field in human.PALETTES["train"]:
+        train, novel = human.PALETTES["train"][field], human.PALETTES["novel"][field]
+        # Max-abs distance between palette entries; each sample lies within +-jitter of its
+        # entry (clipping to [0, 1] only moves it toward the entry), so this bounds every pair.
+        for (a, rgb_a), (b, rgb_b) in itertools.product(train.items(), novel.items()):
+            distance = np.max(np.abs(np.subtract(rgb_a, rgb_b)))
+            assert distance >= 2 * jitter + clearance, (field, a, b, distance)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        app = human.sample_appearance(rng, "novel")
+        for field, train in human.PALETTES["train"].items():
+            nearest = min(
+                np.max(np.abs(np.subtract(getattr(app, field), t))) for t in train.values()
+            )
+            assert nearest > jitter + clearance - 1e-12, (field, getattr(app, field))
+
+
+def test_novel_statures_lie_outside_the_train_range_in_both_bands():
+    lo, hi = human.SAMPLED_STATURE_RANGE
+    short, tall = human.NOVEL_STATURE_BANDS
+    assert human.STATURE_RANGE[0] <= short[0] < short[1] < lo
+    assert hi < tall[0] < tall[1] <= human.STATURE_RANGE[1]
+    heights = np.array(
+        [human.sample_appearance(np.random.default_rng(s), "novel").height for s in range(300)]
+    )
+    in_short = (heights >= short[0]) & (heights <= short[1])
+    in_tall = (heights >= tall[0]) & (heights <= tall[1] + 1e-12)
+    assert np.all(in_short | in_tall)
+    assert 100 < in_short.sum() < 200  # both bands drawn, about equally (same widths)
+
+
+def test_unknown_person_set_names_the_allowed_values():
+    with pytest.raises(
+        ValueError, match=r"person_set must be one of \('train', 'novel'\), got 'x'"
+    ):
+        human.sample_appearance(np.random.default_rng(0), "x")
 
 
 def test_apply_appearance_scales_stature_and_recolours():

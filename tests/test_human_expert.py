@@ -8,6 +8,7 @@ import pytest
 from baxter_imitate.tasks.config import sample_task_config
 from baxter_imitate.tasks.experts import human as human_expert
 from baxter_imitate.tasks.experts import plan as task_plans
+from baxter_imitate.world import human
 from baxter_imitate.world.rendering import Renderer
 
 SIZE = 64  # small frames keep the tests fast; the default 128 is exercised once
@@ -89,6 +90,23 @@ def test_more_seeds_succeed(renderer):
         assert demo.success["is_success"], (task, seed, demo.success)
         if task == "pour":
             assert demo.beads_in_target > 0.5
+
+
+def test_novel_people_short_and_tall_succeed(renderer):
+    lo, hi = human.SAMPLED_STATURE_RANGE
+    for task in ("pour", "place"):
+        heights = []
+        for seed in (0, 2):  # one of each novel stature band, for both tasks
+            config = sample_task_config(task, np.random.default_rng(seed), person_set="novel")
+            heights.append(config.human.height)
+            demo = human_expert.record_human_demo(
+                config, np.random.default_rng(100 + seed), SIZE, n_frames=20, renderer=renderer
+            )
+            assert demo.success["is_success"], (task, seed, config.human.height, demo.success)
+            assert demo.ik_misses == 0, (task, seed)
+            if task == "pour":
+                assert demo.beads_in_target > 0.5
+        assert min(heights) < lo and max(heights) > hi, (task, heights)
 
 
 def test_time_warp_is_monotone_and_covers_the_plan(demos):

@@ -1,3 +1,6 @@
+import dataclasses
+import hashlib
+
 import mujoco
 import numpy as np
 import pytest
@@ -33,6 +36,43 @@ def test_sampling_is_seeded_and_placements_are_valid():
         side = 1 if config.arm == "left" else -1
         assert np.sign(config.target_xy[1]) == side  # the arm on the objects' side acts
         assert np.sign(config.source_xy[1]) == side
+
+
+# sha256 of sample_task_config("place", default_rng(5)).to_json() before person sets
+# existed: a train configuration must keep these bytes (demo cache keys, datasets and result
+# files hold them).
+PLACE_5_JSON_SHA256 = "9820a37bade8ab4b7523adac1ca3b40619a91f5e745b6cbf054e9ecfab5df22d"
+
+
+def test_person_set_round_trips_and_a_train_config_keeps_its_old_json():
+    train = _config("place", 5)
+    assert train.person_set == "train"
+    assert "person_set" not in train.to_dict()
+    assert hashlib.sha256(train.to_json().encode()).hexdigest() == PLACE_5_JSON_SHA256
+    explicit = sample_task_config("place", np.random.default_rng(5), person_set="train")
+    assert explicit.to_json() == train.to_json()
+    old = train.to_dict()  # what a version without person sets wrote
+    assert TaskConfig.from_dict(old).person_set == "train"
+    for task in TASKS:
+        for seed in range(3):
+            novel = sample_task_config(task, np.random.default_rng(seed), person_set="novel")
+            assert novel.to_dict()["person_set"] == "novel"
+            again = TaskConfig.from_json(novel.to_json())
+            assert again == novel and again.to_json() == novel.to_json()
+            assert again.with_actor("human").person_set == "novel"
+
+
+def test_person_set_changes_only_the_person():
+    for task in TASKS:
+        for seed in range(5):
+            train = _config(task, seed)
+            novel = sample_task_config(task, np.random.default_rng(seed), person_set="novel")
+            assert novel.human != train.human
+            assert dataclasses.replace(novel, human=train.human, person_set="train") == train
+    with pytest.raises(ValueError, match="person_set must be one of"):
+        sample_task_config("pour", np.random.default_rng(0), person_set="test")
+    with pytest.raises(ValueError, match="person_set must be one of"):
+        TaskConfig.from_dict({**_config("pour").to_dict(), "person_set": "test"})
 
 
 def test_bad_configurations_say_what_is_wrong():

@@ -3,9 +3,10 @@
 A :class:`TaskConfig` says which task, which objects (shape, size, colour) stand where,
 which robot arm acts, how the human demonstrator looks, and whether the robot or the human
 performs the task in the composed scene. :func:`sample_task_config` draws one from an object
-set through a caller's generator; :func:`baxter_imitate.world.scene.compose_scene` turns one into a
-MuJoCo model. Saving a configuration and loading it back gives an equal object, so benchmark
-episode lists can be fixed as JSON files.
+set and a person set through a caller's generator;
+:func:`baxter_imitate.world.scene.compose_scene` turns one into a MuJoCo model. Saving a
+configuration and loading it back gives an equal object, so benchmark episode lists can be
+fixed as JSON files.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from baxter_imitate.world import props, workspace
-from baxter_imitate.world.human import HumanAppearance, sample_appearance
+from baxter_imitate.world.human import HumanAppearance, check_person_set, sample_appearance
 
 TASKS = ("pour", "place")
 ARMS = ("left", "right")
@@ -56,6 +57,8 @@ class TaskConfig:
         beads: the beads that start in the source cup (pour only, else ``None``).
         human: the demonstrator's appearance.
         actor: who performs the task in the composed scene (``"robot"`` or ``"human"``).
+        person_set: the person set ``human`` was drawn from (``"train"`` or ``"novel"``,
+            :data:`~baxter_imitate.world.human.PERSON_SETS`).
 
     """
 
@@ -70,11 +73,13 @@ class TaskConfig:
     beads: props.BeadSpec | None
     human: HumanAppearance
     actor: str = "robot"
+    person_set: str = "train"
 
     def __post_init__(self) -> None:
         _check_choice("task", self.task, TASKS)
         _check_choice("arm", self.arm, ARMS)
         _check_choice("actor", self.actor, ACTORS)
+        check_person_set(self.person_set)
         object.__setattr__(self, "source_xy", _xy("source_xy", self.source_xy))
         object.__setattr__(self, "target_xy", _xy("target_xy", self.target_xy))
         object.__setattr__(self, "target_yaw", float(self.target_yaw))
@@ -100,8 +105,14 @@ class TaskConfig:
         return dataclasses.replace(self, actor=actor)
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict; :meth:`from_dict` inverts it exactly."""
-        return {
+        """A JSON-ready dict; :meth:`from_dict` inverts it exactly.
+
+        ``person_set`` is written only when it is not ``"train"``, so a train
+        configuration's JSON is, byte for byte, what versions without person sets wrote
+        (demo cache keys, datasets and result files made before stay valid), and a JSON
+        without the field is a train configuration.
+        """
+        d = {
             "format": CONFIG_FORMAT,
             "task": self.task,
             "object_set": self.object_set,
@@ -115,6 +126,9 @@ class TaskConfig:
             "human": self.human.to_dict(),
             "actor": self.actor,
         }
+        if self.person_set != "train":
+            d["person_set"] = self.person_set
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> TaskConfig:
@@ -149,6 +163,7 @@ class TaskConfig:
                 beads=None if d["beads"] is None else props.BeadSpec.from_dict(d["beads"]),
                 human=HumanAppearance.from_dict(d["human"]),
                 actor=d.get("actor", "robot"),
+                person_set=d.get("person_set", "train"),
             )
         except KeyError as err:
             raise ValueError(f"task configuration is missing the field {err.args[0]!r}") from err
@@ -179,8 +194,13 @@ def sample_task_config(
     rng: np.random.Generator,
     object_set: str = "train",
     max_tries: int = 1000,
+    person_set: str = "train",
 ) -> TaskConfig:
     """Draw a task configuration: props from ``object_set``, poses within the workspace.
+
+    The demonstrator's appearance comes from ``person_set``
+    (:func:`~baxter_imitate.world.human.sample_appearance`); both person sets make the same
+    draws, so for one generator state the props and poses do not depend on it.
 
     The target's centre is placed first anywhere in
     :data:`~baxter_imitate.world.workspace.OBJECT_REGION`; the acting arm is the one on the
@@ -191,11 +211,12 @@ def sample_task_config(
     All draws come from ``rng``.
 
     Raises:
-        ValueError: for an unknown task or object set.
+        ValueError: for an unknown task, object set or person set.
         RuntimeError: if no non-overlapping placement is found in ``max_tries`` draws.
 
     """
     _check_choice("task", task, TASKS)
+    check_person_set(person_set)  # before any draw
     objects = props.load_object_set(object_set)
     if task == "pour":
         source = objects.sample_cup(rng)
@@ -205,7 +226,7 @@ def sample_task_config(
         source = objects.sample_place_object(rng)
         target = objects.sample_box(rng)
         beads = None
-    human = sample_appearance(rng)
+    human = sample_appearance(rng, person_set)
     r_source, r_target = props.footprint_radius(source), props.footprint_radius(target)
     for _ in range(max_tries):
         target_xy = workspace.OBJECT_REGION.sample(rng)
@@ -229,6 +250,7 @@ def sample_task_config(
                 target_yaw=target_yaw,
                 beads=beads,
                 human=human,
+                person_set=person_set,
             )
     raise RuntimeError(
         f"could not place a {task} scene without overlaps in {max_tries} draws; "

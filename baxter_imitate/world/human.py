@@ -174,10 +174,112 @@ SHOE_COLOURS = {
 }
 
 STATURE_RANGE = (1.40, 2.10)  # accepted by HumanAppearance (metres)
-SAMPLED_STATURE_RANGE = (1.60, 1.90)  # drawn by sample_appearance (metres)
+SAMPLED_STATURE_RANGE = (1.60, 1.90)  # drawn by sample_appearance for "train" (metres)
 COLOUR_JITTER = 0.03  # +- per channel added to a sampled palette colour
 
+# The "novel" person set: a demonstrator no "train" episode shows, to test generalisation
+# to who demonstrates as the "novel" object set tests it to what is handled. Each novel
+# colour differs from every train colour of the same garment (or skin, or hair) by at least
+# 2 * COLOUR_JITTER + NOVEL_COLOUR_CLEARANCE in some channel (max-abs), so however both are
+# jittered, a novel sample and a train sample stay NOVEL_COLOUR_CLEARANCE apart. Saturated
+# reds are left out for the reason SHIRT_COLOURS gives: they would test the red arm, not
+# the person.
+NOVEL_COLOUR_CLEARANCE = 0.04
+
+# Skin tones off the Monk scale: between its 5th and 6th swatches (its widest gap) and with
+# rosier, more olive, ruddier, coppery and warmer deep undertones than its swatches.
+NOVEL_SKIN_TONES = {
+    "almond": (0.74, 0.62, 0.46),
+    "rosy": (0.92, 0.74, 0.70),
+    "olive": (0.76, 0.68, 0.44),
+    "ruddy": (0.76, 0.52, 0.40),
+    "copper": (0.64, 0.38, 0.22),
+    "umber": (0.30, 0.20, 0.06),
+}
+
+NOVEL_SHIRT_COLOURS = {
+    "orange": (0.95, 0.50, 0.10),
+    "hot_pink": (0.88, 0.30, 0.62),
+    "lime": (0.55, 0.82, 0.20),
+    "turquoise": (0.20, 0.78, 0.82),
+    "lemon": (0.98, 0.92, 0.35),
+    "mint": (0.62, 0.90, 0.72),
+    "mid_grey": (0.45, 0.45, 0.46),
+    "chocolate": (0.45, 0.28, 0.15),
+    "peach": (0.96, 0.70, 0.58),
+    "kelly_green": (0.15, 0.65, 0.30),
+}
+
+NOVEL_PANTS_COLOURS = {
+    "white": (0.92, 0.92, 0.90),
+    "light_wash": (0.45, 0.60, 0.78),
+    "cream": (0.88, 0.82, 0.68),
+    "forest_green": (0.12, 0.32, 0.20),
+    "camel": (0.62, 0.45, 0.25),
+    "light_grey": (0.72, 0.72, 0.72),
+    "royal_blue": (0.18, 0.28, 0.70),
+}
+
+# Natural shades the train palette lacks, and dyed colours.
+NOVEL_HAIR_COLOURS = {
+    "ginger": (0.78, 0.40, 0.16),
+    "light_brown": (0.58, 0.44, 0.26),
+    "platinum": (0.94, 0.88, 0.70),
+    "dyed_blue": (0.15, 0.30, 0.70),
+    "dyed_pink": (0.90, 0.45, 0.65),
+    "dyed_green": (0.20, 0.60, 0.40),
+    "dyed_purple": (0.45, 0.20, 0.60),
+}
+
+NOVEL_SHOE_COLOURS = {
+    "olive": (0.40, 0.42, 0.22),
+    "bright_blue": (0.15, 0.40, 0.80),
+    "light_grey": (0.72, 0.72, 0.74),
+    "pink": (0.92, 0.60, 0.70),
+    "yellow": (0.92, 0.80, 0.25),
+    "green": (0.20, 0.55, 0.30),
+}
+
+# Statures drawn for "novel": a shorter and a taller band, each 4 cm clear of the train
+# range, short and very tall adults but not outliers. The scripted demos still succeed at
+# both ends (8 seeds a task at 1.45, 1.50, 2.00 and 2.05 m; 12 sampled novel people a
+# task); the tallest lean the most, up to about 0.75 rad at 2.00 m (0.55 at 1.90 m).
+NOVEL_STATURE_BANDS = ((1.50, 1.56), (1.94, 2.00))
+
+PERSON_SETS = ("train", "novel")
+# The palette each appearance field draws from, per person set.
+PALETTES = {
+    "train": {
+        "skin_rgb": SKIN_TONES,
+        "shirt_rgb": SHIRT_COLOURS,
+        "pants_rgb": PANTS_COLOURS,
+        "hair_rgb": HAIR_COLOURS,
+        "shoes_rgb": SHOE_COLOURS,
+    },
+    "novel": {
+        "skin_rgb": NOVEL_SKIN_TONES,
+        "shirt_rgb": NOVEL_SHIRT_COLOURS,
+        "pants_rgb": NOVEL_PANTS_COLOURS,
+        "hair_rgb": NOVEL_HAIR_COLOURS,
+        "shoes_rgb": NOVEL_SHOE_COLOURS,
+    },
+}
+# The stature bands each person set draws from, uniformly over their total length.
+STATURE_BANDS = {"train": (SAMPLED_STATURE_RANGE,), "novel": NOVEL_STATURE_BANDS}
+
 _COLOUR_FIELDS = ("skin_rgb", "shirt_rgb", "pants_rgb", "hair_rgb", "shoes_rgb")
+
+
+def check_person_set(person_set: str) -> str:
+    """Return ``person_set`` if it is one of :data:`PERSON_SETS`.
+
+    Raises:
+        ValueError: naming the allowed values otherwise.
+
+    """
+    if not isinstance(person_set, str) or person_set not in PERSON_SETS:
+        raise ValueError(f"person_set must be one of {PERSON_SETS}, got {person_set!r}")
+    return person_set
 
 
 def _rgb(field: str, value) -> tuple[float, float, float]:
@@ -243,17 +345,27 @@ class HumanAppearance:
         return cls(**{k: d[k] for k in keys})
 
 
-def sample_appearance(rng: np.random.Generator) -> HumanAppearance:
-    """Draw a demonstrator's appearance, every draw from ``rng``.
+def sample_appearance(rng: np.random.Generator, person_set: str = "train") -> HumanAppearance:
+    """Draw a demonstrator's appearance from a person set, every draw from ``rng``.
 
-    Each colour is a uniform pick from its palette plus a uniform jitter of
-    +-:data:`COLOUR_JITTER` per channel (clipped to [0, 1]); the stature is uniform in
-    :data:`SAMPLED_STATURE_RANGE`.
+    Each colour is a uniform pick from its palette in :data:`PALETTES` plus a uniform
+    jitter of +-:data:`COLOUR_JITTER` per channel (clipped to [0, 1]); the stature is
+    uniform over the set's :data:`STATURE_BANDS` (for ``"train"``,
+    :data:`SAMPLED_STATURE_RANGE`). Both sets make the same calls on ``rng`` in the same
+    order (a pick, then a jitter, per colour; one stature draw), so what a caller draws
+    afterwards does not depend on the set (barring numpy's bounded-integer rejection,
+    which takes a second draw for fewer than 1 in 10^8 picks).
 
     Args:
         rng: the caller's generator (same state, same appearance).
+        person_set: ``"train"`` or ``"novel"`` (colours and statures ``"train"`` never
+            draws).
+
+    Raises:
+        ValueError: for an unknown person set (before any draw).
 
     """
+    palettes = PALETTES[check_person_set(person_set)]
 
     def pick(palette: Mapping[str, tuple[float, float, float]]) -> tuple[float, ...]:
         names = sorted(palette)
@@ -261,14 +373,24 @@ def sample_appearance(rng: np.random.Generator) -> HumanAppearance:
         rgb = np.clip(base + rng.uniform(-COLOUR_JITTER, COLOUR_JITTER, 3), 0.0, 1.0)
         return tuple(float(v) for v in rgb)
 
-    return HumanAppearance(
-        skin_rgb=pick(SKIN_TONES),
-        shirt_rgb=pick(SHIRT_COLOURS),
-        pants_rgb=pick(PANTS_COLOURS),
-        hair_rgb=pick(HAIR_COLOURS),
-        shoes_rgb=pick(SHOE_COLOURS),
-        height=float(rng.uniform(*SAMPLED_STATURE_RANGE)),
-    )
+    # Colours in the order the fields are declared (what "train" has always drawn).
+    colours = {field: pick(palettes[field]) for field in _COLOUR_FIELDS}
+    return HumanAppearance(**colours, height=_sample_stature(rng, STATURE_BANDS[person_set]))
+
+
+def _sample_stature(rng: np.random.Generator, bands: Sequence[tuple[float, float]]) -> float:
+    """One uniform draw over the bands' total length, mapped into the band it falls in.
+
+    For a single band ``(lo, hi)`` this is bit for bit ``rng.uniform(lo, hi)``: numpy
+    computes ``lo + (hi - lo) * u`` and this ``lo + (0 + (hi - lo) * u)``.
+    """
+    widths = [hi - lo for lo, hi in bands]
+    offset = float(rng.uniform(0.0, sum(widths)))
+    for (lo, _), width in zip(bands[:-1], widths[:-1], strict=True):
+        if offset < width:
+            return lo + offset
+        offset -= width
+    return bands[-1][0] + offset
 
 
 def _scale_subtree(root: mujoco.MjsBody, factor: float) -> None:
