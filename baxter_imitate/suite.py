@@ -102,7 +102,7 @@ def load(
             resets continue its generator), so a seed gives the same sequence of episodes as
             the Gymnasium env reset that way. ``None`` draws fresh entropy.
         **env_kwargs: passed to ``gymnasium.make``: the env's ``image_size``, ``cameras``,
-            ``object_set``, ``render_mode``, and ``gymnasium.make``'s own (e.g.
+            ``object_set``, ``person_set``, ``render_mode``, and ``gymnasium.make``'s own (e.g.
             ``max_episode_steps`` to shorten episodes).
 
     Returns:

@@ -22,6 +22,7 @@ from baxter_imitate.tasks.config import TaskConfig, sample_task_config
 from baxter_imitate.tasks.sim import CONTROL_HZ, DEMO_STEPS, TaskSim
 from baxter_imitate.world import robot
 from baxter_imitate.world.dynamics import LATEST_VERSION
+from baxter_imitate.world.human import check_person_set
 from baxter_imitate.world.props import object_set_names
 from baxter_imitate.world.rendering import Renderer
 from baxter_imitate.world.scene import CAMERAS
@@ -97,6 +98,11 @@ class BaxterImitateEnv(gym.Env):
         image_size: side of the square camera observations and of the human demo frames.
         cameras: the robot cameras to observe, from ``("head", "third_person")``.
         object_set: ``"train"`` or ``"novel"``: where reset draws its objects from.
+        person_set: ``"train"`` or ``"novel"``: where reset draws the demonstrator's
+            colours and stature from (``"novel"``: palettes and statures ``"train"`` never
+            draws, :data:`baxter_imitate.world.human.PERSON_SETS`). The person's draws are
+            the same calls under either set, so a seed gives the same objects and places
+            under both; only the person differs.
         render_mode: ``None`` or ``"rgb_array"`` (a 480x480 ``pretty`` head view).
         demo_cache: a folder in which to keep the human demo videos across runs (opt-in,
             :mod:`baxter_imitate.data.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``
@@ -117,6 +123,7 @@ class BaxterImitateEnv(gym.Env):
         object_set: str = "train",
         render_mode: str | None = None,
         demo_cache: str | None = None,
+        person_set: str = "train",
     ) -> None:
         task = task or self.task
         if task not in ("pour", "place"):
@@ -129,12 +136,14 @@ class BaxterImitateEnv(gym.Env):
             raise ValueError(f"cameras must be a non-empty subset of {CAMERAS}, got {cameras}")
         if object_set not in object_set_names():
             raise ValueError(f"object_set must be one of {object_set_names()}, got {object_set!r}")
+        check_person_set(person_set)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.task = task
         self.image_size = int(image_size)
         self.cameras = cameras
         self.object_set = object_set
+        self.person_set = person_set
         self.render_mode = render_mode
         self.demo_cache = DemoCache.from_setting(demo_cache)
 
@@ -160,7 +169,8 @@ class BaxterImitateEnv(gym.Env):
         """Start an episode: a sampled (or given) configuration and its human demonstration.
 
         ``options={"task_config": cfg}`` resets to ``cfg`` exactly (a TaskConfig, its
-        ``to_dict()`` or ``to_json()``). With the same ``seed`` the episode, human demo
+        ``to_dict()`` or ``to_json()``, with its own objects and person whatever the env's
+        ``object_set`` and ``person_set``). With the same ``seed`` the episode, human demo
         included, is the same whether the configuration was sampled or given.
         ``options={"demo_seed": s}`` fixes the human demonstrator's pace instead: a dataset
         demo's ``config`` and ``demo_seed`` attributes replay its human video exactly.
@@ -187,7 +197,10 @@ class BaxterImitateEnv(gym.Env):
             config = _as_config(options["task_config"], self.task)
         else:
             config = sample_task_config(
-                self.task, np.random.default_rng(config_seed), self.object_set
+                self.task,
+                np.random.default_rng(config_seed),
+                self.object_set,
+                person_set=self.person_set,
             )
         self.task_config = config.with_actor("robot")
         self.sim = TaskSim(self.task_config, self.version)

@@ -17,7 +17,8 @@ class PlaceEnvV1(BaxterImitateEnv):
         subsampling), performed at the person's own, randomly varied pace (paired with the
         robot's episode, not aligned in time). Objects, their places and the person's
         appearance are drawn from the env's seeded generator; ``object_set="novel"`` draws
-        shapes and colours that the ``"train"`` set never uses.
+        shapes and colours that the ``"train"`` set never uses, and ``person_set="novel"``
+        a person whose skin, clothes, hair and stature the ``"train"`` person set never draws.
 
     Observation Space:
         ``{"pixels": {camera: uint8[H, W, 3]}, "agent_pos": float32[16]}``: the robot's

@@ -1,3 +1,6 @@
+import dataclasses
+import hashlib
+import json
 import re
 
 import gymnasium as gym
@@ -9,6 +12,7 @@ from gymnasium.utils.env_checker import check_env
 import baxter_imitate
 from baxter_imitate.tasks import success
 from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.world import human
 
 gym.register_envs(baxter_imitate)
 ENV_IDS = sorted(env_id for env_id in gym.registry if env_id.startswith("BaxterImitate/"))
@@ -131,6 +135,53 @@ def test_wrong_task_config_and_kwargs_are_rejected():
         gym.make("BaxterImitate/Pour-v0", cameras=("wrist",))
     with pytest.raises(ValueError, match="object_set"):
         gym.make("BaxterImitate/Pour-v0", object_set="test")
+
+
+# sha256 of the Pour-v1 task_config JSON after reset(seed=3), from before person sets
+# existed: the default (train) person set must sample exactly what it did.
+POUR_V1_SEED_3_CONFIG_SHA256 = "2ee312b510f7bead74ff7a61a8e9d5e7c20d9c4c08c3019e05900d6a138ffa2b"
+
+
+def test_person_set_train_is_the_default_and_unchanged():
+    runs = {}
+    for kwargs in ({}, {"person_set": "train"}):
+        env = _make("BaxterImitate/Pour-v1", **kwargs)
+        obs, info = env.reset(seed=3)
+        runs[len(kwargs)] = (obs, info)
+        assert env.unwrapped.person_set == "train"
+        env.close()
+    (obs, info), (obs2, info2) = runs[0], runs[1]
+    _assert_same(obs, obs2)
+    assert info["human_demo"].tobytes() == info2["human_demo"].tobytes()
+    text = info["task_config"].to_json()
+    assert hashlib.sha256(text.encode()).hexdigest() == POUR_V1_SEED_3_CONFIG_SHA256
+    assert info2["task_config"].to_json() == text
+
+
+def test_person_set_novel_draws_another_person_and_replays_from_its_config():
+    train = _make("BaxterImitate/Place-v1")
+    env = _make("BaxterImitate/Place-v1", person_set="novel")
+    _, info_train = train.reset(seed=4)
+    obs, info = env.reset(seed=4)
+    config = info["task_config"]
+    assert config.person_set == "novel" and "person_set" in json.loads(config.to_json())
+    lo, hi = human.SAMPLED_STATURE_RANGE
+    assert not lo <= config.human.height <= hi
+    # The same objects and places as the train person's episode; only the person differs.
+    assert (
+        dataclasses.replace(config, human=info_train["task_config"].human, person_set="train")
+        == info_train["task_config"]
+    )
+    assert info["human_demo"].tobytes() != info_train["human_demo"].tobytes()
+    # A train env given the novel configuration replays the novel episode.
+    obs2, info2 = train.reset(seed=4, options={"task_config": config.to_json()})
+    _assert_same(obs, obs2)
+    assert info2["task_config"] == config
+    assert info2["human_demo"].tobytes() == info["human_demo"].tobytes()
+    env.close()
+    train.close()
+    with pytest.raises(ValueError, match=r"person_set must be one of \('train', 'novel'\)"):
+        gym.make("BaxterImitate/Pour-v1", person_set="test")
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -136,6 +136,17 @@ def test_reset_to_replays_a_configuration():
         env.close()
 
 
+def test_person_set_passes_through_to_the_env():
+    env = suite.load("place", image_size=SIZE, seed=0, person_set="novel")
+    try:
+        env.reset()
+        assert env.task_config.person_set == "novel"
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="person_set must be one of"):
+        suite.load("place", image_size=SIZE, person_set="test")
+
+
 def test_physics_shares_live_data_and_named_indexing():
     env = suite.load("pour", image_size=SIZE, seed=0)
     try:
