@@ -21,11 +21,16 @@ class Policy(abc.ABC):
     Attributes:
         name: a short name for tables and file names.
         privileged: whether the policy reads information a real robot would not have.
+        target_horizon: how many env steps ahead its joint targets lie (1: the next step's
+            pose). The evaluation's command lead is measured against it
+            (:mod:`baxter_imitate.evaluation.action_help`); a policy whose targets lie
+            further ahead sets it.
 
     """
 
     name: str = "policy"
     privileged: bool = False
+    target_horizon: float = 1.0
 
     @abc.abstractmethod
     def reset(self, human_demo: np.ndarray, observation: dict) -> None:

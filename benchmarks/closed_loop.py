@@ -26,6 +26,13 @@ mean ``beads_in_target``. Rows:
   env; on placing also with the placing hierarchy's gripper cue (the low level's ceiling
   with a learned release).
 
+Every learned row says which action-side help its joint targets got
+(:mod:`baxter_imitate.evaluation.action_help`: the task's command lead and wrist hold, or
+none): ``--action-help task`` (the default: the figures the shipped weights were measured
+with), ``none``, or ``both`` (a row of each, which separates the method from the help). The
+expert and the floor never get help. ``--split val`` runs the validation episodes instead
+of the test episodes (choose there, report on test).
+
 Results are cached in ``--out/<row>/`` (a rerun resumes); the paper's real-robot figures
 stand beside ours.
 
@@ -37,16 +44,18 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import itertools
 import json
 from pathlib import Path
 
 from baxter_imitate.doctor import versions
-from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate
+from baxter_imitate.evaluation.action_help import help_for
+from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate, help_settings
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
 # the pouring weights the package ships (assets/weights/): hierarchy-pour-cpu and a second
-# goal generator, an ensemble (87 of the first 100 seeds poured at the policy defaults; 78
-# against 73 with one generator, both with hold_wrist off)
+# goal generator, an ensemble (87 of the first 100 test seeds poured with the task's action
+# help; 78 against 73 with one generator, both without the wrist hold)
 SHIPPED_HIERARCHY = "hierarchy-pour-ensemble-cpu"
 SHIPPED_PLACE_HIERARCHY = "hierarchy-place-cpu"  # placing's: generator, inverse model, cue
 
@@ -63,7 +72,12 @@ PAPER_NAMES = {"end_to_end": "end-to-end", "daml": "DAML", "hierarchy": "hierarc
 
 
 def oracle_goals(
-    data: str, inverse_model: str, episodes: int, gripper_cue: str | None = None, **policy_options
+    data: str,
+    inverse_model: str,
+    episodes: int,
+    gripper_cue: str | None = None,
+    help=None,  # noqa: A002
+    **policy_options,
 ) -> dict:
     """The inverse model given perfect goals: the paper's "given perfect information" row.
 
@@ -73,7 +87,8 @@ def oracle_goals(
     ``gripper_cue`` (a checkpoint) the gripper commands come from that cue, read from the
     human video, as in the placing hierarchy: the ceiling of the low level with a learned
     release. ``policy_options`` go to
-    :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`.
+    :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`; ``help`` is the action
+    help its targets get.
     """
     import gymnasium as gym
     import h5py
@@ -83,6 +98,7 @@ def oracle_goals(
 
     import baxter_imitate
     from baxter_imitate.data.dataset import replay_options
+    from baxter_imitate.evaluation.action_help import NO_HELP, with_help
     from baxter_imitate.evaluation.runner import aggregate
     from baxter_imitate.learning.checkpoint import load_checkpoint
 
@@ -97,6 +113,7 @@ def oracle_goals(
     if gripper_cue is not None:
         cue = load_checkpoint(gripper_cue, kind=GripperCue.kind).build(GripperCue)
     policy = HierarchicalPolicy(None, inv, task=task, gripper_cue=cue, **policy_options)
+    policy = with_help(policy, help or NO_HELP)
     records = []
     for i in range(n):
         obs, info = env.reset(options=replay_options(data, "test", i))
@@ -138,6 +155,12 @@ def table4_markdown(rows: list[dict]) -> str:
         lines.append(f"| {r['task']} | {r['method']} | " + " | ".join(cells)
                      + f" | {beads} | {paper} |")  # fmt: skip
     return "\n".join(lines)
+
+
+def help_label(task: str, help_name: str) -> str:
+    """What a learned row's label says of its action help."""
+    chosen = help_for(help_name, task)
+    return f", help: {chosen.label()}" if chosen.active else ", no help"
 
 
 def checkpoint_of(checkpoints, kind: str) -> str | None:
@@ -188,6 +211,14 @@ def main() -> None:
     parser.add_argument("--image-size", type=int, default=64)
     parser.add_argument("--videos", type=int, default=2)
     parser.add_argument("--policy-arg", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument(
+        "--action-help",
+        choices=("task", "none", "both"),
+        default="task",
+        help="the learned rows' action help: the task's lead and wrist hold, none, or a row "
+        "of each",
+    )
+    parser.add_argument("--split", choices=("test", "val"), default="test")
     parser.add_argument("--out", type=Path, default=Path("results/closed_loop"))
     parser.add_argument("--json")
     parser.add_argument(
@@ -257,7 +288,13 @@ def main() -> None:
         elif task == "place" and place_hierarchy:
             label = f"hierarchy + gripper cue, trained on place (ours) [{SHIPPED_PLACE_HIERARCHY}]"
             plan.append((label, "hierarchy", place_hierarchy, SHIPPED_PLACE_HIERARCHY))
-        for label, policy, ckpts, trained in plan:
+        helps = ("none", "task") if args.action_help == "both" else (args.action_help,)
+        runs = [
+            (label + ("" if trained == "-" else help_label(task, h)), policy, ckpts, trained, h)
+            for label, policy, ckpts, trained in plan
+            for h in (("none",) if trained == "-" else helps)
+        ]
+        for label, policy, ckpts, trained, help_name in runs:
             settings = EvalSettings(
                 policy=policy,
                 task=task,
@@ -266,8 +303,13 @@ def main() -> None:
                 checkpoints=tuple(ckpts),
                 options=options if policy == "hierarchy" else (),
                 image_size=args.image_size,
+                split=args.split,
+                **help_settings(task, help_name, None, None),
             )
             name = f"{task}-{policy}" + (f"-{trained}" if trained != "-" else "")
+            name += ("-help" if help_name == "task" else "") + (
+                "-val" if args.split == "val" else ""
+            )
             if policy == "hierarchy" and options:  # one folder per option set: no clash
                 shown = ", ".join(f"{k}={v}" for k, v in options)
                 name += "-" + "-".join(f"{k}={v}" for k, v in options)
@@ -286,12 +328,14 @@ def main() -> None:
                          "paper": paper, "out": str(args.out / name)})  # fmt: skip
 
     for data, task, inverse, cue in oracles:
-        for with_cue in (None, cue) if cue else (None,):
+        helps = ("none", "task") if args.action_help == "both" else (args.action_help,)
+        for with_cue, help_name in itertools.product((None, cue) if cue else (None,), helps):
             oracle = oracle_goals(data, inverse, args.episodes, gripper_cue=with_cue,
-                                  **dict(options))  # fmt: skip
+                                  help=help_for(help_name, task), **dict(options))  # fmt: skip
             label = f"inverse model, trained on {task}, perfect goals (test demos)"
-            rows.append({"task": task, "method": label + (" + gripper cue" if with_cue else ""),
-                         "aggregate": oracle["aggregate"], "paper": None})  # fmt: skip
+            label += (" + gripper cue" if with_cue else "") + help_label(task, help_name)
+            rows.append({"task": task, "method": label, "aggregate": oracle["aggregate"],
+                         "paper": None})  # fmt: skip
     print()
     print(table4_markdown(rows))
     if args.json:

@@ -1,10 +1,12 @@
-"""How the hierarchy walks through the human video: a sweep of its step ratio and step fraction.
+"""How the hierarchy walks through the human video: a sweep of its step ratio and command lead.
 
 The human video and the robot's episode are not aligned in time (see
 :mod:`baxter_imitate.policies.hierarchy`): the policy advances ``human_rate`` dataset steps
-of the video per env step and commands ``step_fraction`` of the way to the inverse model's
-target. This script scores a grid of both in closed loop, so the defaults are a measured
-choice:
+of the video per env step, and the evaluation commands ``command_lead`` env steps' share of
+the way to the inverse model's target (:mod:`baxter_imitate.evaluation.action_help`;
+``none``: the target itself). This script scores a grid of both in closed loop, on the
+protocol's validation episodes by default (``--split``), so the defaults are a measured
+choice that no test episode made:
 
 * with ``--oracle-data FILE``: the inverse model given perfect goals (the test demos' own
   robot frames; :func:`closed_loop.oracle_goals`), which isolates the inverse model and the
@@ -12,11 +14,13 @@ choice:
 * with ``--goal-generator``: the whole hierarchy on the protocol's novel episodes through the
   harness (:func:`baxter_imitate.evaluation.runner.evaluate`, cached under ``--out``).
 
-``default`` in a grid stands for the policy's own default value.
+``default`` in the rate grid stands for the policy's own default value, ``none`` in the lead
+grid for no lead. The perfect-goal rows replay the data file's test demos (the only demos
+with a robot video to give as goals): use a file whose test split is not the one you report.
 
     python benchmarks/step_ratio.py --inverse-model runs/inv/best.pt
         --oracle-data data/pour.h5 --human-rates 1.0 default 1.8
-        --step-fractions default 0.25 --episodes 20          (one line)
+        --command-leads none 1 2.5 --episodes 20          (one line)
 """
 
 from __future__ import annotations
@@ -33,11 +37,12 @@ sys.path.insert(0, str(Path(__file__).parent))
 from closed_loop import oracle_goals  # noqa: E402
 
 from baxter_imitate.doctor import versions  # noqa: E402
+from baxter_imitate.evaluation.action_help import ActionHelp  # noqa: E402
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate  # noqa: E402
 
 
 def _grid_value(text: str) -> float | None:
-    return None if text == "default" else float(text)
+    return None if text in ("default", "none") else float(text)
 
 
 def _cell(agg: dict, flag: str) -> str:
@@ -52,7 +57,9 @@ def main() -> None:
     parser.add_argument("--oracle-data", help="score the inverse model with perfect goals")
     parser.add_argument("--task", default="pour", choices=tuple(FLAGS))
     parser.add_argument("--human-rates", nargs="+", default=["default"])
-    parser.add_argument("--step-fractions", nargs="+", default=["default"])
+    parser.add_argument("--command-leads", nargs="+", default=["none"])
+    parser.add_argument("--hold-wrist", default="off", choices=("off", "orientation", "approach"))
+    parser.add_argument("--split", default="val", choices=("val", "test"))
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--image-size", type=int, default=64)
@@ -63,16 +70,17 @@ def main() -> None:
         parser.error("give --oracle-data (perfect goals) or --goal-generator (the hierarchy)")
 
     rows = []
-    grid = itertools.product(args.human_rates, args.step_fractions)
-    for rate_text, fraction_text in grid:
+    grid = itertools.product(args.human_rates, args.command_leads)
+    for rate_text, lead_text in grid:
         options = {}
         if _grid_value(rate_text) is not None:
             options["human_rate"] = _grid_value(rate_text)
-        if _grid_value(fraction_text) is not None:
-            options["step_fraction"] = _grid_value(fraction_text)
+        help = ActionHelp(args.hold_wrist, _grid_value(lead_text))  # noqa: A001
         start = time.perf_counter()
         if args.oracle_data:
-            oracle = oracle_goals(args.oracle_data, args.inverse_model, args.episodes, **options)
+            oracle = oracle_goals(
+                args.oracle_data, args.inverse_model, args.episodes, help=help, **options
+            )
             agg, args.task = oracle["aggregate"], oracle["task"]  # the file's task sets the flags
             mode = "perfect goals"
         else:
@@ -84,23 +92,26 @@ def main() -> None:
                 checkpoints=(args.goal_generator, args.inverse_model),
                 options=tuple(sorted(options.items())),
                 image_size=args.image_size,
+                split=args.split,
+                hold_wrist=help.hold_wrist,
+                command_lead=help.command_lead,
             )
-            name = f"{args.task}-rate{rate_text}-fraction{fraction_text}"
+            name = f"{args.task}-{args.split}-rate{rate_text}-lead{lead_text}-{args.hold_wrist}"
             agg = evaluate(settings, args.out / name, workers=args.workers)["aggregate"]
             mode = "hierarchy"
-        rows.append({"mode": mode, "human_rate": rate_text, "step_fraction": fraction_text,
+        rows.append({"mode": mode, "human_rate": rate_text, "command_lead": lead_text,
                      "aggregate": agg, "seconds": time.perf_counter() - start})  # fmt: skip
 
     task = args.task
     flags = FLAGS[task]
-    print(f"\n| goals | human_rate | step_fraction | {' | '.join(flags)} | beads |")
+    print(f"\n| goals | human_rate | command_lead | {' | '.join(flags)} | beads |")
     print("|---|---|---|" + "---|" * len(flags) + "---|")
     for r in rows:
         agg = r["aggregate"]
         beads = agg["mean_beads_in_target"]
         beads = "-" if beads is None else f"{beads:.2f}"
         cells = " | ".join(_cell(agg, f) for f in flags)
-        print(f"| {r['mode']} | {r['human_rate']} | {r['step_fraction']} | {cells} | {beads} |")
+        print(f"| {r['mode']} | {r['human_rate']} | {r['command_lead']} | {cells} | {beads} |")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"versions": versions(), "rows": rows}, f, indent=1)

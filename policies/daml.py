@@ -58,7 +58,7 @@ import h5py
 import numpy as np
 import torch
 import torch.nn.functional as F  # noqa: N812
-from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize, step_share
+from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize
 from torch import nn
 from torch.func import functional_call
 
@@ -589,11 +589,10 @@ class DAMLPolicy(Policy):
     in their strides, as in validation), resized to the model's image size, and runs the
     inner step(s) on a copy of the parameters. ``act`` maps the head image and
     ``agent_pos`` to the adapted policy's action. Its joint targets lie ``k`` dataset steps
-    ahead and one env step covers ``human_rate`` of them (see
-    :mod:`baxter_imitate.policies.hierarchy`), so it commands one step's share of the way,
-    ``q + min(1, human_rate / k) (target - q)``
-    (:func:`~baxter_imitate.policies.hierarchy.step_share` with lead 1: its figures were
-    measured so).
+    ahead and one env step covers ``human_rate`` of them, so they lie
+    :attr:`target_horizon` ``= k / human_rate`` env steps ahead; they are sent as they are
+    (a command lead is the evaluation's option, :mod:`baxter_imitate.evaluation.action_help`;
+    ``--command-lead 1`` commands one step's share, as DAML's figures before it were measured).
 
     Args:
         model: a trained :class:`DAML`.
@@ -603,6 +602,7 @@ class DAMLPolicy(Policy):
 
     Attributes:
         params: the adapted parameters of the current episode (``None`` before a reset).
+        target_horizon: env steps ahead the joint targets lie.
 
     """
 
@@ -619,7 +619,7 @@ class DAMLPolicy(Policy):
         self.model = model.eval().to(self.device)
         self.image_size = model.config.image_size
         self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
-        self.step_fraction = step_share(self.human_rate, model.config.k)
+        self.target_horizon = model.config.k / self.human_rate
         self.params: dict | None = None
 
     @classmethod
@@ -643,17 +643,14 @@ class DAMLPolicy(Policy):
 
     @torch.no_grad()
     def act(self, observation: dict) -> np.ndarray:
-        """The adapted policy's joint targets (part of the way) and gripper commands."""
+        """The adapted policy's joint targets and gripper commands."""
         if self.params is None:
             raise RuntimeError("DAMLPolicy.act before reset: reset adapts it to a human video")
         head = self._tensor(np.asarray(observation["pixels"]["head"])[None])
         state = torch.as_tensor(np.asarray(observation["agent_pos"], np.float32))[None]
         state = state.to(self.device)
         raw, _ = self.model.run_policy(self.params, head, state)
-        action = self.model.decode(raw, state)[0].cpu().numpy().astype(np.float32)
-        joints = state[0, :N_JOINTS].cpu().numpy()
-        action[:N_JOINTS] = joints + self.step_fraction * (action[:N_JOINTS] - joints)
-        return action
+        return self.model.decode(raw, state)[0].cpu().numpy().astype(np.float32)
 
 
 def make_policy(env, checkpoints, options) -> DAMLPolicy:

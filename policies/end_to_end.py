@@ -14,9 +14,11 @@ model with other inputs (:class:`EndToEnd` subclasses
 (joint MSE on train-split-standardised targets, gripper BCE), optimiser, metrics and
 options under the same names (``use_state`` feeds the current observation ``r_t`` into the
 head, ``predict_delta`` predicts the joint change from ``r_t``, ``normalize_targets``,
-``crop``, ``width``...). Only the inputs differ, and the target is always one step ahead
-(``k = 1``: :class:`~baxter_imitate.data.loaders.EndToEndDataset`'s). The 85 % crop is the
-same for every image of a sample, random in training and centred otherwise.
+``crop``, ``width``, ``k``...). Only the inputs differ. MIME's target is the next step's
+action (``k = 1``, the default); ``k`` steps ahead is the inverse model's horizon, which a
+fair comparison offers both (:class:`~baxter_imitate.data.loaders.EndToEndDataset`). The
+85 % crop is the same for every image of a sample, random in training and centred
+otherwise.
 
 Paper (see ``shared/reference/paper.md``): "consecutive human frames around t plus the robot
 image at t -> the action at t (joint angles at t+1)"; neither paper gives the number of
@@ -67,21 +69,16 @@ class EndToEndConfig(InverseModelConfig):
 
     Attributes:
         human_context: human frames on each side of ``h_t`` (2: ``h_{t-2} .. h_{t+2}``).
-        k: always 1: the target is the next step's action (kept so that every field the two
-            models share has one name).
+        k: dataset steps ahead of ``t`` the target lies (MIME's: 1, the next step's action).
 
     """
 
     human_context: int = 2  # paper: "consecutive human frames around t", number not given
     epochs: int = 3  # paper: not given (the inverse model's cpu preset has 4: see the module doc)
+    k: int = 1  # MIME: "the action at t (joint angles at t+1)"
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.k != 1:
-            raise ValueError(
-                f"k = {self.k}: the end-to-end model's target is always the next step's action "
-                "(EndToEndDataset's); leave k at 1"
-            )
         value = self.human_context
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
             raise ValueError(f"human_context must be an integer >= 0, got {value!r}")
@@ -135,7 +132,11 @@ class EndToEnd(InverseModel):
     def _dataset(self, path, split: str) -> EndToEndDataset:
         """One file's :class:`EndToEndDataset` (``human_context`` and ``crop`` of the config)."""
         return EndToEndDataset(
-            path, split, human_context=self.config.human_context, crop=self.config.crop
+            path,
+            split,
+            human_context=self.config.human_context,
+            crop=self.config.crop,
+            k=self.config.k,
         )
 
     def _split_frames(self, human: torch.Tensor, robot_t: torch.Tensor) -> list[torch.Tensor]:
@@ -205,9 +206,11 @@ class EndToEndPolicy(Policy):
     At env step ``n`` the policy is at human frame ``t_h = min(T - 1, round(n human_rate))``
     (as :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`: the dataset pairs
     200 human steps with the expert's ``T`` control steps) and sends the model's action
-    from the frames ``t_h - c .. t_h + c``, the head image and ``agent_pos``. The target is
-    one dataset step ahead, which one env step (``human_rate`` > 1 dataset steps) covers, so
-    it is sent as it is. Images of another size than the model's are resized.
+    from the frames ``t_h - c .. t_h + c``, the head image and ``agent_pos``. The target lies
+    ``k`` dataset steps ahead, :attr:`target_horizon` ``= k / human_rate`` env steps, and is
+    sent as it is (a command lead is the evaluation's option,
+    :mod:`baxter_imitate.evaluation.action_help`). Images of another size than the model's
+    are resized.
 
     Args:
         model: a trained :class:`EndToEnd`.
@@ -217,6 +220,7 @@ class EndToEndPolicy(Policy):
 
     Attributes:
         human_index: the human frame the policy is at.
+        target_horizon: env steps ahead the joint targets lie.
 
     """
 
@@ -234,6 +238,7 @@ class EndToEndPolicy(Policy):
             raise ValueError(f"human_rate must be > 0, got {human_rate}")
         self.image_size = model.config.image_size
         self.context = model.config.human_context
+        self.target_horizon = model.config.k / self.human_rate
         self.human_index = 0
 
     @classmethod

@@ -17,18 +17,13 @@
 3. **The action.** The inverse model maps ``(s_t, s_hat)`` (and, if it was trained with
    ``use_state``, the current ``agent_pos``) to the 14 joint targets and 2 gripper commands
    that reach it. Its targets lie ``k_inv`` dataset steps ahead (its configuration's
-   ``k``); one env step covers ``human_rate`` of them, so one step's share of the way is
-   ``human_rate / k_inv``, and the policy commands ``lead`` steps' share,
-   ``q + min(1, lead * human_rate / k_inv) (target - q)`` (the whole way for the paper's
-   ``k_inv = 1``). In env v1 the set-points slew toward those targets at Baxter's joint speed
-   limits and the servo trails them, so a sub-goal 0.7 s ahead is approached, not jumped to,
-   and the next step plans again from where the robot really is (receding horizon; the
-   paper's code instead ran the controller a fixed 100 steps per goal and never checked it
-   was reached). With one step's share (``lead`` 1) the arm trails its goals, the wrist
-   (a fast joint) less than the shoulder, so on pouring the cup tilted before it stood
-   beside the target and swung its mouth past it; :data:`COMMAND_LEAD` is 2.5 for pouring
-   (with the shipped weights, 33, 36, 39, 38 and 36 of 50 poured at step fractions 0.24, 0.4,
-   0.6, 0.8 and 1.0; 73 of the first 100 seeds at 0.6 against 62 at 0.24).
+   ``k``), which is :attr:`HierarchicalPolicy.target_horizon` ``= k_inv / human_rate`` env
+   steps; the policy sends them as they are. How much of the way to command each step (a
+   command lead) and whether to hold the hands' orientation are evaluation options that
+   every joint-target policy is offered alike
+   (:mod:`baxter_imitate.evaluation.action_help`); the next step plans again from where
+   the robot really is (receding horizon; the paper's code instead ran the controller a
+   fixed 100 steps per goal and never checked it was reached).
 
 **Chained goals** (``chain_goals=True``, our departure). The paper's generator re-renders
 the *current* view the way the human image changed, so its goal is relative: once the robot
@@ -88,26 +83,6 @@ noise of the better member, README "Where it stands"). The members must agree on
 on what sets the schedule (``k``, ``from_start``, ``human_align``, ``human_context``);
 :attr:`HierarchicalPolicy.subgoal` is the first member's goal.
 
-**Hands held as the task holds them** (``hold_wrist``, our departure). The inverse model
-reads the arm from 64 px images, where the wrist is a few pixels, yet the wrist pitch (w1)
-of a hand that holds an object 25 cm out moves the object 8-10 cm for 20 degrees. On
-placing, given perfect goals, the inverse model drifted the wrist 14-24 degrees from the
-demo while the shoulder and elbow followed it within a few degrees, and those episodes
-stalled 5-12 cm short of the box, most often where the box stands more than 28 cm to the
-side of the midline (5 of 10 such test demos dropped, 19 of 20 of the others). The
-experts carry the object as grasped (placing's plan holds the object's orientation from
-start to release; pouring's turns it only about the approach axis), so the policy can hold
-the same invariant with its own kinematics: :class:`~baxter_imitate.world.robot.WristHold`
-keeps the shoulder and elbow of each commanded target as the inverse model gives them and
-re-solves the three wrist joints so the hand keeps the orientation it had at ``reset``
-(``"orientation"``, placing's default) or keeps its approach axis and takes the inverse
-model's roll about it (``"approach"``, pouring's default: the roll is the pour). It
-needs only the robot's own joint angles. Measured on protocol v0's first 100 novel seeds
-with the shipped weights (README, "Where it stands"): placing reached 88 and dropped 83,
-against 74 and 61 without it; pouring reached 97 and poured 87, against 95 and 78; with
-perfect goals, placing dropped 28 of 30 test demos, against 24. ``hold_wrist="off"`` is
-the policy before it (every figure above this paragraph was measured that way).
-
 With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
 and uses the demo's true future frames: the paper's "given perfect information" row.
 
@@ -125,7 +100,6 @@ import torch
 from baxter_imitate.data.loaders import crop_offsets, to_array, to_images
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint
 from baxter_imitate.policy import Policy
-from baxter_imitate.world.robot import WristHold
 
 # Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
 HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
@@ -135,28 +109,6 @@ GRIPPER_LEAD = 40
 # Dataset steps per env step for a generator trained with human_align="phase": the best of
 # the rates measured with one (README, "Where it stands")
 PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
-# How many env steps' share of the way to the inverse model's target the policy commands
-# each step (see step_share): the set-points slew at Baxter's speed limits and the servo
-# trails them, so one step's share leaves the arm behind its goals, the fast wrist ahead of
-# the slow shoulder (the cup tilts before it stands beside the target). Pour: the best of
-# the leads measured with the shipped weights; place: 1, at which its gripper cue's lead
-# was chosen (README, "Where it stands").
-COMMAND_LEAD = {"pour": 2.5, "place": 1.0}
-# How the policy holds each hand's orientation (WristHold): "orientation", all of it (placing's
-# experts carry the object as grasped); "approach", the approach axis with the roll about it
-# left to the inverse model (pouring's tilt the cup about that axis); "off"
-HOLD_WRIST_MODES = ("off", "orientation", "approach")
-HOLD_WRIST = {"pour": "approach", "place": "orientation"}
-
-
-def step_share(human_rate: float, k: int, lead: float = 1.0) -> float:
-    """The part of the way to a target ``k`` dataset steps ahead commanded per env step.
-
-    One env step walks ``human_rate`` dataset steps of the video, so one step's share of
-    the way is ``human_rate / k``; ``lead`` steps' share is commanded (at most the whole
-    way), which makes up for a servo that trails its set-points.
-    """
-    return min(1.0, lead * human_rate / k)
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
@@ -231,9 +183,6 @@ class HierarchicalPolicy(Policy):
             :data:`HUMAN_RATE`, or :data:`PHASE_HUMAN_RATE` for a generator trained with
             ``human_align="phase"``).
         replan_every: env steps between sub-goals (1: every step).
-        step_fraction: the part of the way to the inverse model's target commanded each
-            env step (default :func:`step_share` with the task's :data:`COMMAND_LEAD`,
-            ``min(1, lead * human_rate / k_inv)``, see the module docstring).
         chain_goals: imagine each goal from the previous goal rather than the head image,
             one every ``k`` dataset steps (see the module docstring); ``replan_every`` is
             then unused, as it is for a generator trained with ``from_start`` (whose goals
@@ -253,11 +202,6 @@ class HierarchicalPolicy(Policy):
         inverse_crops: crop positions the inverse model's actions are averaged over (1,
             5 or 9; see :func:`~baxter_imitate.data.loaders.crop_offsets`); 1 is
             the centre crop alone, as in validation.
-        hold_wrist: re-solve each arm's wrist in the commanded targets so the hand keeps
-            the orientation it has at ``reset`` (:class:`~baxter_imitate.world.robot.
-            WristHold`; see the module docstring): ``"orientation"`` all of it,
-            ``"approach"`` its approach axis (the roll about it, which tilts a cup, is the
-            inverse model's), ``"off"``; default: the task's :data:`HOLD_WRIST`.
         device: where the networks run.
 
     Attributes:
@@ -266,6 +210,8 @@ class HierarchicalPolicy(Policy):
         goal_generators: the ensemble's members (one for a single generator; none for
             perfect goals); ``goal_generator`` is the first.
         human_index: the human frame the policy is at.
+        target_horizon: env steps ahead the joint targets lie, ``k_inv / human_rate`` (what
+            a command lead is measured against, :mod:`baxter_imitate.evaluation.action_help`).
         gripper_schedule: with a gripper cue and ``gripper_fit``, the ``(T, 2)`` 0/1
             commands fitted to the cue over the episode's human video at ``reset``.
 
@@ -280,14 +226,12 @@ class HierarchicalPolicy(Policy):
         task: str = "pour",
         human_rate: float | None = None,
         replan_every: int = 1,
-        step_fraction: float | None = None,
         chain_goals: bool = False,
         gripper_cue=None,
         gripper_lead: int = GRIPPER_LEAD,
         gripper_fit: bool = True,
         gripper_threshold: float | None = 0.5,
         inverse_crops: int = 1,
-        hold_wrist: str | None = None,
         device: str = "cpu",
     ) -> None:
         if replan_every < 1:
@@ -300,8 +244,6 @@ class HierarchicalPolicy(Policy):
         self.gripper_threshold = None if gripper_threshold is None else float(gripper_threshold)
         crop_offsets(0, int(inverse_crops))  # refuses a number of crops it does not take
         self.inverse_crops = int(inverse_crops)
-        if step_fraction is not None and not 0.0 < float(step_fraction) <= 2.0:
-            raise ValueError(f"step_fraction must be in (0, 2], got {step_fraction}")
         self.device = torch.device(device)
         if goal_generator is None:
             members = []
@@ -329,9 +271,8 @@ class HierarchicalPolicy(Policy):
                     f"the {label} works on {model.config.image_size} px images and the "
                     f"inverse model on {self.image_size} px: train both at one size"
                 )
-        if step_fraction is None:
-            step_fraction = step_share(self.human_rate, inverse_model.config.k, COMMAND_LEAD[task])
-        self.step_fraction = float(step_fraction)
+        # the inverse model's targets lie k dataset steps ahead, human_rate of them a step
+        self.target_horizon = inverse_model.config.k / self.human_rate
         self.chain_goals = bool(chain_goals)
         if self.chain_goals and goal_generator is None:
             raise ValueError("chain_goals needs a goal generator (perfect goals need no chain)")
@@ -347,14 +288,6 @@ class HierarchicalPolicy(Policy):
         self.subgoal: np.ndarray | None = None
         self.human_index = 0
         self._perfect: np.ndarray | None = None
-        self.hold_wrist = HOLD_WRIST[task] if hold_wrist is None else hold_wrist
-        if self.hold_wrist not in HOLD_WRIST_MODES:
-            raise ValueError(
-                f"hold_wrist must be one of {', '.join(HOLD_WRIST_MODES)}, got {hold_wrist!r}"
-            )
-        self.wrist_hold = None
-        if self.hold_wrist != "off":
-            self.wrist_hold = WristHold(free_roll=self.hold_wrist == "approach")
 
     @classmethod
     def from_checkpoints(
@@ -404,8 +337,6 @@ class HierarchicalPolicy(Policy):
         self._goal_tensor = None
         self._goal_index = 0  # the human frame the chained goal stands for
         self._start_view = None  # the first head image (the from_start generator's s_0)
-        if self.wrist_hold is not None:
-            self.wrist_hold.reset(observation["agent_pos"])
         self.gripper_schedule = None
         if self.gripper_cue is not None and self.gripper_fit:
             from baxter_imitate.policies.gripper_cue import fit_schedule
@@ -481,12 +412,6 @@ class HierarchicalPolicy(Policy):
             crops=self.inverse_crops,
         )
         action = targets.mean(dim=0).cpu().numpy().astype(np.float32)
-        # the inverse model's target lies k_inv dataset steps ahead: command step_fraction
-        # of the way (COMMAND_LEAD steps' share, see step_share)
-        joints = state[0, :14].numpy()
-        action[:14] = joints + self.step_fraction * (action[:14] - joints)
-        if self.wrist_hold is not None:
-            action[:14] = self.wrist_hold(action[:14])
         if self.gripper_cue is not None:
             at = min(last, max(0, self.human_index + self.gripper_lead))
             if self.gripper_schedule is not None:

@@ -130,8 +130,7 @@ def test_configs_and_presets():
     assert cpu.human_context == 2 and cpu.images == 6 and cpu.k == 1
     assert (paper.image_size, paper.width, paper.stem) == (128, 64, "resnet")
     assert preset("cpu", use_state=True).use_state
-    with pytest.raises(ValueError, match="next step's action"):
-        tiny(k=10)
+    assert tiny(k=10).k == 10  # the inverse model's horizon, offered to the baseline too
     with pytest.raises(ValueError, match="human_context"):
         tiny(human_context=-1)
     with pytest.raises(ValueError, match="unknown end-to-end config fields"):

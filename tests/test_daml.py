@@ -242,7 +242,7 @@ def test_the_policy_adapts_in_reset_and_runs_a_full_episode(tmp_path):
     with pytest.raises(ValueError, match="one --checkpoint"):
         make_policy("daml", env, [])
     policy = make_policy("daml", env, [tmp_path / "daml.pt"])
-    assert isinstance(policy, DAMLPolicy) and policy.step_fraction == pytest.approx(0.69, 0.01)
+    assert isinstance(policy, DAMLPolicy) and policy.target_horizon == pytest.approx(1.45, 0.01)
     with pytest.raises(RuntimeError, match="before reset"):
         policy.act({})
     obs, info = env.reset(seed=1)

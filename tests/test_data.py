@@ -191,6 +191,10 @@ def test_end_to_end_items(path):
         assert _find_crop(human[t], crops[j]) == offset
     np.testing.assert_array_equal(item["target"].numpy(), vec.actions[101])
     np.testing.assert_array_equal(item["agent_pos_t"].numpy(), vec.agent_pos[100])
+    ahead = EndToEndDataset(path, "train", k=10, augment=False)  # the inverse model's horizon
+    assert len(ahead) == 2 * 190
+    np.testing.assert_array_equal(ahead[100]["target"].numpy(), vec.actions[110])
+    np.testing.assert_array_equal(ahead[100]["agent_pos_t"].numpy(), vec.agent_pos[100])
 
 
 # ---------------------------------------------------------------------------- loading
@@ -231,7 +235,7 @@ def test_errors(path, tmp_path):
         InverseModelDataset(path, "val")[199]
     truncated = tmp_path / "cut.h5"
     truncated.write_bytes(path.read_bytes()[:-1000])
-    with pytest.raises(DatasetError, match="truncated or corrupt"):
+    with pytest.raises(DatasetError, match=f"^{truncated} is truncated"):
         EndToEndDataset(truncated)
     old = tmp_path / "old.h5"
     old.write_bytes(path.read_bytes())

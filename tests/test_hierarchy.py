@@ -60,72 +60,18 @@ def test_actions_are_valid_and_the_video_is_followed_at_the_human_rate():
     env.close()
 
 
-def test_each_step_commands_the_leads_share_of_the_way_to_the_target():
-    from baxter_imitate.policies.hierarchy import COMMAND_LEAD, step_share
-
-    assert step_share(2.0, 10) == pytest.approx(0.2)  # one step's share of 10 steps
-    assert step_share(2.0, 10, lead=2.5) == pytest.approx(0.5)
-    assert step_share(2.0, 1) == 1.0 and step_share(2.0, 10, lead=9) == 1.0  # at most all
+def test_the_targets_are_sent_as_they_are_and_their_horizon_is_the_inverse_models():
     gg, inv = _models()
     target = np.linspace(-0.5, 0.5, 16, dtype=np.float32)
     inv.predict = lambda *_args, **_options: torch.from_numpy(target)[None]
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
-    for task, lead in COMMAND_LEAD.items():
-        policy = HierarchicalPolicy(gg, inv, task=task, human_rate=2.0, hold_wrist="off")
-        assert policy.step_fraction == pytest.approx(min(1.0, lead * 2.0 / inv.config.k))
-        obs, info = env.reset(seed=2)
-        policy.reset(info["human_demo"], obs)
-        joints = obs["agent_pos"][:14]
-        action = policy.act(obs)
-        expected = joints + policy.step_fraction * (target[:14] - joints)
-        np.testing.assert_allclose(action[:14], expected, atol=1e-6)
-    assert COMMAND_LEAD["pour"] > 1  # pouring leads its servo (README, "Where it stands")
-    env.close()
-
-
-def test_the_wrist_is_resolved_to_hold_the_hand_as_the_task_asks():
-    from baxter_imitate.policies.hierarchy import HOLD_WRIST
-
-    from baxter_imitate.world import kinematics
-    from baxter_imitate.world.robot import WristHold
-
-    gg, inv = _models()
-    env = gym.make("BaxterImitate/Place-v1", image_size=SIZE)
+    policy = HierarchicalPolicy(gg, inv, task="pour", human_rate=2.0)
+    # k dataset steps ahead, 2 of them an env step: the command lead is measured against it
+    assert policy.target_horizon == pytest.approx(inv.config.k / 2.0)
     obs, info = env.reset(seed=2)
-    joints = obs["agent_pos"][:14]
-    # a target up to 0.3 rad from the joints: the hand turns unless the wrist makes up for it
-    target = np.concatenate([joints + np.linspace(-0.3, 0.3, 14), [0, 1]]).astype(np.float32)
-    inv.predict = lambda *_args, **_options: torch.from_numpy(target)[None]
-    actions = {}
-    for mode in ("off", "orientation", "approach"):
-        policy = HierarchicalPolicy(gg, inv, task="place", hold_wrist=mode)
-        policy.reset(info["human_demo"], obs)
-        actions[mode] = policy.act(obs)
+    policy.reset(info["human_demo"], obs)
+    np.testing.assert_array_equal(policy.act(obs)[:14], target[:14])
     env.close()
-    arm = np.r_[0:4, 7:11]  # s0..e1 of both arms: the inverse model's, whatever the mode
-    for mode in ("orientation", "approach"):
-        np.testing.assert_array_equal(actions[mode][arm], actions["off"][arm])
-        np.testing.assert_array_equal(actions[mode][14:], actions["off"][14:])
-    # the commanded hand keeps the orientation it had at reset: all of it, or its approach
-    # axis with the inverse model's roll about it
-    kinematic = WristHold()  # read for its forward kinematics only
-    held = kinematic.hand_orientations(joints)
-    for mode in ("off", "orientation", "approach"):
-        for quat, start in zip(kinematic.hand_orientations(actions[mode]), held, strict=True):
-            turned = kinematics.quat_angle_between(quat, start)
-            approach = kinematics.rotate_vector(quat, [0, 0, 1])
-            tilt = np.linalg.norm(approach - kinematics.rotate_vector(start, [0, 0, 1]))
-            if mode == "off":  # the inverse model's own wrist turns the hand
-                assert turned > 0.05
-            elif mode == "orientation":
-                assert turned < 2e-3
-            else:
-                assert tilt < 2e-3
-    assert not np.allclose(actions["approach"][4:7], actions["orientation"][4:7])  # the roll
-    assert HOLD_WRIST == {"pour": "approach", "place": "orientation"}
-    assert HierarchicalPolicy(gg, inv, task="pour").hold_wrist == "approach"
-    with pytest.raises(ValueError, match="hold_wrist must be one of off, orientation, approach"):
-        HierarchicalPolicy(gg, inv, task="place", hold_wrist="yes")
 
 
 def test_the_inverse_models_actions_can_be_averaged_over_crop_positions():
@@ -203,15 +149,15 @@ def test_demo_writes_the_three_panel_video_of_a_checkpointed_policy(tmp_path, ca
     args = ["demo", "--task", "place", "--policy", "hierarchy", "--size", "64", "--out", str(out)]
     args += ["--image-size", str(SIZE), "--max-steps", "12"]
     args += ["--checkpoint", str(tmp_path / "gg.pt"), "--checkpoint", str(tmp_path / "inv.pt")]
-    assert main([*args, "--policy-arg", "step_fraction=0.5"]) == 0
+    assert main([*args, "--policy-arg", "replan_every=2"]) == 0
     assert "is_success=" in capsys.readouterr().out
     video = cv2.VideoCapture(str(out))
     ok, frame = video.read()
     assert ok and frame.shape[1] == 3 * 64 + 2 * 4  # human | robot | imagined sub-goal
     assert int(video.get(cv2.CAP_PROP_FRAME_COUNT)) == 13  # the first frame and 12 steps
     video.release()
-    assert main([*args, "--policy-arg", "step_fraction=3"]) == 2
-    assert "step_fraction must be in (0, 2]" in capsys.readouterr().err
+    assert main([*args, "--policy-arg", "replan_every=0"]) == 2
+    assert "replan_every must be at least 1" in capsys.readouterr().err
 
 
 def _record_generate(gg):
@@ -271,7 +217,7 @@ def test_a_from_start_generator_imagines_every_goal_from_the_first_view():
 
 
 def test_a_generator_paired_by_phase_walks_the_video_at_the_phase_rate():
-    from baxter_imitate.policies.hierarchy import COMMAND_LEAD, HUMAN_RATE, PHASE_HUMAN_RATE
+    from baxter_imitate.policies.hierarchy import HUMAN_RATE, PHASE_HUMAN_RATE
 
     gg, inv = _models()
     by_phase = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "from_start": True,
@@ -280,8 +226,7 @@ def test_a_generator_paired_by_phase_walks_the_video_at_the_phase_rate():
         assert HierarchicalPolicy(gg, inv, task=task).human_rate == HUMAN_RATE[task]
         policy = HierarchicalPolicy(by_phase, inv, task=task)
         assert policy.human_rate == PHASE_HUMAN_RATE[task]
-        lead = COMMAND_LEAD[task]
-        assert policy.step_fraction == min(1.0, lead * PHASE_HUMAN_RATE[task] / inv.config.k)
+        assert policy.target_horizon == inv.config.k / PHASE_HUMAN_RATE[task]
         assert HierarchicalPolicy(by_phase, inv, task=task, human_rate=1.5).human_rate == 1.5
     assert PHASE_HUMAN_RATE["pour"] > HUMAN_RATE["pour"]  # faster than the pairing ratio
     env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
@@ -320,7 +265,7 @@ def test_an_ensemble_commands_the_mean_of_its_members_targets():
     obs, info = env.reset(seed=6)
     single = HierarchicalPolicy([gg], inv, task="pour", chain_goals=True)
     alone = HierarchicalPolicy(gg, inv, task="pour", chain_goals=True)
-    ensemble = HierarchicalPolicy([gg, other], inv, task="pour", chain_goals=True, hold_wrist="off")
+    ensemble = HierarchicalPolicy([gg, other], inv, task="pour", chain_goals=True)
     for policy in (single, alone, ensemble):
         policy.reset(info["human_demo"], obs)
     np.testing.assert_array_equal(single.act(obs), alone.act(obs))  # a one-member ensemble
@@ -339,9 +284,7 @@ def test_an_ensemble_commands_the_mean_of_its_members_targets():
         goals = [m.eval().generate(inputs) for m in (gg, other)]
         targets = torch.cat([inv.predict(head, g, state) for g in goals]).numpy()
     action = ensemble.act(obs)
-    joints = obs["agent_pos"][:14]
-    expected = joints + ensemble.step_fraction * (targets.mean(0)[:14] - joints)
-    np.testing.assert_allclose(action[:14], expected, atol=1e-5)
+    np.testing.assert_allclose(action[:14], targets.mean(0)[:14], atol=1e-5)
     assert not np.allclose(targets[0, :14], targets[1, :14], atol=1e-4)  # the members differ
     assert ensemble._goal_tensor.shape[0] == 2 and ensemble.goal_generator is gg
     assert np.array_equal(ensemble.subgoal, to_images(goals[0][0])[0])  # the first member's

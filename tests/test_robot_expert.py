@@ -94,10 +94,10 @@ def test_idle_arm_holds_and_gripper_follows_plan(planned):
             assert grip[-1] == 1.0 and np.all(np.diff(grip) >= 0)  # released once
 
 
-def test_the_hand_keeps_what_the_hierarchys_wrist_hold_assumes(planned):
-    # HierarchicalPolicy's hold_wrist defaults rest on it: placing carries the object as
+def test_the_hand_keeps_what_the_tasks_wrist_hold_assumes(planned):
+    # the tasks' action help (TASK_HELP) rests on it: placing carries the object as
     # grasped; pouring turns the hand only about its approach axis (the grip site's z)
-    from baxter_imitate.policies.hierarchy import HOLD_WRIST
+    from baxter_imitate.evaluation.action_help import TASK_HELP
 
     from baxter_imitate.world.kinematics import quat_angle_between, rotate_vector
 
@@ -108,7 +108,7 @@ def test_the_hand_keeps_what_the_hierarchys_wrist_hold_assumes(planned):
         axes = np.array([rotate_vector(q, [0, 0, 1]) for q in quats])
         turned = max(quat_angle_between(q, quats[0]) for q in quats)
         assert np.degrees(np.arccos(np.clip(axes @ axes[0], -1, 1))).max() < 0.5
-        if HOLD_WRIST[task] == "orientation":
+        if TASK_HELP[task].hold_wrist == "orientation":
             assert np.degrees(turned) < 0.5
         else:
             assert np.degrees(turned) > 90  # the pour's roll, which the policy leaves free

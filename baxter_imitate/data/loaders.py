@@ -164,6 +164,7 @@ class _PairedDataset(Dataset):
         if self.horizon < 1:
             raise ValueError(f"the step offset k must be at least 1, got {self.horizon}")
         with ds.open_dataset(self.path) as f:
+            self.settings_json = f.settings_json  # for the message if a later read fails
             group = ds.split_group(f, split)
             self.demo_names = ds.demo_names(group)
             self.image_size = int(f.attrs["image_size"])
@@ -235,11 +236,11 @@ class _PairedDataset(Dataset):
         demo, t = (int(v) for v in self.index[i])
         try:
             return self._sample(self._demo(demo), demo, t)
-        except (OSError, KeyError) as err:
-            raise DatasetError(
-                f"reading {self.split}/{self.demo_names[demo]} step {t} of {self.path} failed "
-                f"({err}): the file is truncated or corrupt; regenerate it"
-            ) from err
+        except ds.H5_DAMAGE as err:  # also when a worker process (re)opens the file
+            if not ds.raised_by_h5py(err):
+                raise
+            where = f"{self.split}/{self.demo_names[demo]} step {t}"
+            raise ds.damaged_file_error(self.path, err, self.settings_json, where) from err
 
     def _sample(self, d: _Demo, demo: int, t: int) -> dict:
         raise NotImplementedError
@@ -543,10 +544,10 @@ class InverseModelDataset(_CroppedDataset):
 
 
 class EndToEndDataset(_CroppedDataset):
-    """Samples for the end-to-end baseline: human frames around ``t`` and ``s_t`` -> ``r_{t+1}``.
+    """Samples for the end-to-end baseline: human frames around ``t`` and ``s_t`` -> ``r_{t+k}``.
 
     Items: ``human`` ``(3(2c+1), C, C)``, ``robot_t`` ``(3, C, C)``, ``input`` =
-    ``cat(human, robot_t)``, ``target`` = the action label ``a_{t+1}``, ``agent_pos_t`` = ``r_t``,
+    ``cat(human, robot_t)``, ``target`` = the action label ``a_{t+k}``, ``agent_pos_t`` = ``r_t``,
     ``demo``, ``t``.
 
     Args:
@@ -554,6 +555,7 @@ class EndToEndDataset(_CroppedDataset):
         split: ``"train"``, ``"val"`` or ``"test"``.
         human_context: human frames on each side of ``t`` (2: frames ``t-2 .. t+2``),
             clipped at the demo's ends.
+        k: how many steps ahead the target lies (MIME's baseline: 1, the next step).
         crop: as :class:`InverseModelDataset` (the same crop for every image of a sample).
         augment: random rather than centre crop; default on for ``train`` only.
         with_gripper: targets of 16 values rather than 14.
@@ -568,10 +570,11 @@ class EndToEndDataset(_CroppedDataset):
         crop: float = INVERSE_CROP,
         augment: bool | None = None,
         with_gripper: bool = True,
+        k: int = 1,
     ) -> None:
         if human_context < 0:
             raise ValueError(f"human_context must be >= 0, got {human_context}")
-        self.horizon = 1
+        self.horizon = int(k)
         self.human_context = int(human_context)
         super().__init__(path, split, crop, augment, with_gripper)
 
@@ -582,7 +585,7 @@ class EndToEndDataset(_CroppedDataset):
         x = to_array(images)
         return {
             **_tensors(human=x[:-3], robot_t=x[-3:], input=x),
-            "target": self._action(d, t + 1),
+            "target": self._action(d, t + self.horizon),
             "agent_pos_t": self._agent_pos(d, t),
             "demo": torch.tensor(demo),
             "t": torch.tensor(t),

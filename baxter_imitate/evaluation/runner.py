@@ -1,9 +1,11 @@
 """The evaluation harness: score a policy on the protocol's episodes, in parallel, resumably.
 
 :func:`evaluate` runs a policy (by name, :mod:`baxter_imitate.evaluation.registry`) on the
-first ``episodes`` seeds of :mod:`baxter_imitate.evaluation.protocol` for a task and object
-set, in worker processes (``spawn``; each builds one env and one policy and runs with one
-torch thread), and writes to ``out/``:
+first ``episodes`` seeds of one group of :mod:`baxter_imitate.evaluation.protocol` (a task,
+object set, person set and split: ``val`` to choose, ``test`` to report), optionally with
+the action-side help of :mod:`baxter_imitate.evaluation.action_help`, in worker processes
+(``spawn``; each builds one env and one policy and runs with one torch thread), and writes
+to ``out/``:
 
 * ``episodes.jsonl``: one JSON record per finished episode, appended as it finishes
   (index, seed, task configuration JSON, flags, ``beads_in_target``, the success module's
@@ -36,6 +38,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from baxter_imitate import parallel
+from baxter_imitate.evaluation.action_help import ActionHelp, with_help
 from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
 from baxter_imitate.parallel import Backend
 from baxter_imitate.tasks.success import MEASURES
@@ -56,7 +59,24 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
 
 @dataclasses.dataclass(frozen=True)
 class EvalSettings:
-    """What an evaluation runs (a rerun into the same folder must ask for the same)."""
+    """What an evaluation runs (a rerun into the same folder must ask for the same).
+
+    Attributes:
+        policy: a name :func:`~baxter_imitate.evaluation.registry.make_policy` takes.
+        task: ``"pour"`` or ``"place"``.
+        object_set: ``"train"`` or ``"novel"`` objects.
+        episodes: the protocol group's first N seeds.
+        checkpoints: the policy's files (``shipped:<set>`` names a shipped set).
+        options: the policy's keyword options.
+        env_version: the env version (``None``: the newest).
+        image_size: the head camera's side in pixels.
+        protocol_version: the protocol's version.
+        split: the protocol group, ``"test"`` (reported) or ``"val"`` (choices are made here).
+        person_set: the demonstrator's appearance set, ``"train"`` or ``"novel"``.
+        hold_wrist: the action help's wrist hold (``"off"``, ``"orientation"``, ``"approach"``).
+        command_lead: the action help's command lead (``None``: the targets as they are).
+
+    """
 
     policy: str
     task: str
@@ -67,6 +87,15 @@ class EvalSettings:
     env_version: int | None = None
     image_size: int = 128
     protocol_version: int = PROTOCOL_VERSION
+    split: str = "test"
+    person_set: str = "train"
+    hold_wrist: str = "off"
+    command_lead: float | None = None
+
+    @property
+    def action_help(self) -> ActionHelp:
+        """The action-side help the policy's targets get."""
+        return ActionHelp(self.hold_wrist, self.command_lead)
 
     def env_id(self) -> str:
         """The Gymnasium id the episodes run in."""
@@ -99,13 +128,15 @@ def _init_worker(settings: EvalSettings) -> None:
     _close_worker()
     gym.register_envs(baxter_imitate)
     env = gym.make(
-        settings.env_id(), image_size=settings.image_size, object_set=settings.object_set
+        settings.env_id(),
+        image_size=settings.image_size,
+        object_set=settings.object_set,
+        person_set=settings.person_set,
     )
     _WORKER["env"] = env
     try:
-        _WORKER["policy"] = make_policy(
-            settings.policy, env, settings.checkpoints, dict(settings.options)
-        )
+        policy = make_policy(settings.policy, env, settings.checkpoints, dict(settings.options))
+        _WORKER["policy"] = with_help(policy, settings.action_help)
     except Exception as err:  # noqa: BLE001 - raised by the first episode, with its message
         # an exception in a pool's initializer only says "a worker process died": keep it
         # for the first job, whose failure carries the policy's own message back
@@ -176,12 +207,13 @@ def aggregate(task: str, records: list[dict]) -> dict:
 def _finished(path: Path) -> dict[int, dict]:
     done: dict[int, dict] = {}
     if path.exists():
-        for line in path.read_text().splitlines():
+        # bytes a disk or copy damaged spoil only their line (replaced, not a decode error)
+        for line in path.read_text(errors="replace").splitlines():
             try:
                 record = json.loads(line)
-            except ValueError:  # a line torn by a kill: that episode runs again
+                done[int(record["index"])] = record
+            except (ValueError, KeyError, TypeError):  # a line torn by a kill: it runs again
                 continue
-            done[int(record["index"])] = record
     return done
 
 
@@ -214,8 +246,14 @@ def evaluate(
     say = log or (lambda _m: None)
     out = Path(out)
     seeds = episode_seeds(
-        settings.task, settings.object_set, settings.episodes, settings.protocol_version
+        settings.task,
+        settings.object_set,
+        settings.episodes,
+        settings.protocol_version,
+        split=settings.split,
+        person_set=settings.person_set,
     )
+    settings.action_help  # noqa: B018 - bad help is refused before anything is written
     from baxter_imitate.learning.checkpoint import file_sha256
     from baxter_imitate.learning.shipped import expand_checkpoints
 
@@ -229,7 +267,19 @@ def evaluate(
     marker = out / "settings.json"
     wanted = settings.to_dict()
     if marker.exists():
-        stored = json.loads(marker.read_text())
+        try:
+            stored = json.loads(marker.read_text())
+            if not isinstance(stored, dict):
+                raise ValueError(f"a JSON {type(stored).__name__}")
+        except ValueError as err:  # UnicodeDecodeError is one too
+            raise ValueError(
+                f"{marker} is damaged (not the JSON object eval writes: {err}); if this is "
+                f"the command that started {out}, delete it and rerun (the finished episodes "
+                "are kept), else choose another --out"
+            ) from err
+        # a folder written before a setting existed ran at that setting's default
+        defaults = EvalSettings(policy=settings.policy, task=settings.task).to_dict()
+        stored = {k: stored.get(k, defaults[k]) for k in wanted} | stored
         if stored != wanted:
             diff = [k for k in wanted if stored.get(k) != wanted[k]]
             raise ValueError(
@@ -280,6 +330,8 @@ def evaluate(
     info = {
         "settings": wanted,
         "protocol_version": settings.protocol_version,
+        "split": settings.split,
+        "action_help": settings.action_help.label(),
         "versions": {
             "baxter_imitate": baxter_imitate.__version__,
             "mujoco": mujoco.__version__,
@@ -295,7 +347,10 @@ def evaluate(
     os.replace(tmp, out / "eval_info.json")
     agg = info["aggregate"]
     say(
-        f"{settings.policy} on {settings.task}/{settings.object_set}: "
+        f"{settings.policy} on {settings.task}/{settings.object_set} ({settings.split}"
+        + ("" if settings.person_set == "train" else f", {settings.person_set} person")
+        + ("" if not settings.action_help.active else f", help {settings.action_help.label()}")
+        + "): "
         + ", ".join(
             f"{f} {agg[f]['count']}/{agg['episodes']} "
             f"[{agg[f]['wilson95'][0]:.2f}, {agg[f]['wilson95'][1]:.2f}]"
@@ -316,6 +371,17 @@ def evaluate(
 
 
 # ---------------------------------------------------------------------------- CLI
+def help_settings(task: str, action_help: str, hold_wrist, command_lead) -> dict:
+    """``hold_wrist`` and ``command_lead`` from ``--action-help`` and its two overrides."""
+    from baxter_imitate.evaluation.action_help import help_for
+
+    chosen = help_for(action_help, task)
+    lead = chosen.command_lead if command_lead is None else command_lead
+    if command_lead is not None and command_lead <= 0:  # --command-lead 0: no lead
+        lead = None
+    return {"hold_wrist": hold_wrist or chosen.hold_wrist, "command_lead": lead}
+
+
 def _cmd_eval(args) -> int:
     from baxter_imitate.learning.trainer import parse_key_value
 
@@ -328,6 +394,9 @@ def _cmd_eval(args) -> int:
         options=tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg or ()).items())),
         env_version=args.env_version,
         image_size=args.image_size,
+        split=args.split,
+        person_set=args.person_set,
+        **help_settings(args.task, args.action_help, args.hold_wrist, args.command_lead),
     )
     evaluate(
         settings,
@@ -343,12 +412,34 @@ def _cmd_eval(args) -> int:
 
 def add_cli(subparsers) -> None:
     """Register ``eval`` on the CLI's subparsers."""
+    from baxter_imitate.evaluation.action_help import HELP_CHOICES, HOLD_WRIST_MODES
+    from baxter_imitate.evaluation.protocol import SPLITS
+
     p = subparsers.add_parser("eval", help="score a policy on the protocol's episodes")
     p.add_argument("--policy", required=True, help="expert, hold_still, hierarchy, or module:Class")
     p.add_argument("--checkpoint", action="append", help="a checkpoint file (repeatable)")
     p.add_argument("--task", choices=tuple(FLAGS), default="pour")
     p.add_argument("--object-set", choices=("train", "novel"), default="novel")
-    p.add_argument("--episodes", type=int, default=50, help="the protocol's first N seeds")
+    p.add_argument(
+        "--split",
+        choices=SPLITS,
+        default="test",
+        help="protocol episodes: test (report) or val (make every choice here)",
+    )
+    p.add_argument("--person-set", choices=("train", "novel"), default="train",
+                   help="the demonstrator's appearance set")  # fmt: skip
+    p.add_argument("--episodes", type=int, default=50, help="the protocol group's first N seeds")
+    p.add_argument(
+        "--action-help",
+        choices=HELP_CHOICES,
+        default="none",
+        help="help the policy's joint targets get: none, or the task's command lead and "
+        "wrist hold (baxter_imitate.evaluation.action_help)",
+    )
+    p.add_argument("--hold-wrist", choices=HOLD_WRIST_MODES, default=None,
+                   help="override the help's wrist hold")  # fmt: skip
+    p.add_argument("--command-lead", type=float, default=None,
+                   help="override the help's command lead (env steps; 0: none)")  # fmt: skip
     p.add_argument("--workers", type=int, default=1, help="episodes run at a time")
     p.add_argument("--videos", type=int, default=0, help="MP4s of the first K episodes")
     p.add_argument("--env-version", type=int, default=None, help="default: the newest")

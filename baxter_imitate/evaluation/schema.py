@@ -46,8 +46,8 @@ _MEASURE_DOCS = {  # baxter_imitate.tasks.success's continuous measures
 EVAL_INFO_SCHEMA = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "title": "baxter-imitate eval_info.json",
-    "description": "One evaluation of a policy on the protocol's episodes of a task and "
-    "object set (baxter_imitate.evaluation.runner.evaluate).",
+    "description": "One evaluation of a policy on one group of the protocol's episodes (a "
+    "task, object set, person set and split) (baxter_imitate.evaluation.runner.evaluate).",
     "type": "object",
     "properties": {
         "settings": {
@@ -71,6 +71,26 @@ EVAL_INFO_SCHEMA = {
                 },
                 "image_size": {"type": "integer", "minimum": 16},
                 "protocol_version": {"type": "integer", "minimum": 0},
+                "split": {
+                    "enum": ["test", "val"],
+                    "description": "the protocol group: val (choices are made here) or test "
+                    "(only reported)",
+                },
+                "person_set": {
+                    "enum": ["train", "novel"],
+                    "description": "the demonstrator's appearance set",
+                },
+                "hold_wrist": {
+                    "enum": ["off", "orientation", "approach"],
+                    "description": "action help: the wrist hold "
+                    "(baxter_imitate.evaluation.action_help)",
+                },
+                "command_lead": {
+                    "type": ["number", "null"],
+                    "exclusiveMinimum": 0,
+                    "description": "action help: env steps' share of the way commanded each "
+                    "step (null: the targets as they are)",
+                },
                 "env_id": {"type": "string", "description": "the Gymnasium id run"},
             },
             "required": [
@@ -83,6 +103,10 @@ EVAL_INFO_SCHEMA = {
                 "env_version",
                 "image_size",
                 "protocol_version",
+                "split",
+                "person_set",
+                "hold_wrist",
+                "command_lead",
                 "env_id",
             ],
             "additionalProperties": False,
@@ -91,6 +115,12 @@ EVAL_INFO_SCHEMA = {
             "type": "integer",
             "minimum": 0,
             "description": "the evaluation protocol whose seeds were run",
+        },
+        "split": {"enum": ["test", "val"], "description": "the protocol group run"},
+        "action_help": {
+            "type": "string",
+            "description": "the help the policy's targets got, as a table row names it "
+            "('none', or e.g. 'lead 2.5 + wrist approach')",
         },
         "versions": {
             "type": "object",
@@ -214,6 +244,8 @@ EVAL_INFO_SCHEMA = {
     "required": [
         "settings",
         "protocol_version",
+        "split",
+        "action_help",
         "versions",
         "checkpoints",
         "aggregate",
