@@ -1,44 +1,51 @@
-"""The paper's tables in one command: data, training, evaluation, Tables 1, 2 and 4, a report.
+"""The paper's comparison in one resumable command: data, recipes, seeds, val selection, tables.
 
-One run of this script rebuilds every table the package can reproduce, each with the
-paper's real-robot figures (MIME, as printed) in a column beside ours:
+One run of this script rebuilds every number of the results page, each beside the paper's
+real-robot figures (MIME, as printed):
 
-1. **Datasets**: the paired pour and place files, generated if missing
-   (:func:`baxter_imitate.data.dataset.generate`; a complete file found in ``--data-dir``
-   is used as it is, an interrupted one is finished).
-2. **Training**: every model of every method of :data:`METHODS` from its ``cpu`` preset
-   (:func:`baxter_imitate.learning.trainer.train`, the one training loop), on each task its
-   tables need; a finished run is reused, an interrupted one resumed.
-3. **Evaluation**: every method with a policy on the same protocol-v0 episodes of each
-   task's novel objects (:func:`baxter_imitate.evaluation.runner.evaluate`, the harness
-   behind ``baxter-imitate eval``; finished episodes are kept). A model trained on pouring
-   is also evaluated on placing, the paper's protocol.
-4. **Tables**, from the benchmark scripts' own functions: Table 1 (imagined-goal image
-   metrics, ``goal_generator.py``), Table 2 (joint RMSE, ``inverse_model.py``), Table 4
-   (closed-loop reach and pour / drop rates, ``closed_loop.py``), all on the pour test
-   split's novel objects or the protocol's novel-object episodes.
-5. ``<out>/report.html`` (:mod:`baxter_imitate.evaluation.report`: the tables, success
-   rates with Wilson intervals, training curves, the rollout videos) and
-   ``<out>/summary.json`` (every number, the package, MuJoCo and torch versions).
+1. **Data**: every file of :data:`baxter_imitate.learning.recipes.DATA` for the tasks asked,
+   generated if missing (:func:`baxter_imitate.data.dataset.generate`: a complete file is
+   confirmed, an interrupted one finished); each file's sha256 is recorded.
+2. **Training**: every recipe of :data:`baxter_imitate.learning.recipes.RECIPES` (the
+   hierarchy, end-to-end and DAML, on each task) for every training seed, at the recipe's
+   one torch thread, ``--jobs`` (2) trainings side by side; a finished run is reused, an
+   interrupted one resumed from its last epoch.
+3. **Selection on val**: each recipe's kept epochs are scored on the protocol's ``val``
+   episodes (novel objects, the recipe's ``select_help``); the best is that seed's model.
+4. **Test**: each seed's model on the 100 ``test`` episodes of the novel objects, with each
+   action help of its recipe (:mod:`baxter_imitate.evaluation.action_help`), on its own
+   task and, trained on pour, on placing (the paper's protocol); the hierarchy and the
+   baseline best on val also with the novel demonstrator (``person_set="novel"``). The
+   expert, hold-still and nearest-neighbour rows run in the same run.
+5. **Tables and report**: Table 4 per method (each seed's rate, the mean, the pooled Wilson
+   95% interval, and rliable's interquartile mean with a stratified-bootstrap 95%
+   interval), Table 2 (joint RMSE) and Table 1 (imagined goals) of each seed's model;
+   ``<out>/report.html`` (plots with the per-seed points) and ``<out>/summary.json``, whose
+   ``runs`` list holds one record per evaluation (method, task trained on, task scored,
+   seed, split, object set, person set, action help, episodes, each flag's rate,
+   ``beads_in_target``, the data's sha256, the training's wall time).
 
-A method whose model (:data:`baxter_imitate.policies.TRAINABLE`) or policy
-(:data:`baxter_imitate.evaluation.registry.BUILTIN`) is not registered is listed as
-missing, never filled in. ``--quick`` runs the same pipeline at toy size (6 demos a task
-at 32 px, one epoch of a few steps at tiny widths, 2 episodes) into ``results/quick``:
-a check that everything runs, not numbers to compare.
+Every step keeps what it finished (trainings resume, evaluations keep their episodes), so
+the same command continues where a ``kill -9`` stopped it. ``--quick`` runs the same
+pipeline at toy size (4 demos a file at 32 px, one epoch of two steps at tiny widths, two
+seeds, one episode a group) into ``results/quick``: a check that everything runs, not
+numbers to compare.
 
     python benchmarks/paper_tables.py                      # hours: see the README
     python benchmarks/paper_tables.py --quick              # a few minutes
-    python benchmarks/paper_tables.py --data-dir data --methods expert hierarchy
+    python benchmarks/paper_tables.py --methods hierarchy --tasks pour --seeds 0
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import dataclasses
 import json
+import multiprocessing
 import sys
 import time
+import warnings
 from pathlib import Path
 
 _HERE = Path(__file__).resolve().parent
@@ -50,416 +57,562 @@ import goal_generator  # noqa: E402
 import inverse_model  # noqa: E402
 
 from baxter_imitate.data import dataset as ds  # noqa: E402
-from baxter_imitate.evaluation.runner import EvalSettings, evaluate  # noqa: E402
+from baxter_imitate.evaluation.action_help import help_for  # noqa: E402
+from baxter_imitate.evaluation.runner import (  # noqa: E402
+    FLAGS,
+    EvalSettings,
+    evaluate,
+    help_settings,
+    wilson_interval,
+)
+from baxter_imitate.learning import recipes as rc  # noqa: E402
 
-TASKS = ("pour", "place")  # Table 4's tasks; Tables 1 and 2 are on the pour test split
+TASKS = ("pour", "place")
 TABLE_TITLES = {
     1: "Table 1: imagined goals on the pour test split (novel objects)",
-    2: "Table 2: joint RMSE on the pour test split (novel objects)",
-    4: "Table 4: closed loop on the novel objects (protocol v0)",
+    2: "Table 2: joint RMSE on the test split (novel objects)",
+    4: "Table 4: closed loop on the novel objects' test episodes (protocol v0)",
+}
+LEARNED = ("hierarchy", "end-to-end", "daml")  # the methods with a recipe
+UNTRAINED = ("expert", "hold_still", "nearest")  # rows that need no training
+METHOD_LABELS = {
+    "expert": "scripted expert (privileged: the ceiling)",
+    "hold_still": "hold still (the floor)",
+    "nearest": "nearest neighbour (train demos)",
+    "hierarchy": "hierarchy: goal generator + inverse model (ours)",
+    "end-to-end": "end-to-end (MIME's baseline)",
+    "daml": "DAML (Yu et al. 2018)",
+}
+PAPER_KEYS = {  # Tables 2 and 4's keys into their benchmark's PAPER figures
+    "hierarchy": ("ours, single task", "hierarchy"),
+    "end-to-end": ("end-to-end, single task", "end-to-end"),
+    "daml": ("DAML, single task", "DAML"),
 }
 
 
 @dataclasses.dataclass(frozen=True)
-class Model:
-    """One model a method trains: a TRAINABLE name and fields set over its ``cpu`` preset."""
-
-    trainable: str
-    overrides: tuple[tuple[str, object], ...] = ()
-
-
-@dataclasses.dataclass(frozen=True)
-class Method:
-    """A row of the tables: what to train, what to evaluate, where it appears.
-
-    Attributes:
-        name: what ``--methods`` takes.
-        label: the row's name in the tables.
-        models: the models to train (their best checkpoints are the policy's checkpoints).
-        policy: the harness's policy name (``None``: no closed-loop row).
-        tables: the tables it has rows in (1, 2, 4).
-        paper: Tables 2 and 4's keys into their benchmark's ``PAPER`` figures (Table 1's
-            follow the checkpoint: its loss, or CycleGAN).
-        dataset_checkpoint: the policy's checkpoint is the task's dataset file (a
-            nearest-neighbour policy that needs no training).
-
-    """
-
-    name: str
-    label: str
-    models: tuple[Model, ...] = ()
-    policy: str | None = None
-    tables: tuple[int, ...] = (4,)
-    paper: tuple[tuple[int, object], ...] = ()
-    dataset_checkpoint: bool = False
-
-    def paper_key(self, table: int):
-        """The key into a table's paper figures (``None``: no paper figure)."""
-        return dict(self.paper).get(table)
-
-
-METHODS: tuple[Method, ...] = (
-    Method("expert", "scripted expert (privileged: the ceiling)", policy="expert"),
-    Method("hold_still", "hold still (the floor)", policy="hold_still"),
-    Method(
-        "hierarchy",
-        "hierarchy: goal generator + inverse model (ours)",
-        models=(
-            Model("goal-generator"),
-            # The README's recipe: the inverse model with the current joints and a 10-step
-            # target (1.6 deg test RMSE against 6.2 deg with the paper's inputs, k = 1).
-            Model("inverse-model", (("k", 10), ("use_state", True), ("predict_delta", True))),
-        ),
-        policy="hierarchy",
-        tables=(1, 2, 4),
-        paper=((2, "ours, single task"), (4, "hierarchy")),
-    ),
-    Method(
-        "goal-generator-l1",
-        "goal generator, L1 only",
-        models=(Model("goal-generator", (("loss", "l1"),)),),
-        tables=(1,),
-    ),
-    Method(
-        "goal-generator-l2",
-        "goal generator, L2 only",
-        models=(Model("goal-generator", (("loss", "l2"),)),),
-        tables=(1,),
-    ),
-    Method(
-        "cycle-gan",
-        "CycleGAN (unpaired)",
-        models=(Model("cycle-gan"),),
-        tables=(1,),
-    ),
-    Method(
-        "end-to-end",
-        "end-to-end (MIME's baseline)",
-        models=(Model("end-to-end"),),
-        policy="end_to_end",
-        tables=(2, 4),
-        paper=((2, "end-to-end, single task"), (4, "end-to-end")),
-    ),
-    Method(
-        "daml",
-        "DAML (Yu et al. 2018)",
-        models=(Model("daml"),),
-        policy="daml",
-        tables=(2, 4),
-        paper=((2, "DAML, single task"), (4, "DAML")),
-    ),
-    Method("nearest", "nearest neighbour (train demos)", policy="nearest", dataset_checkpoint=True),
-)
-
-
-@dataclasses.dataclass(frozen=True)
 class Profile:
-    """How big a run is: data, training caps and episodes.
+    """How big a run is: data, training caps, seeds and episodes.
 
     Attributes:
         name: ``"full"`` or ``"quick"``.
         image_size: side of the dataset images (and the models' and episodes').
-        counts: demos per split of each generated dataset.
-        episodes: protocol episodes per evaluation.
-        videos: rollout videos per evaluation.
-        workers: default processes for generation and evaluation (1 runs in this process:
-            quicker than starting workers for a handful of demos and episodes).
+        seeds: the training seeds.
+        val_episodes: val episodes per candidate (the selection).
+        test_episodes: test episodes per reported row.
+        videos: rollout videos per test evaluation.
+        jobs: trainings side by side (each at the recipe's thread count).
+        workers: processes for generation and evaluation (1 runs in this process).
+        counts: demos per split of every data file (``None``: the recipe's).
+        epochs: every stage's epochs (``None``: the recipe's).
+        steps_per_epoch: cap on every epoch's steps (``None``: the recipe's).
+        val_batches: the trainer's cap on validation batches (``None``: all).
         common: fields set on every model's preset where its configuration has them.
         per_model: fields set on one TRAINABLE name's preset.
-        steps_per_epoch: the trainer's cap on an epoch's steps (``None``: all).
-        val_batches: the trainer's cap on validation batches (``None``: all).
         max_samples: Table 1's cap on scored test samples (``None``: all).
 
     """
 
     name: str
     image_size: int
-    counts: tuple[tuple[str, int], ...]
-    episodes: int
+    seeds: tuple[int, ...]
+    val_episodes: int
+    test_episodes: int
     videos: int
+    jobs: int = 2
     workers: int = 2
-    common: tuple[tuple[str, object], ...] = ()
-    per_model: tuple[tuple[str, tuple[tuple[str, object], ...]], ...] = ()
+    counts: tuple[int, int, int] | None = None
+    epochs: int | None = None
     steps_per_epoch: int | None = None
     val_batches: int | None = None
+    common: tuple[tuple[str, object], ...] = ()
+    per_model: tuple[tuple[str, tuple[tuple[str, object], ...]], ...] = ()
     max_samples: int | None = None
 
 
-FULL = Profile("full", 64, tuple(ds.DEFAULT_COUNTS.items()), episodes=50, videos=2)
+FULL = Profile("full", 64, rc.SEEDS, rc.VAL_EPISODES, rc.TEST_EPISODES, videos=2)
 QUICK = Profile(
     "quick",
     32,
-    (("train", 2), ("val", 1), ("test", 1)),
-    episodes=2,
-    videos=1,
+    seeds=(0, 1),
+    val_episodes=1,
+    test_episodes=1,
+    videos=0,
+    jobs=1,
     workers=1,
-    common=(
-        ("image_size", 32),
-        ("epochs", 1),
-        ("decay_epochs", 0),
-        ("batch_size", 4),
-        ("num_workers", 0),
-    ),
-    per_model=(
-        ("goal-generator", (("base_filters", 4), ("disc_filters", 4))),
-        ("cycle-gan", (("base_filters", 4), ("disc_filters", 4), ("pool_size", 4))),
-        ("inverse-model", (("width", 4), ("head", (16,)))),
-        ("end-to-end", (("width", 4), ("head", (16,)))),
-        ("daml", (("filters", 4), ("hidden", (16, 16)))),
-    ),
+    counts=(2, 1, 1),
+    epochs=1,
     steps_per_epoch=2,
     val_batches=1,
+    common=(("image_size", 32), ("decay_epochs", 0), ("batch_size", 4), ("num_workers", 0)),
+    per_model=(
+        ("goal-generator", (("base_filters", 4), ("disc_filters", 4))),
+        ("inverse-model", (("width", 4), ("head", (16,)))),
+        ("end-to-end", (("width", 4), ("head", (16,)))),
+        (
+            "daml",
+            (
+                ("filters", 4),
+                ("hidden", (16, 16)),
+                ("human_frames", 4),
+                ("robot_steps", 4),
+                ("meta_batch", 2),
+            ),
+        ),
+        ("gripper-cue", (("width", 4),)),
+    ),
     max_samples=40,
 )
 
 
-# ---------------------------------------------------------------------------- registries
-def _missing_reason(method: Method) -> str | None:
-    """Why a method cannot run today (its model or policy is not registered), or ``None``."""
-    from baxter_imitate.policies import TRAINABLE
-
-    from baxter_imitate.evaluation.registry import BUILTIN
-
-    lacking = [
-        f"model {m.trainable!r} is not in TRAINABLE (policies/__init__.py)"
-        for m in method.models
-        if m.trainable not in TRAINABLE
-    ]
-    if method.policy is not None and method.policy not in BUILTIN:
-        lacking.append(f"policy {method.policy!r} is not in BUILTIN (evaluation/registry.py)")
-    return "; ".join(lacking) or None
-
-
-def select_methods(names: list[str] | None) -> list[Method]:
-    """The methods of ``--methods`` (all of :data:`METHODS` for ``None``), in table order."""
-    known = {m.name: m for m in METHODS}
+def select_methods(names: list[str] | None) -> list[str]:
+    """The methods of ``--methods`` (all for ``None``), in table order."""
+    known = UNTRAINED + LEARNED
     unknown = [n for n in names or () if n not in known]
     if unknown:
         raise SystemExit(f"unknown --methods {unknown}; the methods are {', '.join(known)}")
-    return [m for m in METHODS if names is None or m.name in names]
+    return [m for m in known if names is None or m in names]
 
 
-# ---------------------------------------------------------------------------- pipeline
-def dataset_path(data_dir: Path, task: str, profile: Profile) -> Path:
-    """Where a task's dataset lives: ``<data-dir>/<task><size>.h5`` (e.g. ``pour64.h5``)."""
-    return data_dir / f"{task}{profile.image_size}.h5"
+# ---------------------------------------------------------------------------- data
+def data_path(data_dir: Path, f: rc.DataFile, profile: Profile) -> Path:
+    """Where a data file lives: ``<data-dir>/<name>.h5``, its size in the name at 64 px."""
+    name = f.name if profile.image_size == 64 else f.name.replace("64", str(profile.image_size))
+    return data_dir / f"{name}.h5"
 
 
-def ensure_dataset(path: Path, task: str, profile: Profile, workers: int, log) -> dict:
-    """Use a complete dataset file as it is; generate (or finish) a missing one.
+def ensure_data(f: rc.DataFile, path: Path, profile: Profile, workers: int, log) -> dict:
+    """Generate (or finish, or confirm) one data file; its record with its sha256."""
+    from baxter_imitate.learning.checkpoint import file_sha256
 
-    A complete file is only read (so a shared data folder is never written to); its
-    settings are recorded in the summary.
-    """
-    try:
-        with ds.open_dataset(path) as f:
-            settings = json.loads(f.attrs.get("settings", "{}"))
-            found_task, size = str(f.attrs["task"]), int(f.attrs["image_size"])
-    except FileNotFoundError:
-        found_task = None
-    except ds.DatasetError:  # an incomplete file: generate() refuses or finishes it
-        found_task = None
-    if found_task is not None:
-        if found_task != task or size != profile.image_size:
-            raise SystemExit(
-                f"{path} is a {found_task} dataset of {size} px; this run needs {task} at "
-                f"{profile.image_size} px: choose another --data-dir"
-            )
-        log(f"dataset {path}: complete, used as it is")
-        return {"path": str(path), "status": "exists", "settings": settings}
-    counts = dict(profile.counts)
+    n_train, n_val, n_test = profile.counts or f.counts
+    started = time.perf_counter()
     summary = ds.generate(
-        task,
+        f.task,
         path,
-        counts["train"],
-        counts["val"],
-        counts["test"],
+        n_train,
+        n_val,
+        n_test,
         image_size=profile.image_size,
-        seed=0,
+        seed=f.seed,
         workers=workers,
+        progress=False,
         log=log,
+        action_noise=f.action_noise,
     )
-    with ds.open_dataset(path) as f:
-        settings = json.loads(f.attrs.get("settings", "{}"))
-    return {"path": str(path), "status": summary["status"], "settings": settings}
-
-
-def model_config(model: Model, profile: Profile):
-    """The model's class and its ``cpu`` preset with the method's and profile's fields."""
-    from baxter_imitate.policies import trainable
-
-    model_class, preset = trainable(model.trainable)
-    fields = {f.name for f in dataclasses.fields(model_class.config_class)}
-    overrides = {k: v for k, v in profile.common if k in fields}
-    overrides.update(dict(profile.per_model).get(model.trainable, ()))
-    overrides.update(model.overrides)
-    return model_class, preset("cpu", **overrides)
-
-
-def train_model(
-    model: Model,
-    method: Method,
-    task: str,
-    data: Path,
-    out: Path,
-    profile: Profile,
-    threads: int | None,
-    log,
-) -> dict:
-    """Train (or resume, or confirm) one model; its run folder and best checkpoint."""
-    from baxter_imitate.learning.trainer import TrainOptions, train
-
-    run = out / "runs" / task / f"{method.name}-{model.trainable}"
-    model_class, config = model_config(model, profile)
-    options = TrainOptions(
-        data=data,
-        out=run,
-        seed=0,
-        threads=threads,
-        log=log,
-        steps_per_epoch=profile.steps_per_epoch,
-        val_batches=profile.val_batches,
-    )
-    summary = train(model_class, config, options)
     return {
-        "method": method.name,
-        "model": model.trainable,
-        "task": task,
-        "out": str(run),
-        "checkpoint": str(run / "best.pt"),
-        "epochs": summary["epochs"],
-        "best": summary["best"],
-        "val_metric": model_class.val_metric,
-        "config": dataclasses.asdict(config),
+        "name": f.name,
+        "task": f.task,
+        "path": str(path),
+        "status": summary["status"],
+        "command": f.command(str(path.parent), profile.image_size),
+        "sha256": file_sha256(path),
+        "wall_s": time.perf_counter() - started,
     }
 
 
-def run_eval(
-    method: Method,
-    task: str,
-    checkpoints: list[str],
-    trained_on: str,
+# ---------------------------------------------------------------------------- training
+def stage_config(stage: rc.Stage, profile: Profile, reads: dict):
+    """The stage's model class and configuration: its preset, fields, reads and caps."""
+    from baxter_imitate.policies import trainable
+
+    model_class, preset = trainable(stage.trainable)
+    fields = {f.name for f in dataclasses.fields(model_class.config_class)}
+    overrides = {k: v for k, v in profile.common if k in fields}
+    overrides.update(dict(profile.per_model).get(stage.trainable, ()))
+    overrides.update(stage.fields)
+    overrides.update(reads)
+    epochs = profile.epochs or stage.epochs
+    if epochs is not None:
+        overrides["epochs"] = epochs
+    return model_class, preset("cpu", **{k: v for k, v in overrides.items() if k in fields})
+
+
+def run_folder(out: Path, recipe: rc.Recipe, seed: int) -> Path:
+    """Where one seed of a recipe trains: ``<out>/runs/<recipe>/seed<k>/``."""
+    return out / "runs" / recipe.name / f"seed{seed}"
+
+
+def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Profile) -> dict:
+    """Train (or resume, or confirm) every stage of one seed of a recipe; what it made.
+
+    Runs in a worker process when trainings run side by side (``--jobs``).
+    """
+    from baxter_imitate.learning.trainer import TrainOptions, train
+
+    folder, stages, wall = run_folder(out, recipe, seed), {}, 0.0
+    with open(folder.parent.parent.parent / "train.log", "a") as logfile:
+
+        def log(message: str) -> None:
+            logfile.write(f"{recipe.name} seed {seed}: {message}\n")
+            logfile.flush()
+
+        for i, stage in enumerate(recipe.stages):
+            reads = {field: stages[name]["best"] for field, name in stage.reads}
+            model_class, config = stage_config(stage, profile, reads)
+            names = stage.data or [f.name for f in rc.DATA[recipe.task]]
+            last = i == len(recipe.stages) - 1
+            options = TrainOptions(
+                data=[Path(files[n]["path"]) for n in names],
+                out=folder / stage.name,
+                seed=seed,
+                threads=rc.THREADS,
+                steps_per_epoch=profile.steps_per_epoch or stage.steps_per_epoch,
+                val_batches=profile.val_batches,
+                progress=False,
+                log=log,
+                keep_epochs=last,
+            )
+            summary = train(model_class, config, options)
+            seconds = sum(row.get("seconds", 0.0) for row in summary["history"])
+            wall += seconds
+            run = folder / stage.name
+            kept = sorted(str(p) for p in run.glob("epoch_*.pt")) if last else []
+            stages[stage.name] = {
+                "out": str(run),
+                "best": str(run / "best.pt"),
+                "kept": kept,
+                "train_wall_s": seconds,
+                "config": dataclasses.asdict(config),
+            }
+    return {
+        "recipe": recipe.name,
+        "seed": seed,
+        "stages": stages,
+        "train_wall_s": wall,
+        "within_budget": wall <= rc.BUDGET_S,
+    }
+
+
+def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict:
+    """Every (recipe, seed) training, ``profile.jobs`` at a time; keyed by (name, seed)."""
+    done = {}
+    if profile.jobs <= 1:
+        for recipe, seed in jobs:
+            log(f"training {recipe.name} seed {seed}")
+            done[(recipe.name, seed)] = train_recipe(recipe, seed, files, out, profile)
+        return done
+    context = multiprocessing.get_context("spawn")  # torch and fork do not mix
+    with concurrent.futures.ProcessPoolExecutor(profile.jobs, mp_context=context) as pool:
+        futures = {pool.submit(train_recipe, r, s, files, out, profile): (r, s) for r, s in jobs}
+        for future in concurrent.futures.as_completed(futures):
+            recipe, seed = futures[future]
+            record = done[(recipe.name, seed)] = future.result()
+            log(f"trained {recipe.name} seed {seed} ({record['train_wall_s']:.0f} s)")
+    return done
+
+
+def policy_checkpoints(recipe: rc.Recipe, trained: dict, candidate: str) -> list[str]:
+    """The policy's checkpoints: each earlier stage's best and ``candidate`` for the last."""
+    return [trained["stages"][s.name]["best"] for s in recipe.stages[:-1]] + [candidate]
+
+
+# ---------------------------------------------------------------------------- evaluation
+def evaluation(
     out: Path,
+    split: str,
+    scored: str,
+    label: str,
+    settings: EvalSettings,
     profile: Profile,
     workers: int,
     log,
+    videos: int = 0,
 ) -> dict:
-    """One closed-loop evaluation through the harness (resumed if it was interrupted)."""
-    name = method.name + ("" if trained_on in (task, "-") else f"-trained-on-{trained_on}")
-    # the episode count names the folder: the harness refuses other settings in one folder
-    folder = out / "evals" / f"{profile.episodes}-episodes" / task / name
-    settings = EvalSettings(
-        policy=method.policy,
+    """One harness evaluation (resumed if interrupted) into ``<out>/evals/<split>/...``."""
+    folder = out / "evals" / split / scored / label
+    info = evaluate(settings, folder, workers=workers, videos=videos, progress=False, log=log)
+    return {"out": str(folder), "aggregate": info["aggregate"]}
+
+
+def settings_for(
+    policy: str,
+    task: str,
+    checkpoints,
+    profile: Profile,
+    split: str,
+    help_name: str = "none",
+    person_set: str = "train",
+    options=(),
+) -> EvalSettings:
+    """The harness settings of one row: novel objects, the profile's episodes and size."""
+    return EvalSettings(
+        policy=policy,
         task=task,
         object_set="novel",
-        episodes=profile.episodes,
-        checkpoints=tuple(checkpoints),
+        episodes=profile.val_episodes if split == "val" else profile.test_episodes,
+        checkpoints=tuple(str(c) for c in checkpoints),
+        options=tuple(options),
         image_size=profile.image_size,
+        split=split,
+        person_set=person_set,
+        **help_settings(task, help_name, None, None),
     )
-    info = evaluate(settings, folder, workers=workers, videos=profile.videos, log=log)
-    label = method.label
-    if trained_on not in (task, "-"):
-        label += f", trained on {trained_on} (paper protocol)"
-    elif method.models:
-        label += f", trained on {task}"
-    key = method.paper_key(4)
+
+
+def select_on_val(
+    recipe: rc.Recipe, seed: int, trained: dict, out: Path, profile: Profile, workers: int, log
+) -> dict:
+    """Score each kept epoch on the val episodes; the best is the seed's model.
+
+    Ranked by successes, then reaches, then the later epoch. No test episode is run.
+    """
+    last = recipe.stages[-1].name
+    candidates = trained["stages"][last]["kept"] or [trained["stages"][last]["best"]]
+    scored = []
+    for candidate in candidates:
+        checkpoints = policy_checkpoints(recipe, trained, candidate)
+        settings = settings_for(
+            recipe.policy,
+            recipe.task,
+            checkpoints,
+            profile,
+            "val",
+            recipe.select_help,
+            options=recipe.policy_options,
+        )
+        label = f"{recipe.method}-seed{seed}-{Path(candidate).stem}"
+        result = evaluation(out, "val", recipe.task, label, settings, profile, workers, log)
+        agg = result["aggregate"]
+        key = (agg["is_success"]["count"], agg["reached"]["count"], len(scored))
+        scored.append({"checkpoint": candidate, "key": key, "val": agg, "out": result["out"]})
+    best = max(scored, key=lambda c: c["key"])
     return {
-        "task": task,
-        "method": label,
-        "name": method.name,
-        "out": str(folder),
-        "trained_on": trained_on,
-        "aggregate": info["aggregate"],
-        "paper": closed_loop.PAPER.get((key, task)) if key else None,
+        "chosen": best["checkpoint"],
+        "checkpoints": policy_checkpoints(recipe, trained, best["checkpoint"]),
+        "candidates": [
+            {k: c[k] for k in ("checkpoint", "out")}
+            | {"val_success": c["key"][0], "val_reached": c["key"][1]}
+            for c in scored
+        ],
     }
 
 
+def run_record(
+    method: str,
+    trained_on: str,
+    scored: str,
+    seed,
+    split: str,
+    help_name: str,
+    person_set: str,
+    result: dict,
+    data_sha: list,
+    wall,
+) -> dict:
+    """One ``runs`` record of the summary: readable with no code of ours."""
+    agg = result["aggregate"]
+    return {
+        "method": method,
+        "trained_on": trained_on,
+        "scored_on": scored,
+        "seed": seed,
+        "split": split,
+        "object_set": "novel",
+        "person_set": person_set,
+        "action_help": help_for(help_name, scored).label(),
+        "episodes": agg["episodes"],
+        "rates": {flag: agg[flag]["rate"] for flag in FLAGS[scored]},
+        "counts": {flag: agg[flag]["count"] for flag in FLAGS[scored]},
+        "beads_in_target": agg["mean_beads_in_target"],
+        "data_sha256": data_sha,
+        "train_wall_s": wall,
+        "out": result["out"],
+    }
+
+
+# ---------------------------------------------------------------------------- aggregation
+def rliable_estimates(rates_by_row: dict[str, list[list[float]]], seed: int = 0) -> dict:
+    """Rliable's IQM and mean with stratified-bootstrap 95% intervals per row.
+
+    ``rates_by_row`` maps a row to its ``(seeds, tasks)`` success rates. The bootstrap is
+    seeded, so the same rates give the same intervals.
+    """
+    import numpy as np
+    from rliable import library as rly
+    from rliable import metrics
+
+    scores = {k: np.asarray(v, dtype=float) for k, v in rates_by_row.items()}
+
+    def aggregate_func(x):
+        return np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)])
+
+    with warnings.catch_warnings():  # arch 7 deprecates the RandomState rliable 1.2 passes
+        warnings.simplefilter("ignore", FutureWarning)
+        points, intervals = rly.get_interval_estimates(
+            scores, aggregate_func, reps=2000, random_state=np.random.RandomState(seed)
+        )
+    return {
+        k: {
+            "iqm": float(points[k][0]),
+            "iqm_ci95": [float(x) for x in intervals[k][:, 0]],
+            "mean": float(points[k][1]),
+            "mean_ci95": [float(x) for x in intervals[k][:, 1]],
+        }
+        for k in scores
+    }
+
+
+def table4_rows(runs: list[dict]) -> list[dict]:
+    """Table 4's rows from the test records: one per method, tasks, help and person set."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in runs:
+        if r["split"] != "test":
+            continue
+        key = (r["scored_on"], r["method"], r["trained_on"], r["action_help"], r["person_set"])
+        groups.setdefault(key, []).append(r)
+    rows = []
+    for (scored, method, trained_on, help_label, person_set), records in groups.items():
+        records = sorted(records, key=lambda r: (r["seed"] is None, r["seed"]))
+        flag = FLAGS[scored][1]
+        k = sum(r["counts"][flag] for r in records)
+        n = sum(r["episodes"] for r in records)
+        reached = sum(r["counts"]["reached"] for r in records)
+        beads = [r["beads_in_target"] for r in records if r["beads_in_target"] is not None]
+        rows.append(
+            {
+                "task": scored,
+                "method": method,
+                "trained_on": trained_on,
+                "action_help": help_label,
+                "person_set": person_set,
+                "seeds": [r["seed"] for r in records],
+                "rates": [r["rates"][flag] for r in records],
+                "reached_rates": [r["rates"]["reached"] for r in records],
+                "mean": k / n if n else 0.0,
+                "reached_mean": reached / n if n else 0.0,
+                "pooled_wilson95": list(wilson_interval(k, n)),
+                "episodes": n,
+                "beads_in_target": sum(beads) / len(beads) if beads else None,
+            }
+        )
+    estimates = (
+        rliable_estimates(
+            {
+                f"{i}": [[v] for v in row["rates"]]
+                for i, row in enumerate(rows)
+                if len(row["rates"]) > 1
+            }
+        )
+        if any(len(r["rates"]) > 1 for r in rows)
+        else {}
+    )
+    for i, row in enumerate(rows):
+        row["rliable"] = estimates.get(f"{i}")
+        paper_key = PAPER_KEYS.get(row["method"], (None, None))[1]
+        own = row["trained_on"] in ("-", row["task"])
+        row["paper"] = closed_loop.PAPER.get((paper_key, row["task"])) if paper_key else None
+        row["paper"] = row["paper"] if own or row["trained_on"] == "pour" else None
+    order = {m: i for i, m in enumerate(UNTRAINED + LEARNED)}
+    rows.sort(
+        key=lambda r: (
+            TASKS.index(r["task"]),
+            r["person_set"] != "train",
+            order[r["method"]],
+            r["trained_on"] != r["task"],
+            r["action_help"],
+        )
+    )
+    return rows
+
+
+def table4_markdown(rows: list[dict]) -> str:
+    """Table 4 as Markdown: per-seed rates, mean, pooled Wilson interval, IQM, the paper's."""
+    lines = [
+        "| task | method | trained on | person | action help | seeds: poured / dropped "
+        "| mean [pooled Wilson 95%] | IQM [bootstrap 95%] | reached (mean) | beads | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        seeds = ", ".join(f"{v:.0%}" for v in r["rates"])
+        lo, hi = r["pooled_wilson95"]
+        iqm = "-"
+        if r["rliable"]:
+            a, b = r["rliable"]["iqm_ci95"]
+            iqm = f"{r['rliable']['iqm']:.0%} [{a:.0%}, {b:.0%}]"
+        beads = "-" if r["beads_in_target"] is None else f"{r['beads_in_target']:.2f}"
+        paper = "-" if not r["paper"] else f"{r['paper'][0]:.0%} / {r['paper'][1]:.0%}"
+        lines.append(
+            f"| {r['task']} | {METHOD_LABELS[r['method']]} | {r['trained_on']} | "
+            f"{r['person_set']} | {r['action_help']} | {seeds} | {r['mean']:.0%} "
+            f"[{lo:.2f}, {hi:.2f}] | {iqm} | {r['reached_mean']:.0%} | {beads} | {paper} |"
+        )
+    return "\n".join(lines)
+
+
+def build_tables(models: list[dict], evals_rows: list[dict], pour_test, profile: Profile) -> dict:
+    """Tables 1, 2 and 4: rows, Markdown, notes.
+
+    ``models`` are the selected models (``{"method", "task", "seed", "checkpoints"}``);
+    Tables 1 and 2 score those trained on pour on the pour file's test split. A model a
+    table cannot score gets a note saying so instead of a row.
+    """
+    tables, notes = {}, {1: [], 2: [], 4: []}
+    pour_models = [m for m in models if m["task"] == "pour"]
+    if pour_test and pour_models:
+        rows = goal_generator.table1_rows(pour_test, [], "test", profile.max_samples)
+        for m in pour_models:
+            for ckpt in m["checkpoints"]:
+                if _kind(ckpt) == "goal_generator":
+                    _try_row(
+                        rows,
+                        notes[1],
+                        f"{m['method']} seed {m['seed']}",
+                        lambda c=ckpt: goal_generator.checkpoint_row(
+                            pour_test, "test", c, profile.max_samples
+                        ),
+                    )
+        tables[1] = {"rows": rows, "markdown": goal_generator.table1_markdown(rows)}
+        rows = []
+        for m in pour_models:
+            for ckpt in m["checkpoints"]:
+                if _kind(ckpt) in ("inverse_model", "end_to_end", "daml"):
+                    paper = inverse_model.PAPER.get(PAPER_KEYS[m["method"]][0])
+                    _try_row(
+                        rows,
+                        notes[2],
+                        f"{m['method']} seed {m['seed']}",
+                        lambda c=ckpt, p=paper: inverse_model.checkpoint_row(
+                            pour_test, "test", c, p
+                        ),
+                    )
+        scored = [r["checkpoint"] for r in rows]
+        rows = inverse_model.horizon_floor_rows(pour_test, "test", scored) + rows
+        tables[2] = {"rows": rows, "markdown": inverse_model.table2_markdown(rows)}
+    if evals_rows:
+        tables[4] = {"rows": evals_rows, "markdown": table4_markdown(evals_rows)}
+    for number, table in tables.items():
+        table["title"] = TABLE_TITLES[number]
+        table["notes"] = notes[number]
+    return tables
+
+
 def _try_row(rows: list, notes: list, what: str, build) -> None:
-    """Append ``build()`` to ``rows``; a model the table cannot score yet becomes a note."""
+    """Append ``build()`` to ``rows``; a model the table cannot score becomes a note."""
     try:
         rows.append(build())
     except (ValueError, TypeError, KeyError) as err:  # CheckpointError is a ValueError
         notes.append(f"{what}: not scored ({type(err).__name__}: {err})")
 
 
-def build_tables(
-    ready, checkpoints: dict, evals: list[dict], datasets: dict, profile: Profile
-) -> dict:
-    """Tables 1, 2 and 4 from the benchmark scripts' functions: rows, Markdown, notes.
-
-    A trained model a table cannot score (a checkpoint kind its benchmark does not read)
-    gets a note saying so instead of a row.
-    """
-    tables, notes = {}, {1: [], 2: [], 4: []}
-    pour = datasets.get("pour", {}).get("path")
-    t1 = [
-        (m, c)
-        for m in ready
-        if 1 in m.tables
-        for c in checkpoints.get((m.name, "pour"), [])
-        if _kind(c) in ("goal_generator", "cycle_gan")
-    ]
-    if pour and t1:
-        rows = goal_generator.table1_rows(pour, [], "test", profile.max_samples)
-        for method, ckpt in t1:
-            _try_row(
-                rows,
-                notes[1],
-                method.label,
-                lambda c=ckpt: goal_generator.checkpoint_row(pour, "test", c, profile.max_samples),
-            )
-        tables[1] = {"rows": rows, "markdown": goal_generator.table1_markdown(rows)}
-    t2 = [
-        (m, c)
-        for m in ready
-        if 2 in m.tables
-        for c in checkpoints.get((m.name, "pour"), [])
-        if _kind(c) != "goal_generator"
-    ]
-    if pour and t2:
-        rows = []
-        for method, ckpt in t2:
-            paper = inverse_model.PAPER.get(method.paper_key(2))
-            _try_row(
-                rows,
-                notes[2],
-                method.label,
-                lambda c=ckpt, p=paper: inverse_model.checkpoint_row(pour, "test", c, p),
-            )
-        scored = [r["checkpoint"] for r in rows]
-        rows = inverse_model.horizon_floor_rows(pour, "test", scored) + rows
-        tables[2] = {"rows": rows, "markdown": inverse_model.table2_markdown(rows)}
-    if evals:
-        rows = sorted(evals, key=lambda e: TASKS.index(e["task"]))  # by task, methods in order
-        tables[4] = {"rows": rows, "markdown": closed_loop.table4_markdown(rows)}
-    for number, table in tables.items():
-        table["title"] = TABLE_TITLES[number]
-        table["notes"] = notes[number]
-
-    return tables
-
-
 def run_pipeline(
     profile: Profile,
     out: Path,
-    methods: list[Method],
+    methods: list[str],
     tasks: list[str],
     data_dir: Path,
     workers: int | None = None,
-    threads: int | None = None,
     log=print,
 ) -> dict:
-    """Datasets, training, evaluation, tables and report; returns the summary (also written).
+    """Data, training, val selection, test evaluation, tables and report; the summary.
 
     Args:
         profile: :data:`FULL` or :data:`QUICK` (or a smaller one, as the tests use).
         out: the work and results folder.
-        methods: which :data:`METHODS` rows to run.
-        tasks: Table 4's tasks (a subset of :data:`TASKS`).
-        data_dir: where the datasets are found or generated.
-        workers: processes for dataset generation and evaluation (``None``: the
-            profile's).
-        threads: torch CPU threads for training (``None``: the trainer's default).
+        methods: which rows to run (:func:`select_methods`).
+        tasks: the tasks (a subset of :data:`TASKS`).
+        data_dir: where the data files are found or generated.
+        workers: processes for generation and evaluation (``None``: the profile's).
         log: where progress lines go.
 
     """
@@ -475,58 +628,175 @@ def run_pipeline(
     say = log or (lambda _m: None)
     out.mkdir(parents=True, exist_ok=True)
     _check_profile(out, profile)
-    missing, ready = {}, []
-    for method in methods:
-        reason = _missing_reason(method)
-        if reason:
-            missing[method.name] = reason
-        else:
-            ready.append(method)
+    stage_wall: dict[str, float] = {}
+    learned = [rc.recipe(m, t) for m in methods if m in LEARNED for t in tasks]
 
-    # Which tasks each method trains on: Table 4 methods on every task they are evaluated
-    # on; Tables 1 and 2 are scored on the pour test split.
-    def train_tasks(method: Method) -> list[str]:
-        need = set(tasks) if (4 in method.tables and method.policy) else set()
-        if {1, 2} & set(method.tables):
-            need.add("pour")
-        return [t for t in TASKS if t in need]
-
-    needed = {t for m in ready for t in (train_tasks(m) if m.models else ())}
-    needed |= set(tasks) if any(m.dataset_checkpoint for m in ready) else set()
-    needed |= {"pour"} if any({1, 2} & set(m.tables) for m in ready) else set()
-    datasets = {
-        t: ensure_dataset(dataset_path(data_dir, t, profile), t, profile, workers, say)
-        for t in TASKS
-        if t in needed
+    # 1. data: every file a recipe reads (and the clean file nearest-neighbour replays)
+    tick = time.perf_counter()
+    wanted = [
+        f
+        for t in tasks
+        for f in rc.DATA[t]
+        if any(f in r.files() for r in learned) or "nearest" in methods and f is rc.DATA[t][0]
+    ]
+    files = {
+        f.name: ensure_data(f, data_path(data_dir, f, profile), profile, workers, say)
+        for f in wanted
     }
+    stage_wall["data"] = time.perf_counter() - tick
 
-    runs, checkpoints = [], {}
-    for method in ready:
-        for task in train_tasks(method) if method.models else ():
-            for model in method.models:
-                say(f"training {method.name}: {model.trainable} on {task}")
-                run = train_model(
-                    model, method, task, Path(datasets[task]["path"]), out, profile, threads, log
+    # 2. training: every recipe, every seed
+    tick = time.perf_counter()
+    trained = train_all([(r, s) for r in learned for s in profile.seeds], files, out, profile, say)
+    stage_wall["train"] = time.perf_counter() - tick
+
+    # 3. selection on val
+    tick = time.perf_counter()
+    selected = {}
+    for r in learned:
+        for seed in profile.seeds:
+            choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
+            selected[(r.name, seed)] = choice
+            (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
+    stage_wall["select"] = time.perf_counter() - tick
+
+    # 4. test: every row on the test episodes
+    tick = time.perf_counter()
+    runs, evals = [], []
+
+    def data_sha(task: str, recipe=None) -> list[str]:
+        chosen = recipe.files() if recipe else rc.DATA[task][:1]
+        return [files[f.name]["sha256"] for f in chosen if f.name in files]
+
+    def test_row(method, trained_on, scored, seed, settings, label, data, wall, videos=0):
+        result = evaluation(out, "test", scored, label, settings, profile, workers, say, videos)
+        help_name = "task" if settings.action_help.active else "none"
+        record = run_record(
+            method,
+            trained_on,
+            scored,
+            seed,
+            "test",
+            help_name,
+            settings.person_set,
+            result,
+            data,
+            wall,
+        )
+        runs.append(record)
+        evals.append(report.EvalEntry(f"{method} ({label})", scored, Path(result["out"])))
+
+    for task in tasks:
+        for method in (m for m in UNTRAINED if m in methods):
+            checkpoints = [files[rc.DATA[task][0].name]["path"]] if method == "nearest" else []
+            for person_set in ("train", "novel"):
+                settings = settings_for(
+                    method, task, checkpoints, profile, "test", person_set=person_set
                 )
-                runs.append(run)
-                checkpoints.setdefault((method.name, task), []).append(run["checkpoint"])
+                label = method + ("" if person_set == "train" else "-novel-person")
+                test_row(
+                    method,
+                    "-" if method != "nearest" else task,
+                    task,
+                    None,
+                    settings,
+                    label,
+                    data_sha(task) if method == "nearest" else [],
+                    None,
+                )
+    for r in learned:
+        scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
+        for seed in profile.seeds:
+            chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
+            for scored, help_name in ((t, h) for t in scored_on for h in r.report_help):
+                settings = settings_for(
+                    r.policy,
+                    scored,
+                    chosen["checkpoints"],
+                    profile,
+                    "test",
+                    help_name,
+                    options=r.policy_options,
+                )
+                label = f"{r.name}-seed{seed}-help-{help_name}"
+                test_row(
+                    r.method,
+                    r.task,
+                    scored,
+                    seed,
+                    settings,
+                    label,
+                    data_sha(r.task, r),
+                    wall,
+                    videos=profile.videos if seed == profile.seeds[0] else 0,
+                )
+    # the novel demonstrator: the hierarchy and the baseline best on val, own task, task help
+    for task in tasks:
+        val_rate = {
+            m: [selected[(rc.recipe(m, task).name, s)]["candidates"] for s in profile.seeds]
+            for m in methods
+            if m in LEARNED
+        }
+        baselines = [m for m in val_rate if m != "hierarchy"]
+        best = max(
+            baselines,
+            key=lambda m: sum(max(c["val_success"] for c in cands) for cands in val_rate[m]),
+            default=None,
+        )
+        for method in [m for m in ("hierarchy", best) if m in val_rate]:
+            r = rc.recipe(method, task)
+            for seed in profile.seeds:
+                chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
+                settings = settings_for(
+                    r.policy,
+                    task,
+                    chosen["checkpoints"],
+                    profile,
+                    "test",
+                    "task",
+                    "novel",
+                    r.policy_options,
+                )
+                test_row(
+                    method,
+                    task,
+                    task,
+                    seed,
+                    settings,
+                    f"{r.name}-seed{seed}-novel-person",
+                    data_sha(task, r),
+                    wall,
+                )
+    stage_wall["test"] = time.perf_counter() - tick
 
-    evals = []
-    for method in ready:
-        if method.policy is None or 4 not in method.tables:
-            continue
-        for task in tasks:
-            plan = [(task, checkpoints.get((method.name, task), []))]
-            if method.models and task == "place" and "pour" in tasks:
-                plan.append(("pour", checkpoints[(method.name, "pour")]))
-            if method.dataset_checkpoint:
-                plan = [(task, [datasets[task]["path"]])]
-            elif not method.models:
-                plan = [("-", [])]
-            for trained_on, ckpts in plan:
-                evals.append(run_eval(method, task, ckpts, trained_on, out, profile, workers, log))
-
-    tables = build_tables(ready, checkpoints, evals, datasets, profile)
+    # 5. tables, plots and report
+    tick = time.perf_counter()
+    models = [
+        {
+            "method": r.method,
+            "task": r.task,
+            "seed": s,
+            "checkpoints": selected[(r.name, s)]["checkpoints"],
+        }
+        for r in learned
+        for s in profile.seeds
+    ]
+    pour_test = files[rc.DATA["pour"][0].name]["path"] if "pour" in tasks and files else None
+    rows = table4_rows(runs)
+    tables = build_tables(models, rows, pour_test, profile)
+    figure = report.plot_seed_rates(
+        [
+            {
+                "label": f"{r['method']} ({r['action_help']}, {r['trained_on']}, "
+                f"{r['person_set']})",
+                "task": r["task"],
+                "rates": r["rates"],
+            }
+            for r in rows
+        ],
+        out / "report_files" / "seeds.png",
+    )
+    stage_wall["tables"] = time.perf_counter() - tick
 
     summary = {
         "profile": dataclasses.asdict(profile),
@@ -537,37 +807,46 @@ def run_pipeline(
             "torch": torch.__version__,
         },
         "all_versions": versions(),
-        "tasks": list(tasks),
-        "datasets": datasets,
-        "methods": {
-            m.name: {
-                "label": m.label,
-                "status": "missing" if m.name in missing else "ran",
-                "reason": missing.get(m.name),
-            }
-            for m in methods
+        "budget": {
+            "train_wall_s_per_method_task_seed": rc.BUDGET_S,
+            "threads": rc.THREADS,
+            "trainings_side_by_side": profile.jobs,
         },
+        "tasks": list(tasks),
+        "methods": {m: METHOD_LABELS[m] for m in methods},
+        "data": files,
+        "recipes": {r.name: dataclasses.asdict(r) for r in learned},
+        "trainings": [
+            {**trained[(r.name, s)], "selection": selected[(r.name, s)]}
+            for r in learned
+            for s in profile.seeds
+        ],
         "runs": runs,
         "tables": {str(k): v for k, v in sorted(tables.items())},
+        "stage_wall_s": stage_wall,
         "wall_s": time.perf_counter() - started,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
+    tmp = out / "summary.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=1, default=str))
+    tmp.replace(out / "summary.json")
     report.write_report(
         out,
-        title=f"baxter-imitate: the paper's tables ({profile.name} run)",
+        title=f"baxter-imitate: the paper's comparison ({profile.name} run)",
         tables=[(t["title"], t["markdown"], t["notes"]) for _, t in sorted(tables.items())],
-        evals=[report.EvalEntry(e["method"], e["task"], Path(e["out"])) for e in evals],
+        evals=evals,
         runs=[
-            report.RunEntry(f"{r['method']}: {r['model']} on {r['task']}", Path(r["out"]))
-            for r in runs
+            report.RunEntry(f"{r.name} seed {s}: {st}", Path(v["out"]))
+            for r in learned
+            for s in profile.seeds
+            for st, v in trained[(r.name, s)]["stages"].items()
         ],
-        missing=[f"{m}: {why}" for m, why in missing.items()],
         meta={
             "profile": profile.name,
             **summary["versions"],
             "summary": "summary.json",
             "wall time": f"{summary['wall_s']:.0f} s",
         },
+        figures=[("Success per training seed (test episodes)", figure)],
     )
     return summary
 
@@ -592,17 +871,16 @@ def _check_profile(out: Path, profile: Profile) -> None:
 
 
 def print_summary(summary: dict) -> None:
-    """The tables as Markdown, then the methods that are missing."""
+    """The tables as Markdown, then each stage's wall time."""
     for table in summary["tables"].values():
         print(f"\n### {table['title']}\n")
         print(table["markdown"])
         for note in table["notes"]:
             print(f"\n- {note}")
-    missing = {k: v for k, v in summary["methods"].items() if v["status"] == "missing"}
-    if missing:
-        print("\nMissing methods (not registered yet, so no numbers):")
-        for name, m in missing.items():
-            print(f"- {name} ({m['label']}): {m['reason']}")
+    print(
+        "\nwall time per stage: "
+        + ", ".join(f"{k} {v:.0f} s" for k, v in summary["stage_wall_s"].items())
+    )
 
 
 def main(argv=None) -> int:
@@ -612,42 +890,35 @@ def main(argv=None) -> int:
         "--out",
         type=Path,
         default=None,
-        help="work and results folder (default results, results/quick)",
+        help="work and results folder (default results/comparison, results/quick)",
     )
     parser.add_argument(
         "--data-dir",
         type=Path,
         default=None,
-        help="where datasets are found or generated (default OUT/data)",
+        help="where data files are found or generated (default OUT/data)",
     )
     parser.add_argument(
-        "--methods",
-        nargs="+",
-        default=None,
-        help=f"a subset of: {', '.join(m.name for m in METHODS)}",
+        "--methods", nargs="+", default=None, help=f"a subset of: {', '.join(UNTRAINED + LEARNED)}"
     )
     parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
-    parser.add_argument("--episodes", type=int, default=None, help="override the profile's")
+    parser.add_argument("--seeds", nargs="+", type=int, default=None, help="training seeds")
     parser.add_argument(
         "--workers", type=int, default=None, help="generation/eval processes (2; quick: 1)"
     )
-    parser.add_argument("--threads", type=int, default=None, help="torch threads (training)")
+    parser.add_argument("--jobs", type=int, default=None, help="trainings side by side (2)")
     parser.add_argument("--json", type=Path, help="also write the summary here")
     args = parser.parse_args(argv)
 
     profile = QUICK if args.quick else FULL
-    if args.episodes is not None:
-        profile = dataclasses.replace(profile, episodes=args.episodes)
-    out = args.out or Path("results/quick" if args.quick else "results")
+    if args.seeds is not None:
+        profile = dataclasses.replace(profile, seeds=tuple(args.seeds))
+    if args.jobs is not None:
+        profile = dataclasses.replace(profile, jobs=args.jobs)
+    out = args.out or Path("results/quick" if args.quick else "results/comparison")
     data_dir = args.data_dir or out / "data"
     summary = run_pipeline(
-        profile,
-        out,
-        select_methods(args.methods),
-        args.tasks,
-        data_dir,
-        workers=args.workers,
-        threads=args.threads,
+        profile, out, select_methods(args.methods), args.tasks, data_dir, workers=args.workers
     )
     print_summary(summary)
     print(f"\nwrote {out / 'report.html'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")

@@ -8,6 +8,7 @@ installed (``.ci/run`` installs Debian's ``chromium``).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -148,35 +149,77 @@ def test_chromium_check_catches_a_broken_video(tmp_path):
     assert broken["error"] is not None and broken["duration"] is None  # NaN: no metadata
 
 
-def test_quick_pipeline(tmp_path):
-    """paper_tables' pipeline at its smallest: a 3-demo dataset, 1 episode of 3 methods."""
+def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
+    """paper_tables' pipeline at its smallest: one 4-demo file, 1 episode of 3 methods."""
     pt = paper_tables()
-    profile = pt.Profile("test", 32, (("train", 1), ("val", 1), ("test", 1)), episodes=1, videos=1)
+    profile = dataclasses.replace(pt.QUICK, name="test", seeds=(0,), videos=1)
     methods = pt.select_methods(["expert", "hold_still", "nearest"])
     out = tmp_path / "results"
     summary = pt.run_pipeline(
         profile, out, methods, ["pour"], tmp_path / "data", workers=1, log=lambda _m: None
     )
     assert set(summary["versions"]) >= {"baxter_imitate", "mujoco", "torch"}
-    assert summary["datasets"]["pour"]["status"] == "generated"
-    rows = summary["tables"]["4"]["rows"]
-    ran = [m for m, s in summary["methods"].items() if s["status"] == "ran"]
-    assert [r["name"] for r in rows] == ran
-    assert {"expert", "hold_still"} <= set(ran)
-    if "nearest" not in ran:  # not registered yet: listed, with the reason, never numbers
-        assert "BUILTIN" in summary["methods"]["nearest"]["reason"]
-    assert all(r["aggregate"]["episodes"] == 1 for r in rows)
+    assert [d["status"] for d in summary["data"].values()] == ["generated"]
+    runs = summary["runs"]
+    # each method on the normal and the novel demonstrator, test episodes only
+    assert sorted((r["method"], r["person_set"]) for r in runs) == sorted(
+        (m, p) for m in methods for p in ("train", "novel")
+    )
+    assert all(r["split"] == "test" and r["episodes"] == 1 for r in runs)
+    assert all(r["action_help"] == "none" for r in runs)
+    nearest = next(r for r in runs if r["method"] == "nearest")
+    assert nearest["data_sha256"] == [summary["data"]["pour32"]["sha256"]]
     assert "| pour | scripted expert" in summary["tables"]["4"]["markdown"]
-    assert json.loads((out / "summary.json").read_text())["tables"]["4"]["rows"] == rows
+    assert json.loads((out / "summary.json").read_text())["runs"] == runs
     page = out / "report.html"
-    assert page.read_text().count("<video ") == len(rows)
+    assert page.read_text().count("<video ") == 0  # videos are the learned rows' first seed
 
-    # a rerun reuses the dataset and the finished episodes
-    journal = Path(rows[0]["out"]) / "episodes.jsonl"
+    # a rerun reuses the data file and the finished episodes
+    journal = Path(runs[0]["out"]) / "episodes.jsonl"
     before = journal.read_text()
     again = pt.run_pipeline(
         profile, out, methods, ["pour"], tmp_path / "data", workers=1, log=lambda _m: None
     )
-    assert again["datasets"]["pour"]["status"] == "exists" and journal.read_text() == before
+    assert [d["status"] for d in again["data"].values()] == ["exists"]
+    assert journal.read_text() == before and again["runs"] == runs
     if CHROMIUM is not None:
-        check_media(report.browser_check(page), videos=len(rows), images=1)
+        check_media(report.browser_check(page), videos=0, images=2)
+
+
+def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_path):
+    """``paper_tables.py --quick``: every recipe, two seeds, both tasks, at toy size."""
+    pt = paper_tables()
+    out = tmp_path / "quick"
+    assert pt.main(["--quick", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    runs = summary["runs"]
+    learned = [r for r in runs if r["method"] in pt.LEARNED]
+    # every learned method, both seeds, own task; pour-trained also scored on place
+    for method in pt.LEARNED:
+        for task in pt.TASKS:
+            seeds = {r["seed"] for r in learned if (r["method"], r["trained_on"],
+                     r["scored_on"], r["person_set"]) == (method, task, task, "train")}  # fmt: skip
+            assert seeds == {0, 1}, (method, task)
+        assert any(r["method"] == method and (r["trained_on"], r["scored_on"]) == ("pour", "place")
+                   for r in learned)  # fmt: skip
+    # baselines with and without the help; the hierarchy's recipe with it
+    helps = {(r["method"], r["action_help"]) for r in learned if r["trained_on"] == "pour"}
+    assert ("end-to-end", "none") in helps and ("end-to-end", "lead 2.5 + wrist approach") in helps
+    assert ("hierarchy", "none") not in helps
+    # only test episodes are reported; the selection ran on val, in its own folders
+    assert {r["split"] for r in runs} == {"test"}
+    for training in summary["trainings"]:
+        for c in training["selection"]["candidates"]:
+            assert "/evals/val/" in c["out"]
+            info = json.loads((Path(c["out"]) / "eval_info.json").read_text())
+            assert info["split"] == "val"
+    # the novel demonstrator: the hierarchy and one baseline
+    novel = {r["method"] for r in learned if r["person_set"] == "novel"}
+    assert "hierarchy" in novel and len(novel) == 2
+    assert all(len(r["data_sha256"]) >= 2 and r["train_wall_s"] > 0 for r in learned)
+    rows = summary["tables"]["4"]["rows"]
+    hierarchy = next(r for r in rows if r["method"] == "hierarchy" and r["task"] == "pour")
+    assert hierarchy["seeds"] == [0, 1] and len(hierarchy["rates"]) == 2
+    assert hierarchy["rliable"]["iqm_ci95"][0] <= hierarchy["rliable"]["iqm_ci95"][1]
+    assert set(summary["stage_wall_s"]) == {"data", "train", "select", "test", "tables"}
+    assert (out / "report_files" / "seeds.png").exists()

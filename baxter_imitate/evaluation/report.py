@@ -132,6 +132,34 @@ def plot_success(evals: list[tuple[EvalEntry, dict]], path: Path) -> Path:
     return path
 
 
+def plot_seed_rates(rows: list[dict], path: Path) -> Path:
+    """Each row's rate per training seed as points, beside their mean as a bar.
+
+    A row is ``{"label", "task", "rates"}`` (one rate in [0, 1] per seed); one panel per
+    task. A mean over three seeds hides a spread that the points show.
+    """
+    plt = _pyplot()
+    tasks = list(dict.fromkeys(r["task"] for r in rows))
+    fig, axes = plt.subplots(1, len(tasks), figsize=(6 * len(tasks), 0.5 + 0.45 * max(
+        sum(r["task"] == t for r in rows) for t in tasks)), squeeze=False)  # fmt: skip
+    for ax, task in zip(axes[0], tasks, strict=True):
+        mine = [r for r in rows if r["task"] == task]
+        for y, row in enumerate(mine):
+            rates = [100 * v for v in row["rates"]]
+            ax.barh(y, sum(rates) / len(rates), color="#c6dbef", height=0.6)
+            ax.scatter(rates, [y] * len(rates), color="#08519c", zorder=3, s=18)
+        ax.set_yticks(range(len(mine)), [r["label"] for r in mine], fontsize=8)
+        ax.invert_yaxis()
+        ax.set_xlim(0, 100)
+        ax.set_xlabel("success, % of test episodes (points: seeds; bar: mean)")
+        ax.set_title(task)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_training(runs: list[tuple[RunEntry, list[dict]]], path: Path) -> Path:
     """One panel per run: every ``train_*`` and ``val_*`` column of its metrics per epoch."""
     plt = _pyplot()
@@ -272,6 +300,7 @@ def write_report(
     runs: list[RunEntry] = (),
     missing: list[str] = (),
     meta: dict | None = None,
+    figures: list[tuple[str, Path]] = (),
 ) -> Path:
     """Write ``<out>/report.html`` and its plots (``<out>/report_files/``); returns the page.
 
@@ -284,6 +313,8 @@ def write_report(
         runs: training runs whose curves are plotted.
         missing: lines naming what could not be run (listed, never given numbers).
         meta: key/value lines shown at the top (versions, profile, timings).
+        figures: ``(heading, image)`` pairs shown after the tables (images already written,
+            e.g. :func:`plot_seed_rates`'s).
 
     Raises:
         FileNotFoundError: for an evaluation folder without ``eval_info.json``.
@@ -308,6 +339,10 @@ def write_report(
         parts.append(markdown_table_html(markdown))
         if notes:
             parts.append("<ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+    for heading, image in figures:
+        parts.append(f"<h2>{html.escape(heading)}</h2>")
+        src, alt = _rel(Path(image), out), html.escape(heading)
+        parts.append(f'<img class="plot" src="{src}" alt="{alt}">')
     if missing:
         parts.append(
             "<h2>Missing methods</h2><p>Not registered yet, so no numbers:</p><ul>"

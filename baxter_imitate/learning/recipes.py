@@ -1,0 +1,197 @@
+"""One recipe per learned method: its data, training stages, options, selection and budget.
+
+A comparison is fair only if every method gets the same data, the same training budget and
+the same help, and reproducible only if what was run is written down in one place. This
+module is that place: :data:`RECIPES` holds, as data, each learned method's recipe per task
+(the hierarchy, end-to-end, DAML), and ``benchmarks/paper_tables.py`` runs them (data,
+training for every seed, selection on the protocol's ``val`` episodes, report on ``test``).
+The shipped weights' manifests name the recipe and seed that produced them.
+
+What every recipe of a task shares:
+
+* **Data**: :data:`DATA`, the task's clean file (the scripted robot and the person) and its
+  off-path files (the robot's actions with joint noise, :func:`~baxter_imitate.data.dataset.
+  generate`'s ``action_noise``: what taught the inverse model to come back to the path).
+  Every model of every method trains on all of them.
+* **Budget**: :data:`BUDGET_S` seconds of wall time per (method, task, seed) on the 2-core
+  machine at one torch thread (two such trainings run side by side), stated beside the
+  speed benchmark's floor of the same run. Each recipe's epochs were sized to fit it; the
+  pipeline records each training's wall time and whether it did.
+* **Selection**: the last stage keeps every epoch's checkpoint; each is scored on the
+  first :data:`VAL_EPISODES` ``val`` episodes with the task's action help, and the one with
+  the most successes (then the most reaches, then the later epoch) is the recipe's model.
+  No test episode chooses anything.
+* **Action help** (:mod:`baxter_imitate.evaluation.action_help`): offered to every method;
+  each is reported with the helps of its ``report_help``.
+
+Reproducibility: a data file is the same bytes for the same seed on any machine with the
+same MuJoCo build (a test checks it on one); a training is the same bytes for the same
+seed, data and thread count on one machine (:data:`THREADS` is fixed for that reason: the
+thread count changes the reduction order), not across CPUs whose kernels differ.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+# seconds of wall time one (method, task, seed) may train on the 2-core machine, 1 thread
+BUDGET_S = 3600
+THREADS = 1  # torch threads per training: two trainings share the 2 cores
+VAL_EPISODES = 50  # the protocol's val group: every selection is made on it
+TEST_EPISODES = 100  # the protocol's test group: only reported
+SEEDS = (0, 1, 2)  # training seeds of every learned method
+
+
+@dataclasses.dataclass(frozen=True)
+class DataFile:
+    """One paired dataset file: what ``baxter-imitate generate`` is asked to write.
+
+    Attributes:
+        name: the file's stem (``<name>.h5`` in the data folder).
+        task: the task it demonstrates.
+        seed: the dataset's seed.
+        counts: demos of the train, val and test splits.
+        action_noise: joint noise (degrees) on the robot's actions (0: on the path).
+
+    """
+
+    name: str
+    task: str
+    seed: int
+    counts: tuple[int, int, int]
+    action_noise: float = 0.0
+
+    def command(self, folder: str = "data", image_size: int = 64) -> str:
+        """The ``baxter-imitate generate`` command that writes it."""
+        n_train, n_val, n_test = self.counts
+        noise = f" --action-noise {self.action_noise:g}" if self.action_noise else ""
+        return (
+            f"baxter-imitate generate --task {self.task} --out {folder}/{self.name}.h5 "
+            f"--image-size {image_size} --seed {self.seed} --n-train {n_train} "
+            f"--n-val {n_val} --n-test {n_test}{noise}"
+        )
+
+
+@dataclasses.dataclass(frozen=True)
+class Stage:
+    """One model a recipe trains, from its :data:`~baxter_imitate.policies.TRAINABLE` preset.
+
+    Attributes:
+        name: the stage's name (its run folder).
+        trainable: the model's ``baxter-imitate train`` name.
+        fields: configuration fields set over the ``cpu`` preset.
+        epochs: epochs to train (``None``: the preset's).
+        steps_per_epoch: cap on an epoch's steps (``None``: the whole train split).
+        reads: ``(field, stage)`` pairs: the field is set to that earlier stage's
+            ``best.pt`` (the goal generator trained to be read by the recipe's inverse model).
+        data: names of the :data:`DATA` files it trains on (``None``: all the task's).
+
+    """
+
+    name: str
+    trainable: str
+    fields: tuple[tuple[str, object], ...] = ()
+    epochs: int | None = None
+    steps_per_epoch: int | None = None
+    reads: tuple[tuple[str, str], ...] = ()
+    data: tuple[str, ...] | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class Recipe:
+    """How one learned method is trained on one task and chosen (see the module doc).
+
+    Attributes:
+        method: the method's name in the tables (and ``--methods``).
+        policy: the harness's policy name.
+        task: the task it is trained on.
+        stages: the models, in order; the last keeps every epoch for the selection.
+        report_help: the action helps it is reported with (``"none"``, ``"task"``).
+        policy_options: keyword options of the policy.
+        select_help: the help its val episodes run with.
+
+    """
+
+    method: str
+    policy: str
+    task: str
+    stages: tuple[Stage, ...]
+    report_help: tuple[str, ...] = ("none", "task")
+    policy_options: tuple[tuple[str, object], ...] = ()
+    select_help: str = "task"
+
+    @property
+    def name(self) -> str:
+        """``<method>-<task>``: the recipe's name in manifests and the summary."""
+        return f"{self.method}-{self.task}"
+
+    def files(self) -> tuple[DataFile, ...]:
+        """The data files its stages read, in :data:`DATA`'s order."""
+        wanted = {n for s in self.stages for n in (s.data or [f.name for f in DATA[self.task]])}
+        return tuple(f for f in DATA[self.task] if f.name in wanted)
+
+
+DATA: dict[str, tuple[DataFile, ...]] = {
+    "pour": (
+        DataFile("pour64", "pour", 0, (230, 29, 30)),
+        DataFile("pour64_noise6", "pour", 1, (230, 29, 0), action_noise=6.0),
+    ),
+    "place": (
+        DataFile("place64", "place", 0, (230, 29, 30)),
+        DataFile("place64_noise6", "place", 1, (150, 15, 0), action_noise=6.0),
+        DataFile("place64_noise6b", "place", 2, (230, 15, 0), action_noise=6.0),
+    ),
+}
+
+# the inverse model both tasks' hierarchies read: the current joints in, a 10-step target
+# (1.6 deg test RMSE against 6.2 deg with the paper's k = 1 and no state)
+_INVERSE = (("k", 10), ("use_state", True), ("predict_delta", True))
+# the goal generator trained to be read by it, every goal imagined from the first view
+_GENERATOR = (("residual", True), ("loss", "l1"), ("inverse_weight", 5), ("from_start", True))
+
+
+def _hierarchy(task: str, inverse_steps: int | None, phase: bool, cue: bool) -> Recipe:
+    generator = _GENERATOR + ((("human_align", "phase"),) if phase else ())
+    stages = [
+        Stage("inverse-model", "inverse-model", _INVERSE, epochs=2, steps_per_epoch=inverse_steps),
+        Stage(
+            "goal-generator",
+            "goal-generator",
+            generator,
+            epochs=3,
+            steps_per_epoch=2731,
+            reads=(("inverse_model", "inverse-model"),),
+        ),
+    ]
+    if cue:  # read from the clean and the first off-path file (the release is the person's)
+        data = tuple(f.name for f in DATA[task][:2])
+        stages.insert(1, Stage("gripper-cue", "gripper-cue", data=data))
+    return Recipe("hierarchy", "hierarchy", task, tuple(stages), report_help=("task",))
+
+
+def _baseline(method: str, policy: str, trainable: str, task: str, fields=()) -> Recipe:
+    return Recipe(method, policy, task, (Stage(method, trainable, fields),))
+
+
+RECIPES: dict[tuple[str, str], Recipe] = {}
+for _task in DATA:
+    for _recipe in (
+        _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
+        # the inverse model's horizon and inputs, which the comparison offers every method
+        _baseline("end-to-end", "end_to_end", "end-to-end", _task, _INVERSE),
+        _baseline("daml", "daml", "daml", _task),
+    ):
+        RECIPES[(_recipe.method, _task)] = _recipe
+
+
+def recipe(method: str, task: str) -> Recipe:
+    """The recipe of a method on a task.
+
+    Raises:
+        ValueError: for a method or task without one (the message lists those there are).
+
+    """
+    if (method, task) not in RECIPES:
+        known = ", ".join(sorted({f"{m} on {t}" for m, t in RECIPES}))
+        raise ValueError(f"no recipe for {method!r} on {task!r}; the recipes: {known}")
+    return RECIPES[(method, task)]
