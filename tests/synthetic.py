@@ -37,6 +37,13 @@ def synthetic_demo(rng, split: str, index: int, size: int) -> dict:
 
 def write_synthetic(root: Path, counts: dict, size: int, task: str = "pour", seed: int = 0):
     """Write ``root/synthetic.h5`` with ``counts`` demos per split; returns its path."""
+    out, parts, settings = write_parts(root, counts, size, task, seed)
+    dataset._consolidate(out, parts, settings)
+    return out
+
+
+def write_parts(root: Path, counts: dict, size: int, task: str = "pour", seed: int = 0):
+    """The part files of ``root/synthetic.h5``, not yet consolidated: ``(out, parts, settings)``."""
     out, parts = Path(root) / "synthetic.h5", Path(root) / "synthetic.h5.parts"
     rng = np.random.default_rng(seed)
     for split, n in counts.items():
@@ -47,5 +54,4 @@ def write_synthetic(root: Path, counts: dict, size: int, task: str = "pour", see
                     f.create_group("demo"), synthetic_demo(rng, split, i, size)
                 )
     settings = dataset.GenerateSettings(task, *counts.values(), image_size=size)
-    dataset._consolidate(out, parts, settings)
-    return out
+    return out, parts, settings

@@ -391,7 +391,7 @@ def test_error_missing_split(small):
 def test_error_truncated_file(small, tmp_path):
     bad = tmp_path / "cut.h5"
     bad.write_bytes(small.read_bytes()[: small.stat().st_size // 2])
-    with pytest.raises(DatasetError, match="truncated or corrupt"):
+    with pytest.raises(DatasetError, match="is truncated .* bytes.*delete it and rerun"):
         dataset.open_dataset(bad)
 
 

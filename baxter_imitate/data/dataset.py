@@ -121,6 +121,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
+import shlex
 import shutil
 import sys
 import time
@@ -153,6 +155,110 @@ COMPRESSION = {"compression": "gzip", "compression_opts": 4}
 
 class DatasetError(ValueError):
     """A dataset file that is missing a part, of another format, or cannot be used as asked."""
+
+
+# what h5py raises for damaged bytes, from wherever it first reads them: it reads lazily, so
+# a damaged group or dataset surfaces only when something looks inside it
+H5_DAMAGE = (OSError, RuntimeError, KeyError)
+
+
+# h5py's KeyErrors for a name that is simply not there: a caller's mistake, not damage
+_MISSING = ("doesn't exist", "component not found", "can't locate attribute")
+
+
+def is_h5py_damage(err: BaseException) -> bool:
+    """True if ``err`` is h5py failing to read a file's bytes.
+
+    Not a name that is missing, nor an error of the code that reads the file: raised inside
+    h5py, which the innermost frame of its traceback tells.
+    """
+    if not isinstance(err, H5_DAMAGE) or (
+        isinstance(err, KeyError) and any(m in str(err) for m in _MISSING)
+    ):
+        return False
+    tb = err.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb is not None and str(tb.tb_frame.f_globals.get("__name__", "")).startswith("h5py")
+
+
+def _generate_command(out: Path, settings_json: str | None) -> str | None:
+    """The ``baxter-imitate generate`` command that wrote ``out`` (its stored settings)."""
+    try:
+        s = json.loads(settings_json)
+        words = ["baxter-imitate", "generate", "--task", str(s["task"]), "--out", str(out)]
+        for split in SPLITS:
+            words += [f"--n-{split}", str(int(s[f"n_{split}"]))]
+        words += ["--image-size", str(int(s["image_size"])), "--seed", str(int(s["seed"]))]
+        if s.get("action_noise"):
+            words += ["--action-noise", f"{float(s['action_noise']):g}"]
+    except (TypeError, ValueError, KeyError):  # no settings, or damaged ones
+        return None
+    return shlex.join(words)
+
+
+def damaged_file_error(
+    path: str | Path, err: BaseException, settings_json: str | None = None, where: str = ""
+) -> DatasetError:
+    """The error for a dataset file h5py cannot read: the file, what is wrong, how to remake it.
+
+    Args:
+        path: the dataset file.
+        err: h5py's error (the caller chains it: ``raise ... from err``).
+        settings_json: the file's stored ``settings`` attribute when it could be read: the
+            message then gives the exact command that regenerates the file.
+        where: what was being read (``"train/demo_3 step 17"``), when past the open.
+
+    """
+    path = Path(path)
+    text = str(err)
+    reason = text[text.rfind("(") + 1 : text.rfind(")")] if text.endswith(")") else text
+    try:
+        empty = path.stat().st_size == 0
+    except OSError:
+        empty = None  # gone
+    if empty is None:
+        what = "cannot be opened: it was moved or deleted while in use"
+    elif empty:
+        what = "is empty (0 bytes)"
+    elif "file signature not found" in text:
+        what = (
+            "is not an HDF5 file (no HDF5 signature: a file of another kind, or one damaged at "
+            "its start)"
+        )
+    elif "truncated file" in text:
+        sizes = re.search(r"\beof = (\d+).*stored_eof = (\d+)", text)
+        got = f" ({sizes[1]} of its {sizes[2]} bytes)" if sizes else ""
+        what = f"is truncated{got}: cut off by a crash, a full disk or an incomplete copy"
+    else:
+        what = f"is damaged (corrupt HDF5 data: {reason})"
+    if where:
+        what += f", found reading {where}"
+    return DatasetError(f"{path} {what}; {_regenerate(path, settings_json)}")
+
+
+def without_worker_traceback(err: DatasetError) -> DatasetError:
+    """A :class:`DatasetError` from a ``DataLoader`` worker, with its own message alone.
+
+    torch re-raises a worker's exception in the main process with the worker's whole
+    traceback as its message; a command line should print just the line that names the file
+    and the fix. Any other error is returned as it is.
+    """
+    text, marker = str(err), f"{DatasetError.__module__}.DatasetError: "
+    if not text.startswith("Caught DatasetError") or marker not in text:
+        return err
+    return DatasetError(text.rsplit(marker, 1)[1].strip())
+
+
+def _regenerate(path: Path, settings_json: str | None) -> str:
+    """What to do about a damaged or unfinished dataset file: delete it, run its command."""
+    command = _generate_command(path, settings_json)
+    if command:
+        return f"delete it and regenerate it with `{command}` (the command that wrote it)"
+    return (
+        "delete it and rerun the `baxter-imitate generate --task ... --out "
+        f"{shlex.quote(str(path))}` command that wrote it to regenerate it"
+    )
 
 
 # ---------------------------------------------------------------------------- settings
@@ -619,10 +725,20 @@ def _consolidate(out: Path, parts: Path, settings: GenerateSettings) -> dict:
             g.attrs["num_demos"] = counts[split]
             g.attrs["object_set"] = SPLIT_OBJECT_SETS[split]
             for i in range(counts[split]):
-                with h5py.File(_part_path(parts, split, i), "r") as src:
-                    f.copy(src["demo"], g, name=f"demo_{i}")
-                    failures[split] += int(src["demo"].attrs["attempt"])
-                    reasons.update(json.loads(src["demo"].attrs["failure_reasons"]))
+                part = _part_path(parts, split, i)
+                try:
+                    with h5py.File(part, "r") as src:
+                        f.copy(src["demo"], g, name=f"demo_{i}")
+                        failures[split] += int(src["demo"].attrs["attempt"])
+                        reasons.update(json.loads(src["demo"].attrs["failure_reasons"]))
+                except H5_DAMAGE as err:  # parts are renamed in whole: a disk or copy fault
+                    if not is_h5py_damage(err):
+                        raise
+                    raise DatasetError(
+                        f"{part} (a finished demo of an interrupted run) cannot be read "
+                        f"({err}); delete it and rerun the same command: that demo is "
+                        "generated again"
+                    ) from err
         a["failures"] = json.dumps(failures)
         a["failure_reasons"] = json.dumps(dict(sorted(reasons.items())))
         a["complete"] = True
@@ -768,13 +884,18 @@ def _generate_locked(
 
 
 # ---------------------------------------------------------------------------- reading
-def open_dataset(path: str | Path) -> h5py.File:
+def open_dataset(path: str | Path) -> DatasetFile:
     """Open a dataset file read-only after checking that it is a complete file of this format.
+
+    The file's groups are walked (not its data), so a damaged file fails here; damage
+    h5py meets later, inside a ``with`` block of the returned :class:`DatasetFile`, is
+    reported the same way.
 
     Raises:
         FileNotFoundError: if there is no file (the message says how to make one).
-        DatasetError: for a truncated or corrupt file, another format version, or a file
-            whose generation did not finish.
+        DatasetError: for a file that is not HDF5, truncated or damaged
+            (:func:`damaged_file_error`: the message names the file and the command that
+            regenerates it), of another format version, or whose generation did not finish.
 
     """
     path = Path(path)
@@ -787,32 +908,63 @@ def open_dataset(path: str | Path) -> h5py.File:
             )
         raise FileNotFoundError(f"no dataset file at {path}; {hint}")
     try:
-        f = h5py.File(path, "r")
+        f = DatasetFile(path, "r")
     except OSError as err:
-        raise DatasetError(
-            f"{path} cannot be read as HDF5: it is truncated or corrupt (cut off by a crash or "
-            f"an incomplete copy?) ({err}); delete it and run `baxter-imitate generate` again"
-        ) from err
+        raise damaged_file_error(path, err) from err
     try:
-        version = f.attrs.get("format_version")
-        if version is None:
-            raise DatasetError(f"{path} is not a baxter-imitate dataset (no format_version)")
-        if int(version) != FORMAT_VERSION:
-            raise DatasetError(
-                f"{path} has dataset format version {int(version)}; this baxter-imitate "
-                f"({_package_version()}) reads format version {FORMAT_VERSION}: regenerate "
-                "the file with this version, or install the version that wrote it "
-                f"({f.attrs.get('package_version', 'unknown')})"
-            )
-        if not f.attrs.get("complete", False) or "data" not in f:
-            raise DatasetError(
-                f"{path} is incomplete (its writer did not finish); delete it and run "
-                "`baxter-imitate generate` again"
-            )
-    except BaseException:
+        _check_open(f, path)
+    except BaseException as err:
         f.close()
+        if is_h5py_damage(err):
+            raise damaged_file_error(path, err, f.settings_json) from err
         raise
     return f
+
+
+class DatasetFile(h5py.File):
+    """A dataset file as :func:`open_dataset` returns it: an :class:`h5py.File`, read-only.
+
+    h5py reads lazily, so damage that the checks at open do not reach (a demo's dataset
+    headers, its image chunks) surfaces only when a ``with`` block reads that part; the
+    block's exit turns h5py's raw error into :func:`damaged_file_error`'s message, which
+    names the file and the command that regenerates it.
+    """
+
+    settings_json: str | None = None  # the stored ``settings``, read at open
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        path = Path(self.filename) if self.id.valid else None
+        super().__exit__(exc_type, exc, tb)
+        if path is not None and is_h5py_damage(exc):
+            raise damaged_file_error(path, exc, self.settings_json) from exc
+
+
+def _check_open(f: DatasetFile, path: Path) -> None:
+    """Refuse a file of another format or an unfinished one; walk its groups for damage."""
+    version = f.attrs.get("format_version")
+    if version is None:
+        raise DatasetError(
+            f"{path} is not a baxter-imitate dataset (no format_version): pass a file that "
+            "`baxter-imitate generate` wrote; if it is one, it is damaged: "
+            + _regenerate(path, None)
+        )
+    if int(version) != FORMAT_VERSION:
+        raise DatasetError(
+            f"{path} has dataset format version {int(version)}; this baxter-imitate "
+            f"({_package_version()}) reads format version {FORMAT_VERSION}: regenerate "
+            "the file with this version, or install the version that wrote it "
+            f"({f.attrs.get('package_version', 'unknown')})"
+        )
+    settings = f.attrs.get("settings")
+    f.settings_json = settings if isinstance(settings, str) else None
+    if not f.attrs.get("complete", False) or "data" not in f:
+        raise DatasetError(
+            f"{path} is incomplete (its writer did not finish, or the file is damaged); "
+            + _regenerate(path, f.settings_json)
+        )
+    # every group's links (symbol tables, B-trees, heaps), not the data: a damaged one
+    # fails here rather than at some sample mid-training (about 0.1 s for 300 demos)
+    f.visit(lambda _name: None)
 
 
 def _package_version() -> str:
@@ -838,9 +990,10 @@ def demo_names(group: h5py.Group) -> list[str]:
     names = [f"demo_{i}" for i in range(n)]
     for name in names:
         if name not in group or not group[name].attrs.get("complete", False):
+            path, settings = Path(group.file.filename), group.file.attrs.get("settings")
             raise DatasetError(
-                f"{group.file.filename}: {group.name}/{name} is missing or incomplete: the file "
-                "is truncated or corrupt; delete it and run `baxter-imitate generate` again"
+                f"{path}: {group.name}/{name} is missing or incomplete: the file is damaged; "
+                + _regenerate(path, settings if isinstance(settings, str) else None)
             )
     return names
 

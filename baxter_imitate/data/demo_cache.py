@@ -21,7 +21,6 @@ import hashlib
 import io
 import json
 import os
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -75,15 +74,16 @@ class DemoCache:
     def get(self, key: dict) -> np.ndarray | None:
         """The cached video, or ``None`` when absent, stale or damaged."""
         path = self.path(key)
+        if not path.is_file():
+            return None
         try:
             with np.load(path, allow_pickle=False) as f:
                 header = json.loads(str(f["header"]))
                 video = f["video"]
-        except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError):
-            return None
-        if header.get("key") != key or header.get("sha256") != _digest(video):
-            return None
-        return video
+            fresh = header.get("key") == key and header.get("sha256") == _digest(video)
+        except Exception:  # noqa: BLE001 - damaged bytes raise zlib.error, TokenError, ...
+            return None  # an entry that cannot be read is recorded again and rewritten
+        return video if fresh else None
 
     def put(self, key: dict, video: np.ndarray) -> Path:
         """Store a video atomically; returns the entry's path."""

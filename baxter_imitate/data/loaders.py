@@ -237,7 +237,7 @@ class _PairedDataset(Dataset):
         try:
             return self._sample(self._demo(demo), demo, t)
         except ds.H5_DAMAGE as err:  # also when a worker process (re)opens the file
-            if not ds.raised_by_h5py(err):
+            if not ds.is_h5py_damage(err):
                 raise
             where = f"{self.split}/{self.demo_names[demo]} step {t}"
             raise ds.damaged_file_error(self.path, err, self.settings_json, where) from err

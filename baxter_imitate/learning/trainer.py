@@ -431,6 +431,11 @@ def train(model_class, config, options: TrainOptions) -> dict:
                 f"epoch {epoch + 1}/{config.epochs}: "
                 + ", ".join(f"{k} {v:.4g}" for k, v in row.items() if k != "epoch")
             )
+    except ds.DatasetError as err:  # a damaged file met mid-epoch, maybe in a worker
+        clean = ds.without_worker_traceback(err)
+        if clean is err:
+            raise
+        raise clean from err
     finally:
         logs.close()
     return {
