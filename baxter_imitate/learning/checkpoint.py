@@ -30,6 +30,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import pickle
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -140,8 +142,10 @@ def load_checkpoint(
         image_size: the image side the caller will feed it (``None``: any).
 
     Raises:
-        CheckpointError: for a missing, unreadable or foreign file, another format version,
-            another kind or another image size (the message says which and what to do).
+        CheckpointError: for a missing, empty, truncated or damaged file (a ``.pt`` file's
+            zip CRC-32s are checked, which torch does not do), a foreign one, another format
+            version, another kind or another image size (the message names the file, says
+            which and what to do: retrain or re-export, or reinstall for shipped weights).
 
     """
     path = Path(path)
@@ -152,31 +156,116 @@ def load_checkpoint(
     try:
         raw: Any = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as err:  # torch raises many kinds for a damaged or foreign file
+        what = _zip_damage(path)
+        if what is None and isinstance(err, pickle.UnpicklingError):  # whole, but not ours
+            what = (
+                "holds pickled Python objects, which are not loaded (weights_only, for "
+                "safety): it is not a baxter-imitate checkpoint"
+            )
+        elif what is None:
+            what = f"is damaged or of another kind ({type(err).__name__}: {_first_line(err)})"
         raise CheckpointError(
-            f"{path} cannot be read as a checkpoint (truncated, corrupt, or not a "
-            f"baxter-imitate checkpoint: {type(err).__name__}: {str(err)[:200]})"
+            f"{path} cannot be read as a checkpoint: it {what}; {_remedy(path)}"
         ) from err
+    # torch.load does not check the zip's CRC-32s: flipped bytes in a tensor would load
+    # as wrong weights, silently
+    damage = _zip_damage(path)
+    if damage:
+        raise CheckpointError(
+            f"{path} cannot be read as a checkpoint: it {damage}; {_remedy(path)}"
+        )
     if not isinstance(raw, dict) or raw.get("format") != FORMAT:
-        raise CheckpointError(f"{path} is not a baxter-imitate checkpoint")
+        raise CheckpointError(
+            f"{path} is not a baxter-imitate checkpoint (a torch file of something else): pass "
+            "a checkpoint that `baxter-imitate train` wrote (RUN/best.pt, RUN/last.pt)"
+        )
     if raw.get("format_version") != FORMAT_VERSION:
         raise CheckpointError(
             f"{path} has checkpoint format version {raw.get('format_version')}; this "
             f"baxter-imitate reads version {FORMAT_VERSION}: retrain, or install the version "
             f"that wrote it ({json.loads(raw.get('versions', '{}')).get('baxter_imitate')})"
         )
-    ckpt = Checkpoint(
-        path=path,
-        kind=str(raw["kind"]),
-        config=json.loads(raw["config"]),
-        model=raw["model"],
-        optimizers=raw["optimizers"],
-        epoch=int(raw["epoch"]),
-        best=float(raw["best"]),
-        history=json.loads(raw["history"]),
-        dataset=json.loads(raw["dataset"]),
-        versions=json.loads(raw["versions"]),
-    )
+    try:
+        ckpt = Checkpoint(
+            path=path,
+            kind=str(raw["kind"]),
+            config=json.loads(raw["config"]),
+            model=raw["model"],
+            optimizers=raw["optimizers"],
+            epoch=int(raw["epoch"]),
+            best=float(raw["best"]),
+            history=json.loads(raw["history"]),
+            dataset=json.loads(raw["dataset"]),
+            versions=json.loads(raw["versions"]),
+        )
+    except (KeyError, TypeError, ValueError) as err:  # an entry missing or not what we wrote
+        raise CheckpointError(f"{path} is damaged: {_bad_entry(err)}; {_remedy(path)}") from err
     return _check(ckpt, kind, image_size)
+
+
+def _bad_entry(err: Exception) -> str:
+    """What a missing (``KeyError``) or unreadable entry of a checkpoint's header says."""
+    if isinstance(err, KeyError):
+        return f"it has no {err} entry"
+    return f"an entry cannot be read ({type(err).__name__}: {_first_line(err)})"
+
+
+def _first_line(err: BaseException, limit: int = 200) -> str:
+    """The first line of an error's message, cut to ``limit`` characters (torch's run long)."""
+    lines = str(err).strip().splitlines()
+    return lines[0][:limit] if lines else ""
+
+
+def _zip_damage(path: Path) -> str | None:
+    """What is wrong with ``path`` as the zip file :func:`torch.save` writes, or ``None``.
+
+    Reads every entry, so that a CRC-32 mismatch (bytes changed on disk or in a copy) is
+    found; entries written without a checksum (CRC 0) are not checked.
+    """
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if not head:
+        return "is empty (0 bytes)"
+    if head != b"PK\x03\x04":
+        return (
+            "is not a file that torch.save writes (a file of another kind, or one damaged at "
+            "its start)"
+        )
+    try:
+        with zipfile.ZipFile(path) as z:
+            for info in z.infolist():
+                if info.CRC == 0 and info.file_size:
+                    continue
+                with z.open(info) as entry:
+                    while entry.read(1 << 24):
+                        pass
+    except zipfile.BadZipFile as err:
+        if "CRC" in str(err):
+            return f"is damaged (its bytes do not match their checksums: {err})"
+        return (
+            f"is truncated or damaged: its zip directory cannot be read ({err}; cut off by a "
+            "crash, a full disk or an incomplete copy?)"
+        )
+    except (OSError, EOFError, NotImplementedError, ValueError) as err:
+        return f"is damaged ({type(err).__name__}: {err})"
+    return None
+
+
+def _remedy(path: Path) -> str:
+    """What to do about an unreadable checkpoint: reinstall shipped weights, else remake it."""
+    from baxter_imitate.learning.shipped import reinstall_hint, weights_root
+
+    if path.resolve().is_relative_to(weights_root().resolve()):
+        return reinstall_hint()
+    if path.suffix == ".safetensors":
+        return (
+            "export it again from its training run (`baxter-imitate export-weights RUN --out "
+            "DIR`), or retrain"
+        )
+    return (
+        "retrain it with `baxter-imitate train ...` (for a run's damaged last.pt: delete it and "
+        "rerun that command to start the run over), or copy it again from an intact copy"
+    )
 
 
 def _load_safetensors(path: Path) -> Checkpoint:
@@ -189,23 +278,31 @@ def _load_safetensors(path: Path) -> Checkpoint:
             meta = f.metadata() or {}
         tensors = load_file(str(path))
     except (SafetensorError, OSError, ValueError) as err:
+        what = "is empty (0 bytes)" if path.stat().st_size == 0 else "is truncated or damaged"
         raise CheckpointError(
-            f"{path} cannot be read as safetensors (truncated or corrupt: {str(err)[:200]})"
+            f"{path} cannot be read as safetensors: it {what} ({_first_line(err)}); "
+            + _remedy(path)
         ) from err
     if meta.get("format") != FORMAT:
-        raise CheckpointError(f"{path} holds no baxter-imitate metadata: not one of our exports")
-    return Checkpoint(
-        path=path,
-        kind=meta["kind"],
-        config=json.loads(meta["config"]),
-        model=tensors,
-        optimizers={},
-        epoch=int(meta.get("epoch", 0)),
-        best=float("nan"),
-        history=[],
-        dataset=json.loads(meta.get("dataset", "{}")),
-        versions=json.loads(meta.get("versions", "{}")),
-    )
+        raise CheckpointError(
+            f"{path} holds no baxter-imitate metadata: not one of our exports (write one with "
+            "`baxter-imitate export-weights`)"
+        )
+    try:
+        return Checkpoint(
+            path=path,
+            kind=meta["kind"],
+            config=json.loads(meta["config"]),
+            model=tensors,
+            optimizers={},
+            epoch=int(meta.get("epoch", 0)),
+            best=float("nan"),
+            history=[],
+            dataset=json.loads(meta.get("dataset", "{}")),
+            versions=json.loads(meta.get("versions", "{}")),
+        )
+    except (KeyError, ValueError) as err:
+        raise CheckpointError(f"{path} is damaged: {_bad_entry(err)}; {_remedy(path)}") from err
 
 
 def _check(ckpt: Checkpoint, kind: str | None, image_size: int | None) -> Checkpoint:

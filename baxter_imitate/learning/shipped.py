@@ -53,12 +53,66 @@ def shipped_sets() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / MANIFEST).is_file())
 
 
+def reinstall_hint() -> str:
+    """What to do about a shipped file that is damaged or changed: reinstall the package."""
+    return (
+        "the installed package is damaged: reinstall it (`pip install --force-reinstall "
+        "baxter-imitate`; in a source checkout, `git checkout -- assets/weights`)"
+    )
+
+
+def _read_manifest(folder: Path) -> dict:
+    """A shipped set's manifest, or a :class:`CheckpointError` that says to reinstall."""
+    path = folder / MANIFEST
+    try:
+        manifest = json.loads(path.read_text())
+        files = manifest.get("files") if isinstance(manifest, dict) else None
+        entries = files if isinstance(files, list) else [None]
+        if not all(isinstance(e, dict) and "file" in e for e in entries):
+            raise ValueError("no list of files")
+    except (OSError, ValueError) as err:  # UnicodeDecodeError is a ValueError
+        raise CheckpointError(
+            f"{path} is damaged (not the JSON manifest export-weights writes: {err}); "
+            + reinstall_hint()
+        ) from err
+    return manifest
+
+
+def _verify(folder: Path, entry: dict) -> Path:
+    """The file of a manifest entry, checked against the size and sha256 recorded for it.
+
+    safetensors has no checksum of its own: a changed byte would load as wrong weights,
+    silently. Hashing a set takes tens of milliseconds.
+    """
+    path = folder / entry["file"]
+    try:
+        size = path.stat().st_size
+    except OSError as err:
+        raise CheckpointError(
+            f"{path}, listed in {folder / MANIFEST}, is missing; {reinstall_hint()}"
+        ) from err
+    if size < entry.get("bytes", 0):
+        raise CheckpointError(
+            f"{path} is truncated ({size} of its {entry['bytes']} bytes); {reinstall_hint()}"
+        )
+    found = file_sha256(path)
+    if found != entry.get("sha256"):
+        raise CheckpointError(
+            f"{path} is damaged or was changed (sha256 {found[:12]}..., its manifest "
+            f"records {str(entry.get('sha256'))[:12]}...); {reinstall_hint()}"
+        )
+    return path
+
+
 def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
     """Checkpoint paths with every ``shipped:<name>`` replaced by the files of that set.
 
+    Every shipped file is checked against its manifest's size and sha256.
+
     Raises:
         CheckpointError: for a shipped name that does not exist (the message lists them),
-            or sets that extend each other in a loop.
+            sets that extend each other in a loop, or a shipped file or manifest that is
+            missing, damaged or changed (the message says to reinstall the package).
 
     """
     out: list[str] = []
@@ -73,7 +127,7 @@ def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
             raise CheckpointError(
                 f"no shipped weights {name!r}; the package ships {shipped_sets() or 'none'}"
             )
-        manifest = json.loads((folder / MANIFEST).read_text())
+        manifest = _read_manifest(folder)
         if manifest.get("extends"):  # the set it extends comes first
             chain = (*_extending, name)
             if manifest["extends"] in chain:
@@ -82,7 +136,7 @@ def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
                     f'{manifest["extends"]}; fix the "extends" of {name}/{MANIFEST}'
                 )
             out.extend(expand_checkpoints([PREFIX + manifest["extends"]], chain))
-        out.extend(str(folder / entry["file"]) for entry in manifest["files"])
+        out.extend(str(_verify(folder, entry)) for entry in manifest["files"])
     return out
 
 
