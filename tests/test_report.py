@@ -168,7 +168,8 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     assert all(r["split"] == "test" and r["episodes"] == 1 for r in runs)
     assert all(r["action_help"] == "none" for r in runs)
     nearest = next(r for r in runs if r["method"] == "nearest")
-    assert nearest["data_sha256"] == [summary["data"]["pour32"]["sha256"]]
+    assert nearest["data_sha256"] == [summary["data"]["pour64"]["sha256"]]  # the recipe's name
+    assert summary["data"]["pour64"]["path"].endswith("pour32.h5")  # at the profile's size
     assert "| pour | scripted expert" in summary["tables"]["4"]["markdown"]
     assert json.loads((out / "summary.json").read_text())["runs"] == runs
     page = out / "report.html"
