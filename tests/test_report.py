@@ -214,9 +214,11 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
             assert "/evals/val/" in c["out"]
             info = json.loads((Path(c["out"]) / "eval_info.json").read_text())
             assert info["split"] == "val"
-    # the novel demonstrator: the hierarchy and one baseline
-    novel = {r["method"] for r in learned if r["person_set"] == "novel"}
-    assert "hierarchy" in novel and len(novel) == 2
+    # the novel demonstrator: the hierarchy and one baseline (the best on val) per task
+    for task in pt.TASKS:
+        novel = {r["method"] for r in learned
+                 if (r["person_set"], r["scored_on"]) == ("novel", task)}  # fmt: skip
+        assert "hierarchy" in novel and len(novel) == 2, task
     assert all(len(r["data_sha256"]) >= 2 and r["train_wall_s"] > 0 for r in learned)
     rows = summary["tables"]["4"]["rows"]
     hierarchy = next(r for r in rows if r["method"] == "hierarchy" and r["task"] == "pour")
