@@ -284,6 +284,27 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
     }
 
 
+def _die_with_parent() -> None:
+    """Pool initializer: end this training when the pipeline is killed.
+
+    Without it a ``kill -9`` of the pipeline leaves its trainings running, and the same
+    command run again would start a second writer in each of their run folders. A thread
+    watches the parent's pid (a killed parent's children are handed to another process);
+    Linux's ``PR_SET_PDEATHSIG`` is not honoured in every sandbox.
+    """
+    import os
+    import threading
+
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(2)
+        os._exit(1)  # the run folder keeps its last finished epoch: the rerun resumes there
+
+    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
+
+
 def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict:
     """Every (recipe, seed) training, ``profile.jobs`` at a time; keyed by (name, seed)."""
     done = {}
@@ -293,7 +314,10 @@ def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict
             done[(recipe.name, seed)] = train_recipe(recipe, seed, files, out, profile)
         return done
     context = multiprocessing.get_context("spawn")  # torch and fork do not mix
-    with concurrent.futures.ProcessPoolExecutor(profile.jobs, mp_context=context) as pool:
+    pool = concurrent.futures.ProcessPoolExecutor(
+        profile.jobs, mp_context=context, initializer=_die_with_parent
+    )
+    with pool:
         futures = {pool.submit(train_recipe, r, s, files, out, profile): (r, s) for r, s in jobs}
         for future in concurrent.futures.as_completed(futures):
             recipe, seed = futures[future]
