@@ -894,6 +894,73 @@ def _check_profile(out: Path, profile: Profile) -> None:
     marker.write_text(json.dumps(dataclasses.asdict(profile), indent=1))
 
 
+def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
+    """Ship each task's hierarchy: the seed best on val, its card beside the recipe's mean.
+
+    The set ``<folder>/hierarchy-<task>-cpu`` holds that seed's selected checkpoints; its
+    manifest's ``provenance`` names the recipe, the seed, the selection and the pipeline's
+    command, and gives the seed's own test figure beside the mean over seeds; its
+    ``README.md`` (the card) says the same in words. The seed is chosen on val episodes.
+    """
+    from baxter_imitate.learning.shipped import export_set
+
+    written = []
+    by_recipe: dict[str, list[dict]] = {}
+    for training in summary["trainings"]:
+        by_recipe.setdefault(training["recipe"], []).append(training)
+    for name, trainings in by_recipe.items():
+        if not name.startswith("hierarchy-"):
+            continue
+        task = name.split("-", 1)[1]
+
+        def val_key(t):
+            chosen = next(
+                c
+                for c in t["selection"]["candidates"]
+                if c["checkpoint"] == t["selection"]["chosen"]
+            )
+            return (chosen["val_success"], chosen["val_reached"], -t["seed"])
+
+        best = max(trainings, key=val_key)
+        flag = FLAGS[task][1]
+        own = [
+            r
+            for r in summary["runs"]
+            if (r["method"], r["trained_on"], r["scored_on"], r["split"], r["person_set"])
+            == ("hierarchy", task, task, "test", "train")
+        ]
+        mine = next(r for r in own if r["seed"] == best["seed"])
+        mean = sum(r["rates"][flag] for r in own) / len(own)
+        provenance = {
+            "recipe": name,
+            "seed": best["seed"],
+            "command": "python benchmarks/paper_tables.py",
+            "selection": best["selection"],
+            "chosen_by": "the seed with the most val successes (then reaches, then the lower seed)",
+            "action_help": mine["action_help"],
+            "test": {"episodes": mine["episodes"], "rates": mine["rates"]},
+            "recipe_mean_test_rate": {flag: mean, "seeds": [r["seed"] for r in own]},
+            "versions": summary["versions"],
+            "data_sha256": mine["data_sha256"],
+        }
+        out = folder / f"hierarchy-{task}-cpu"
+        export_set(best["selection"]["checkpoints"], out, provenance=provenance)
+        (out / "README.md").write_text(
+            f"# `hierarchy-{task}-cpu`: the hierarchy's {task} recipe, seed {best['seed']}\n\n"
+            f"Made by `python benchmarks/paper_tables.py` (recipe `{name}` in "
+            "`baxter_imitate.learning.recipes`): the seed whose selected model had the most "
+            "successes on the protocol's val episodes; its epoch was chosen on val too.\n\n"
+            f"On the {mine['episodes']} test episodes of the novel objects, with the action "
+            f"help `{mine['action_help']}` (`--action-help task`): {flag} "
+            f"{mine['rates'][flag]:.0%}, reached {mine['rates']['reached']:.0%}; the recipe's "
+            f"mean over seeds {provenance['recipe_mean_test_rate']['seeds']}: {mean:.0%}. "
+            "`manifest.json` holds every figure, the data's sha256 and the versions.\n"
+        )
+        log(f"shipped {out} (seed {best['seed']})")
+        written.append(out)
+    return written
+
+
 def print_summary(summary: dict) -> None:
     """The tables as Markdown, then each stage's wall time."""
     for table in summary["tables"].values():
@@ -932,6 +999,13 @@ def main(argv=None) -> int:
     )
     parser.add_argument("--jobs", type=int, default=None, help="trainings side by side (2)")
     parser.add_argument("--json", type=Path, help="also write the summary here")
+    parser.add_argument(
+        "--export-shipped",
+        type=Path,
+        metavar="DIR",
+        help="also write each task's hierarchy (the seed best on val) as a shipped set in DIR "
+        "(assets/weights to replace the package's)",
+    )
     args = parser.parse_args(argv)
 
     profile = QUICK if args.quick else FULL
@@ -948,6 +1022,8 @@ def main(argv=None) -> int:
     print(f"\nwrote {out / 'report.html'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")
     if args.json:
         args.json.write_text(json.dumps(summary, indent=1, default=str))
+    if args.export_shipped:
+        export_shipped(summary, args.export_shipped)
     return 0
 
 

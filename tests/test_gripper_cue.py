@@ -331,17 +331,18 @@ def test_the_closed_loop_benchmark_gives_placing_perfect_goals_with_and_without_
     bench.main()
     rows = {r["method"]: r for r in json.loads(report.read_text())["rows"]}
     oracle = "inverse model, trained on place, perfect goals (test demos)"
+    helped = ", help: lead 1 + wrist orientation"  # the learned rows' default: the task's help
     assert {
-        oracle,
-        oracle + " + gripper cue",
-        "hierarchy + gripper cue, trained on place (ours)",
+        oracle + helped,
+        oracle + " + gripper cue" + helped,
+        "hierarchy + gripper cue, trained on place (ours)" + helped,
     } <= set(rows)
     assert all(r["aggregate"]["episodes"] == 1 for r in rows.values())
     # the last two policies built are the perfect-goal rows: without the cue, then with it
     assert built[-2] is None and isinstance(built[-1], GripperCue)
     weights = built[-1].state_dict()
     assert all(torch.equal(weights[k], v) for k, v in cue.state_dict().items())
-    assert oracle + " + gripper cue" in capsys.readouterr().out  # the printed table
+    assert oracle + " + gripper cue" + helped in capsys.readouterr().out  # the printed table
 
     monkeypatch.setattr("sys.argv", ["closed_loop.py", "--place-goal-generator", str(gg)])
     with pytest.raises(SystemExit):

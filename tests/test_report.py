@@ -190,8 +190,8 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
 def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_path):
     """``paper_tables.py --quick``: every recipe, two seeds, both tasks, at toy size."""
     pt = paper_tables()
-    out = tmp_path / "quick"
-    assert pt.main(["--quick", "--out", str(out)]) == 0
+    out, weights = tmp_path / "quick", tmp_path / "weights"
+    assert pt.main(["--quick", "--out", str(out), "--export-shipped", str(weights)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     runs = summary["runs"]
     learned = [r for r in runs if r["method"] in pt.LEARNED]
@@ -226,3 +226,13 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     assert hierarchy["rliable"]["iqm_ci95"][0] <= hierarchy["rliable"]["iqm_ci95"][1]
     assert set(summary["stage_wall_s"]) == {"data", "train", "select", "test", "tables"}
     assert (out / "report_files" / "seeds.png").exists()
+    # each task's hierarchy ships from the seed best on val, its card beside the seeds' mean
+    for task, kinds in (("pour", {"inverse_model", "goal_generator"}),
+                        ("place", {"inverse_model", "gripper_cue", "goal_generator"})):  # fmt: skip
+        manifest = json.loads((weights / f"hierarchy-{task}-cpu" / "manifest.json").read_text())
+        assert {f["kind"] for f in manifest["files"]} == kinds
+        provenance = manifest["provenance"]
+        assert provenance["recipe"] == f"hierarchy-{task}" and provenance["seed"] in (0, 1)
+        assert provenance["command"] == "python benchmarks/paper_tables.py"
+        assert provenance["recipe_mean_test_rate"]["seeds"] == [0, 1]
+        assert "mean over seeds" in (weights / f"hierarchy-{task}-cpu" / "README.md").read_text()

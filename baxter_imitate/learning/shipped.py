@@ -187,7 +187,11 @@ def train_command(run_config: dict) -> str:
 
 
 def export_set(
-    runs, out: str | Path, max_megabytes: float = 25.0, extends: str | None = None
+    runs,
+    out: str | Path,
+    max_megabytes: float = 25.0,
+    extends: str | None = None,
+    provenance: dict | None = None,
 ) -> dict:
     """Write a shipped set from training runs into ``out``.
 
@@ -195,6 +199,8 @@ def export_set(
     one (``RUN/epoch_003.pt`` from ``--keep-epochs``: the epoch chosen in closed loop); the
     run folder's ``run.json`` gives the training command. With ``extends`` (a shipped set's
     name) the new set stands for that set's files and its own (see the module docstring).
+    ``provenance`` (JSON-ready: the recipe, seed, selection and figures of the pipeline that
+    made the set) is stored in the manifest as it is.
 
     Raises:
         CheckpointError: if a run has no ``best.pt`` (or the file does not exist), two runs
@@ -250,6 +256,8 @@ def export_set(
     manifest = {"files": files, "megabytes": round(total / 1e6, 2)}
     if extends is not None:
         manifest["extends"] = extends
+    if provenance is not None:
+        manifest["provenance"] = provenance
     (out / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
     return manifest
 
