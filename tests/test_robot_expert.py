@@ -98,7 +98,6 @@ def test_the_hand_keeps_what_the_tasks_wrist_hold_assumes(planned):
     # the tasks' action help (TASK_HELP) rests on it: placing carries the object as
     # grasped; pouring turns the hand only about its approach axis (the grip site's z)
     from baxter_imitate.evaluation.action_help import TASK_HELP
-
     from baxter_imitate.world.kinematics import quat_angle_between, rotate_vector
 
     hold = robot.WristHold()
