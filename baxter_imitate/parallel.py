@@ -44,6 +44,7 @@ import os
 import shutil
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -177,8 +178,30 @@ def worker_environ() -> dict[str, str]:
     return env
 
 
+def exit_with_parent(poll_s: float = 2.0) -> None:
+    """End this worker process soon after the process that started it is killed.
+
+    A ``kill -9`` of a run leaves its pool's workers running (they finish their job and
+    more), and the same command run again would then have two writers of one demo or
+    episode. A daemon thread watches the parent's pid (a killed parent's children are
+    handed to another process); Linux's ``PR_SET_PDEATHSIG`` is not honoured in every
+    sandbox. What the run had finished is on disk: the rerun resumes from it.
+    """
+    import threading
+
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
+
+
 def _start_worker(environ: dict, initializer, initargs: tuple) -> None:
     """Set up a worker process: one thread, the caller's OpenGL backend, its state."""
+    exit_with_parent()
     os.environ.update(environ)  # before torch or mujoco is imported by the jobs
     if "torch" in sys.modules:  # imported already (by the parent's main module, say)
         sys.modules["torch"].set_num_threads(1)

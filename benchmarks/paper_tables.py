@@ -25,11 +25,14 @@ real-robot figures (MIME, as printed):
    seed, split, object set, person set, action help, episodes, each flag's rate,
    ``beads_in_target``, the data's sha256, the training's wall time).
 
-Every step keeps what it finished (trainings resume, evaluations keep their episodes), so
-the same command continues where a ``kill -9`` stopped it. ``--quick`` runs the same
-pipeline at toy size (4 demos a file at 32 px, one epoch of two steps at tiny widths, two
-seeds, one episode a group) into ``results/quick``: a check that everything runs, not
-numbers to compare.
+Steps 2-4 run one training seed at a time (every recipe's seed 0, then seed 1, ...), and
+after each seed the summary and report are written with ``"partial"`` saying how far the
+run got. Every step keeps what it finished (trainings resume, evaluations keep their
+episodes), and worker processes end with the run
+(:func:`baxter_imitate.parallel.exit_with_parent`), so the same command continues where a
+``kill -9`` stopped it. ``--quick`` runs the same pipeline at toy size (4 demos a file at
+32 px, one epoch of two steps at tiny widths, two seeds, one episode a group) into
+``results/quick``: a check that everything runs, not numbers to compare.
 
     python benchmarks/paper_tables.py                      # hours: see the README
     python benchmarks/paper_tables.py --quick              # a few minutes
@@ -66,6 +69,7 @@ from baxter_imitate.evaluation.runner import (  # noqa: E402
     wilson_interval,
 )
 from baxter_imitate.learning import recipes as rc  # noqa: E402
+from baxter_imitate.parallel import exit_with_parent  # noqa: E402
 
 TASKS = ("pour", "place")
 TABLE_TITLES = {
@@ -284,27 +288,6 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
     }
 
 
-def _die_with_parent() -> None:
-    """Pool initializer: end this training when the pipeline is killed.
-
-    Without it a ``kill -9`` of the pipeline leaves its trainings running, and the same
-    command run again would start a second writer in each of their run folders. A thread
-    watches the parent's pid (a killed parent's children are handed to another process);
-    Linux's ``PR_SET_PDEATHSIG`` is not honoured in every sandbox.
-    """
-    import os
-    import threading
-
-    parent = os.getppid()
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(2)
-        os._exit(1)  # the run folder keeps its last finished epoch: the rerun resumes there
-
-    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
-
-
 def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict:
     """Every (recipe, seed) training, ``profile.jobs`` at a time; keyed by (name, seed)."""
     done = {}
@@ -315,7 +298,7 @@ def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict
         return done
     context = multiprocessing.get_context("spawn")  # torch and fork do not mix
     pool = concurrent.futures.ProcessPoolExecutor(
-        profile.jobs, mp_context=context, initializer=_die_with_parent
+        profile.jobs, mp_context=context, initializer=exit_with_parent
     )
     with pool:
         futures = {pool.submit(train_recipe, r, s, files, out, profile): (r, s) for r, s in jobs}
@@ -669,24 +652,7 @@ def run_pipeline(
     }
     stage_wall["data"] = time.perf_counter() - tick
 
-    # 2. training: every recipe, every seed
-    tick = time.perf_counter()
-    trained = train_all([(r, s) for r in learned for s in profile.seeds], files, out, profile, say)
-    stage_wall["train"] = time.perf_counter() - tick
-
-    # 3. selection on val
-    tick = time.perf_counter()
-    selected = {}
-    for r in learned:
-        for seed in profile.seeds:
-            choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
-            selected[(r.name, seed)] = choice
-            (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
-    stage_wall["select"] = time.perf_counter() - tick
-
-    # 4. test: every row on the test episodes
-    tick = time.perf_counter()
-    runs, evals = [], []
+    runs, evals, trained, selected = [], [], {}, {}
 
     def data_sha(task: str, recipe=None) -> list[str]:
         chosen = recipe.files() if recipe else rc.DATA[task][:1]
@@ -695,65 +661,139 @@ def run_pipeline(
     def test_row(method, trained_on, scored, seed, settings, label, data, wall, videos=0):
         result = evaluation(out, "test", scored, label, settings, profile, workers, say, videos)
         help_name = "task" if settings.action_help.active else "none"
-        record = run_record(
-            method,
-            trained_on,
-            scored,
-            seed,
-            "test",
-            help_name,
-            settings.person_set,
-            result,
-            data,
-            wall,
-        )
+        record = run_record(method, trained_on, scored, seed, "test", help_name,
+                            settings.person_set, result, data, wall)  # fmt: skip
         runs.append(record)
         evals.append(report.EvalEntry(f"{method} ({label})", scored, Path(result["out"])))
 
-    for task in tasks:
-        for method in (m for m in UNTRAINED if m in methods):
-            checkpoints = [files[rc.DATA[task][0].name]["path"]] if method == "nearest" else []
-            for person_set in ("train", "novel"):
-                settings = settings_for(
-                    method, task, checkpoints, profile, "test", person_set=person_set
-                )
-                label = method + ("" if person_set == "train" else "-novel-person")
-                test_row(
-                    method,
-                    "-" if method != "nearest" else task,
-                    task,
-                    None,
-                    settings,
-                    label,
-                    data_sha(task) if method == "nearest" else [],
-                    None,
-                )
-    for r in learned:
-        scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
-        for seed in profile.seeds:
+    def timed(stage: str, since: float) -> None:
+        stage_wall[stage] = stage_wall.get(stage, 0.0) + time.perf_counter() - since
+
+    # 5. tables, plots and report (after every round: a partial summary says so)
+    def write_outputs(partial: str | None) -> dict:
+        tick = time.perf_counter()
+        models = [
+            {
+                "method": r.method,
+                "task": r.task,
+                "seed": s,
+                "checkpoints": selected[(r.name, s)]["checkpoints"],
+            }
+            for r in learned
+            for s in profile.seeds
+            if (r.name, s) in selected
+        ]
+        pour_test = files[rc.DATA["pour"][0].name]["path"] if "pour" in tasks and files else None
+        rows = table4_rows(runs)
+        tables = build_tables(models, rows, pour_test, profile)
+        figure = report.plot_seed_rates(
+            [
+                {
+                    "label": f"{r['method']} ({r['action_help']}, {r['trained_on']}, "
+                    f"{r['person_set']})",
+                    "task": r["task"],
+                    "rates": r["rates"],
+                }
+                for r in rows
+            ],
+            out / "report_files" / "seeds.png",
+        )
+        timed("tables", tick)
+
+        summary = {
+            "profile": dataclasses.asdict(profile),
+            "command": " ".join(sys.argv),
+            "versions": {
+                "baxter_imitate": baxter_imitate.__version__,
+                "mujoco": mujoco.__version__,
+                "torch": torch.__version__,
+            },
+            "all_versions": versions(),
+            "budget": {
+                "train_wall_s_per_method_task_seed": rc.BUDGET_S,
+                "threads": rc.THREADS,
+                "trainings_side_by_side": profile.jobs,
+            },
+            "tasks": list(tasks),
+            "methods": {m: METHOD_LABELS[m] for m in methods},
+            "data": files,
+            "recipes": {r.name: dataclasses.asdict(r) for r in learned},
+            "trainings": [
+                {**trained[(r.name, s)], "selection": selected[(r.name, s)]}
+                for r in learned
+                for s in profile.seeds
+                if (r.name, s) in selected
+            ],
+            "runs": runs,
+            "tables": {str(k): v for k, v in sorted(tables.items())},
+            "stage_wall_s": dict(stage_wall),
+            "partial": partial,
+            "wall_s": time.perf_counter() - started,
+        }
+        tmp = out / "summary.json.tmp"
+        tmp.write_text(json.dumps(summary, indent=1, default=str))
+        tmp.replace(out / "summary.json")
+        report.write_report(
+            out,
+            title=f"baxter-imitate: the paper's comparison ({profile.name} run)",
+            tables=[(t["title"], t["markdown"], t["notes"]) for _, t in sorted(tables.items())],
+            evals=evals,
+            runs=[
+                report.RunEntry(f"{r.name} seed {s}: {st}", Path(v["out"]))
+                for r in learned
+                for s in profile.seeds
+                if (r.name, s) in trained
+                for st, v in trained[(r.name, s)]["stages"].items()
+            ],
+            meta={
+                "profile": profile.name,
+                **summary["versions"],
+                "summary": "summary.json",
+                "wall time": f"{summary['wall_s']:.0f} s",
+                **({"partial run": partial} if partial else {}),
+            },
+            figures=[("Success per training seed (test episodes)", figure)],
+        )
+        return summary
+
+    # 2-4, one round per training seed, so that a long run has every method's first seed
+    # (and a summary of it) long before its last: train, select on val, report on test
+    for round_number, seed in enumerate(profile.seeds):
+        tick = time.perf_counter()
+        trained.update(train_all([(r, seed) for r in learned], files, out, profile, say))
+        timed("train", tick)
+        tick = time.perf_counter()
+        for r in learned:
+            choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
+            selected[(r.name, seed)] = choice
+            (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
+        timed("select", tick)
+        tick = time.perf_counter()
+        for r in learned:
+            scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
             chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
             for scored, help_name in ((t, h) for t in scored_on for h in r.report_help):
-                settings = settings_for(
-                    r.policy,
-                    scored,
-                    chosen["checkpoints"],
-                    profile,
-                    "test",
-                    help_name,
-                    options=r.policy_options,
-                )
+                settings = settings_for(r.policy, scored, chosen["checkpoints"], profile, "test",
+                                        help_name, options=r.policy_options)  # fmt: skip
                 label = f"{r.name}-seed{seed}-help-{help_name}"
-                test_row(
-                    r.method,
-                    r.task,
-                    scored,
-                    seed,
-                    settings,
-                    label,
-                    data_sha(r.task, r),
-                    wall,
-                    videos=profile.videos if seed == profile.seeds[0] else 0,
-                )
+                test_row(r.method, r.task, scored, seed, settings, label, data_sha(r.task, r),
+                         wall, videos=profile.videos if round_number == 0 else 0)  # fmt: skip
+        if round_number == 0:  # the rows beside them: the expert, the floor, nearest neighbour
+            for task in tasks:
+                for method in (m for m in UNTRAINED if m in methods):
+                    nearest = method == "nearest"
+                    checkpoints = [files[rc.DATA[task][0].name]["path"]] if nearest else []
+                    for person_set in ("train", "novel"):
+                        settings = settings_for(method, task, checkpoints, profile, "test",
+                                                person_set=person_set)  # fmt: skip
+                        label = method + ("" if person_set == "train" else "-novel-person")
+                        test_row(method, task if nearest else "-", task, None, settings, label,
+                                 data_sha(task) if nearest else [], None)  # fmt: skip
+        timed("test", tick)
+        if round_number < len(profile.seeds) - 1:  # where a multi-session run stands
+            write_outputs(partial=f"{round_number + 1} of {len(profile.seeds)} seeds done")
+
+    tick = time.perf_counter()
     # the novel demonstrator: the hierarchy and the baseline best on val, own task, task help
     for task in tasks:
         val_rate = {
@@ -791,88 +831,8 @@ def run_pipeline(
                     data_sha(task, r),
                     wall,
                 )
-    stage_wall["test"] = time.perf_counter() - tick
-
-    # 5. tables, plots and report
-    tick = time.perf_counter()
-    models = [
-        {
-            "method": r.method,
-            "task": r.task,
-            "seed": s,
-            "checkpoints": selected[(r.name, s)]["checkpoints"],
-        }
-        for r in learned
-        for s in profile.seeds
-    ]
-    pour_test = files[rc.DATA["pour"][0].name]["path"] if "pour" in tasks and files else None
-    rows = table4_rows(runs)
-    tables = build_tables(models, rows, pour_test, profile)
-    figure = report.plot_seed_rates(
-        [
-            {
-                "label": f"{r['method']} ({r['action_help']}, {r['trained_on']}, "
-                f"{r['person_set']})",
-                "task": r["task"],
-                "rates": r["rates"],
-            }
-            for r in rows
-        ],
-        out / "report_files" / "seeds.png",
-    )
-    stage_wall["tables"] = time.perf_counter() - tick
-
-    summary = {
-        "profile": dataclasses.asdict(profile),
-        "command": " ".join(sys.argv),
-        "versions": {
-            "baxter_imitate": baxter_imitate.__version__,
-            "mujoco": mujoco.__version__,
-            "torch": torch.__version__,
-        },
-        "all_versions": versions(),
-        "budget": {
-            "train_wall_s_per_method_task_seed": rc.BUDGET_S,
-            "threads": rc.THREADS,
-            "trainings_side_by_side": profile.jobs,
-        },
-        "tasks": list(tasks),
-        "methods": {m: METHOD_LABELS[m] for m in methods},
-        "data": files,
-        "recipes": {r.name: dataclasses.asdict(r) for r in learned},
-        "trainings": [
-            {**trained[(r.name, s)], "selection": selected[(r.name, s)]}
-            for r in learned
-            for s in profile.seeds
-        ],
-        "runs": runs,
-        "tables": {str(k): v for k, v in sorted(tables.items())},
-        "stage_wall_s": stage_wall,
-        "wall_s": time.perf_counter() - started,
-    }
-    tmp = out / "summary.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=1, default=str))
-    tmp.replace(out / "summary.json")
-    report.write_report(
-        out,
-        title=f"baxter-imitate: the paper's comparison ({profile.name} run)",
-        tables=[(t["title"], t["markdown"], t["notes"]) for _, t in sorted(tables.items())],
-        evals=evals,
-        runs=[
-            report.RunEntry(f"{r.name} seed {s}: {st}", Path(v["out"]))
-            for r in learned
-            for s in profile.seeds
-            for st, v in trained[(r.name, s)]["stages"].items()
-        ],
-        meta={
-            "profile": profile.name,
-            **summary["versions"],
-            "summary": "summary.json",
-            "wall time": f"{summary['wall_s']:.0f} s",
-        },
-        figures=[("Success per training seed (test episodes)", figure)],
-    )
-    return summary
+    timed("test", tick)
+    return write_outputs(partial=None)
 
 
 def _kind(path: str) -> str:
@@ -961,6 +921,46 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
     return written
 
 
+README_START = "<!-- comparison:start (written by benchmarks/paper_tables.py --readme) -->"
+README_END = "<!-- comparison:end -->"
+
+
+def readme_block(summary: dict | None) -> str:
+    """The README's results block: Table 4 from a summary, or what stands when there is none."""
+    if summary is None:
+        body = (
+            "The comparison's real run (`python benchmarks/paper_tables.py`) has not finished "
+            "yet, so no table stands here; until it has, the figures are the measured history "
+            "below, which chose its options on the test episodes."
+        )
+    else:
+        versions = summary["versions"]
+        partial = f" Partial: {summary['partial']}." if summary.get("partial") else ""
+        body = (
+            f"From `results/comparison/summary.json` (baxter-imitate "
+            f"{versions['baxter_imitate']}, MuJoCo {versions['mujoco']}, torch "
+            f"{versions['torch']}; {summary['wall_s'] / 3600:.1f} h of wall time).{partial} "
+            "Every choice was made on the val episodes; these are the test episodes.\n\n"
+            + summary["tables"]["4"]["markdown"]
+        )
+    return f"{README_START}\n{body}\n{README_END}"
+
+
+def write_readme(readme: Path, summary: dict | None) -> None:
+    """Replace the README's results block (between its markers) with :func:`readme_block`.
+
+    Raises:
+        SystemExit: if the README lacks the markers.
+
+    """
+    text = readme.read_text()
+    if README_START not in text or README_END not in text:
+        raise SystemExit(f"{readme} has no results block ({README_START} ... {README_END})")
+    head, rest = text.split(README_START, 1)
+    tail = rest.split(README_END, 1)[1]
+    readme.write_text(head + readme_block(summary) + tail)
+
+
 def print_summary(summary: dict) -> None:
     """The tables as Markdown, then each stage's wall time."""
     for table in summary["tables"].values():
@@ -1006,8 +1006,21 @@ def main(argv=None) -> int:
         help="also write each task's hierarchy (the seed best on val) as a shipped set in DIR "
         "(assets/weights to replace the package's)",
     )
+    parser.add_argument(
+        "--readme",
+        type=Path,
+        metavar="README",
+        help="only rewrite README's results block from OUT/summary.json, and stop",
+    )
     args = parser.parse_args(argv)
 
+    if args.readme:
+        out = args.out or Path("results/comparison")
+        found = out / "summary.json"
+        write_readme(args.readme, json.loads(found.read_text()) if found.exists() else None)
+        source = found if found.exists() else "no summary"
+        print(f"wrote the results block of {args.readme} from {source}")
+        return 0
     profile = QUICK if args.quick else FULL
     if args.seeds is not None:
         profile = dataclasses.replace(profile, seeds=tuple(args.seeds))

@@ -236,3 +236,23 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
         assert provenance["command"] == "python benchmarks/paper_tables.py"
         assert provenance["recipe_mean_test_rate"]["seeds"] == [0, 1]
         assert "mean over seeds" in (weights / f"hierarchy-{task}-cpu" / "README.md").read_text()
+
+
+def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
+    pt = paper_tables()
+    committed = ROOT / "results" / "comparison" / "summary.json"
+    summary = json.loads(committed.read_text()) if committed.exists() else None
+    readme = (ROOT / "README.md").read_text()
+    assert pt.readme_block(summary) in readme  # rewrite it: paper_tables.py --readme README.md
+    # the block is replaced between its markers, nothing else changes
+    copy = tmp_path / "README.md"
+    copy.write_text("head\n" + pt.readme_block(None) + "\ntail\n")
+    fake = {"versions": {"baxter_imitate": "9", "mujoco": "4", "torch": "2"}, "wall_s": 7200,
+            "partial": "1 of 3 seeds done", "tables": {"4": {"markdown": "| a |"}}}  # fmt: skip
+    pt.write_readme(copy, fake)
+    text = copy.read_text()
+    assert text.startswith("head\n") and text.endswith("\ntail\n") and "| a |" in text
+    assert "2.0 h of wall time). Partial: 1 of 3 seeds done." in text
+    copy.write_text("no markers")
+    with pytest.raises(SystemExit, match="has no results block"):
+        pt.write_readme(copy, fake)
