@@ -79,6 +79,7 @@ TABLE_TITLES = {
 }
 LEARNED = ("hierarchy", "end-to-end", "daml")  # the methods with a recipe
 UNTRAINED = ("expert", "hold_still", "nearest")  # rows that need no training
+TABLE1_ONLY = tuple(r.method for r in rc.ABLATIONS)  # models scored offline: Table 1
 METHOD_LABELS = {
     "expert": "scripted expert (privileged: the ceiling)",
     "hold_still": "hold still (the floor)",
@@ -86,6 +87,9 @@ METHOD_LABELS = {
     "hierarchy": "hierarchy: goal generator + inverse model (ours)",
     "end-to-end": "end-to-end (MIME's baseline)",
     "daml": "DAML (Yu et al. 2018)",
+    "goal-generator-l1": "goal generator, L1 only",
+    "goal-generator-l2": "goal generator, L2 only",
+    "cycle-gan": "CycleGAN (unpaired)",
 }
 PAPER_KEYS = {  # Tables 2 and 4's keys into their benchmark's PAPER figures
     "hierarchy": ("ours, single task", "hierarchy"),
@@ -164,6 +168,7 @@ QUICK = Profile(
             ),
         ),
         ("gripper-cue", (("width", 4),)),
+        ("cycle-gan", (("base_filters", 4), ("disc_filters", 4), ("pool_size", 4))),
     ),
     max_samples=40,
 )
@@ -171,7 +176,7 @@ QUICK = Profile(
 
 def select_methods(names: list[str] | None) -> list[str]:
     """The methods of ``--methods`` (all for ``None``), in table order."""
-    known = UNTRAINED + LEARNED
+    known = UNTRAINED + LEARNED + TABLE1_ONLY
     unknown = [n for n in names or () if n not in known]
     if unknown:
         raise SystemExit(f"unknown --methods {unknown}; the methods are {', '.join(known)}")
@@ -362,9 +367,14 @@ def select_on_val(
 ) -> dict:
     """Score each kept epoch on the val episodes; the best is the seed's model.
 
-    Ranked by successes, then reaches, then the later epoch. No test episode is run.
+    Ranked by successes, then reaches, then the later epoch. No test episode is run. A
+    recipe without a policy (Table 1's ablations) is not run in closed loop: its ``best.pt``
+    (the lowest loss on the dataset's val split) is its model.
     """
     last = recipe.stages[-1].name
+    if recipe.policy is None:
+        best = trained["stages"][last]["best"]
+        return {"chosen": best, "checkpoints": [best], "candidates": []}
     candidates = trained["stages"][last]["kept"] or [trained["stages"][last]["best"]]
     scored = []
     for candidate in candidates:
@@ -560,7 +570,7 @@ def build_tables(models: list[dict], evals_rows: list[dict], pour_test, profile:
         rows = goal_generator.table1_rows(pour_test, [], "test", profile.max_samples)
         for m in pour_models:
             for ckpt in m["checkpoints"]:
-                if _kind(ckpt) == "goal_generator":
+                if _kind(ckpt) in ("goal_generator", "cycle_gan"):
                     _try_row(
                         rows,
                         notes[1],
@@ -637,6 +647,7 @@ def run_pipeline(
     _check_profile(out, profile)
     stage_wall: dict[str, float] = {}
     learned = [rc.recipe(m, t) for m in methods if m in LEARNED for t in tasks]
+    learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
 
     # 1. data: every file a recipe reads (and the clean file nearest-neighbour replays)
     tick = time.perf_counter()
@@ -760,16 +771,17 @@ def run_pipeline(
     # (and a summary of it) long before its last: train, select on val, report on test
     for round_number, seed in enumerate(profile.seeds):
         tick = time.perf_counter()
-        trained.update(train_all([(r, seed) for r in learned], files, out, profile, say))
+        this_round = [r for r in learned if seed in (r.seeds or profile.seeds)]
+        trained.update(train_all([(r, seed) for r in this_round], files, out, profile, say))
         timed("train", tick)
         tick = time.perf_counter()
-        for r in learned:
+        for r in this_round:
             choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
             selected[(r.name, seed)] = choice
             (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
         timed("select", tick)
         tick = time.perf_counter()
-        for r in learned:
+        for r in (r for r in this_round if r.policy is not None):
             scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
             chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
             for scored, help_name in ((t, h) for t in scored_on for h in r.report_help):

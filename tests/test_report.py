@@ -225,6 +225,14 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     assert hierarchy["seeds"] == [0, 1] and len(hierarchy["rates"]) == 2
     assert hierarchy["rliable"]["iqm_ci95"][0] <= hierarchy["rliable"]["iqm_ci95"][1]
     assert set(summary["stage_wall_s"]) == {"data", "train", "select", "test", "tables"}
+    # Table 1's ablations: trained once, scored offline, never in closed loop
+    ablations = {(t["recipe"], t["seed"]) for t in summary["trainings"]} - {
+        (f"{m}-{task}", s) for m in pt.LEARNED for task in pt.TASKS for s in (0, 1)}  # fmt: skip
+    assert ablations == {(f"{m}-pour", 0) for m in pt.TABLE1_ONLY}
+    assert not {r["method"] for r in runs} & set(pt.TABLE1_ONLY)
+    table1 = summary["tables"]["1"]
+    assert not table1["notes"]
+    assert len(table1["rows"]) == 1 + 2 + len(pt.TABLE1_ONLY)  # the floor, 2 hierarchy seeds
     assert (out / "report_files" / "seeds.png").exists()
     # each task's hierarchy ships from the seed best on val, its card beside the seeds' mean
     for task, kinds in (("pour", {"inverse_model", "goal_generator"}),

@@ -103,22 +103,25 @@ class Recipe:
 
     Attributes:
         method: the method's name in the tables (and ``--methods``).
-        policy: the harness's policy name.
+        policy: the harness's policy name (``None``: a model scored offline only, Table 1's
+            ablations: no selection on val, its ``best.pt`` is the model).
         task: the task it is trained on.
         stages: the models, in order; the last keeps every epoch for the selection.
         report_help: the action helps it is reported with (``"none"``, ``"task"``).
         policy_options: keyword options of the policy.
         select_help: the help its val episodes run with.
+        seeds: its training seeds (``None``: :data:`SEEDS`).
 
     """
 
     method: str
-    policy: str
+    policy: str | None
     task: str
     stages: tuple[Stage, ...]
     report_help: tuple[str, ...] = ("none", "task")
     policy_options: tuple[tuple[str, object], ...] = ()
     select_help: str = "task"
+    seeds: tuple[int, ...] | None = None
 
     @property
     def name(self) -> str:
@@ -173,7 +176,17 @@ def _baseline(method: str, policy: str, trainable: str, task: str, fields=()) ->
     return Recipe(method, policy, task, (Stage(method, trainable, fields),))
 
 
-RECIPES: dict[tuple[str, str], Recipe] = {}
+# Table 1's ablations of the goal generator (the paper's inputs, one loss term; CycleGAN's
+# unpaired translation): scored offline on the pour test split, one seed
+ABLATIONS = (
+    Recipe("goal-generator-l1", None, "pour",
+           (Stage("goal-generator-l1", "goal-generator", (("loss", "l1"),)),), seeds=(0,)),
+    Recipe("goal-generator-l2", None, "pour",
+           (Stage("goal-generator-l2", "goal-generator", (("loss", "l2"),)),), seeds=(0,)),
+    Recipe("cycle-gan", None, "pour", (Stage("cycle-gan", "cycle-gan"),), seeds=(0,)),
+)  # fmt: skip
+
+RECIPES: dict[tuple[str, str], Recipe] = {(r.method, r.task): r for r in ABLATIONS}
 for _task in DATA:
     for _recipe in (
         _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
