@@ -41,6 +41,13 @@ episodes), and worker processes end with the run
 
 from __future__ import annotations
 
+import os
+
+# mujoco binds its own Renderer's backend at import, and the speed floor's bare loop uses
+# it: give it the backend our Renderer picks on a headless machine (a MUJOCO_GL you set
+# wins), as benchmarks/speed.py does
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import argparse
 import concurrent.futures
 import dataclasses
@@ -58,6 +65,7 @@ if str(_HERE) not in sys.path:  # the sibling benchmark scripts hold the tables'
 import closed_loop  # noqa: E402
 import goal_generator  # noqa: E402
 import inverse_model  # noqa: E402
+import speed  # noqa: E402
 
 from baxter_imitate.data import dataset as ds  # noqa: E402
 from baxter_imitate.evaluation.action_help import help_for  # noqa: E402
@@ -291,6 +299,35 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
         "train_wall_s": wall,
         "within_budget": wall <= rc.BUDGET_S,
     }
+
+
+def record_speed_floor(out: Path, log) -> list[dict]:
+    """Measure this machine's speed floor now; every invocation's, oldest first.
+
+    A long run spans sessions and maybe machines, and the budget is stated as wall time on
+    2 cores beside the speed benchmark's floor of the same run: each invocation appends the
+    floor of the machine it ran on (``benchmarks/speed.py``'s Pour-v1 env step and its bare
+    step + render loop, one second each) to ``<out>/speed_floor.jsonl``.
+    """
+    import platform
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as cache:
+        rates = speed.env_rates("BaxterImitate/Pour-v1", seconds=1.0, resets=1, cache_dir=cache)
+    cpu = platform.processor() or platform.machine()
+    entry = {
+        "time": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        "machine": f"{platform.node()}, {os.cpu_count()} CPUs, {cpu}",
+        "pour_v1_env_steps_per_s": rates["env_steps_per_s"],
+        "bare_steps_per_s": rates["bare_steps_per_s"],
+    }
+    log(
+        f"speed floor: Pour-v1 {entry['pour_v1_env_steps_per_s']:.0f} steps/s, bare "
+        f"{entry['bare_steps_per_s']:.0f} steps/s ({entry['machine']})"
+    )
+    with open(out / "speed_floor.jsonl", "a") as f:
+        f.write(json.dumps(entry) + "\n")
+    return [json.loads(line) for line in (out / "speed_floor.jsonl").read_text().splitlines()]
 
 
 def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict:
@@ -645,6 +682,7 @@ def run_pipeline(
     say = log or (lambda _m: None)
     out.mkdir(parents=True, exist_ok=True)
     _check_profile(out, profile)
+    speed_floor = record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
     learned = [rc.recipe(m, t) for m in methods if m in LEARNED for t in tasks]
     learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
@@ -724,6 +762,7 @@ def run_pipeline(
                 "train_wall_s_per_method_task_seed": rc.BUDGET_S,
                 "threads": rc.THREADS,
                 "trainings_side_by_side": profile.jobs,
+                "speed_floor": speed_floor,
             },
             "tasks": list(tasks),
             "methods": {m: METHOD_LABELS[m] for m in methods},

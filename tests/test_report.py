@@ -183,6 +183,10 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     )
     assert [d["status"] for d in again["data"].values()] == ["exists"]
     assert journal.read_text() == before and again["runs"] == runs
+    # each invocation records the machine's speed floor beside the budget
+    floors = again["budget"]["speed_floor"]
+    assert len(floors) == 2 and floors[0] == summary["budget"]["speed_floor"][0]
+    assert all(f["pour_v1_env_steps_per_s"] > 0 and f["bare_steps_per_s"] > 0 for f in floors)
     if CHROMIUM is not None:
         check_media(report.browser_check(page), videos=0, images=2)
 
