@@ -92,6 +92,9 @@ class EvalSettings:
     hold_wrist: str = "off"
     command_lead: float | None = None
 
+    def __post_init__(self) -> None:
+        self.action_help  # noqa: B018 - bad help is refused when the settings are made
+
     @property
     def action_help(self) -> ActionHelp:
         """The action-side help the policy's targets get."""
@@ -253,7 +256,6 @@ def evaluate(
         split=settings.split,
         person_set=settings.person_set,
     )
-    settings.action_help  # noqa: B018 - bad help is refused before anything is written
     from baxter_imitate.learning.checkpoint import file_sha256
     from baxter_imitate.learning.shipped import expand_checkpoints
 
