@@ -34,8 +34,10 @@ from __future__ import annotations
 
 import dataclasses
 
-# seconds of wall time one (method, task, seed) may train on the 2-core machine, 1 thread
-BUDGET_S = 3600
+# seconds of wall time one (method, task, seed) may train on the 2-core machine at 1 thread
+# with a second training beside it: the hierarchy's pour recipe is the longest (its inverse
+# model's epoch took 849 s so, 2026-12-20, Pour-v1 floor 214 steps/s in the same run)
+BUDGET_S = 6000
 THREADS = 1  # torch threads per training: two trainings share the 2 cores
 VAL_EPISODES = 50  # the protocol's val group: every selection is made on it
 TEST_EPISODES = 100  # the protocol's test group: only reported
@@ -172,8 +174,10 @@ def _hierarchy(task: str, inverse_steps: int | None, phase: bool, cue: bool) -> 
     return Recipe("hierarchy", "hierarchy", task, tuple(stages), report_help=("task",))
 
 
-def _baseline(method: str, policy: str, trainable: str, task: str, fields=()) -> Recipe:
-    return Recipe(method, policy, task, (Stage(method, trainable, fields),))
+def _baseline(
+    method: str, policy: str, trainable: str, task: str, fields=(), epochs=None
+) -> Recipe:
+    return Recipe(method, policy, task, (Stage(method, trainable, fields, epochs=epochs),))
 
 
 # Table 1's ablations of the goal generator (the paper's inputs, one loss term; CycleGAN's
@@ -191,7 +195,8 @@ for _task in DATA:
     for _recipe in (
         _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
         # the inverse model's horizon and inputs, which the comparison offers every method
-        _baseline("end-to-end", "end_to_end", "end-to-end", _task, _INVERSE),
+        # the inverse model's 2 epochs over the same files: the same optimisation steps
+        _baseline("end-to-end", "end_to_end", "end-to-end", _task, _INVERSE, epochs=2),
         _baseline("daml", "daml", "daml", _task),
     ):
         RECIPES[(_recipe.method, _task)] = _recipe
