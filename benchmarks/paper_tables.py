@@ -68,7 +68,6 @@ import inverse_model  # noqa: E402
 import speed  # noqa: E402
 
 from baxter_imitate.data import dataset as ds  # noqa: E402
-from baxter_imitate.evaluation.action_help import help_for  # noqa: E402
 from baxter_imitate.evaluation.runner import (  # noqa: E402
     FLAGS,
     EvalSettings,
@@ -358,18 +357,10 @@ def policy_checkpoints(recipe: rc.Recipe, trained: dict, candidate: str) -> list
 
 # ---------------------------------------------------------------------------- evaluation
 def evaluation(
-    out: Path,
-    split: str,
-    scored: str,
-    label: str,
-    settings: EvalSettings,
-    profile: Profile,
-    workers: int,
-    log,
-    videos: int = 0,
+    out: Path, label: str, settings: EvalSettings, workers: int, log, videos: int = 0
 ) -> dict:
-    """One harness evaluation (resumed if interrupted) into ``<out>/evals/<split>/...``."""
-    folder = out / "evals" / split / scored / label
+    """One harness evaluation (resumed if interrupted) in ``<out>/evals/<split>/<task>/``."""
+    folder = out / "evals" / settings.split / settings.task / label
     info = evaluate(settings, folder, workers=workers, videos=videos, progress=False, log=log)
     return {"out": str(folder), "aggregate": info["aggregate"]}
 
@@ -426,7 +417,7 @@ def select_on_val(
             options=recipe.policy_options,
         )
         label = f"{recipe.method}-seed{seed}-{Path(candidate).stem}"
-        result = evaluation(out, "val", recipe.task, label, settings, profile, workers, log)
+        result = evaluation(out, label, settings, workers, log)
         agg = result["aggregate"]
         key = (agg["is_success"]["count"], agg["reached"]["count"], len(scored))
         scored.append({"checkpoint": candidate, "key": key, "val": agg, "out": result["out"]})
@@ -443,28 +434,22 @@ def select_on_val(
 
 
 def run_record(
-    method: str,
-    trained_on: str,
-    scored: str,
-    seed,
-    split: str,
-    help_name: str,
-    person_set: str,
-    result: dict,
-    data_sha: list,
-    wall,
+    method: str, trained_on: str, seed, settings: EvalSettings, result: dict, data_sha: list, wall
 ) -> dict:
-    """One ``runs`` record of the summary: readable with no code of ours."""
-    agg = result["aggregate"]
+    """One ``runs`` record of the summary (the rest from the evaluation's settings).
+
+    Readable with no code of ours: the group of episodes, the help, each flag's rate.
+    """
+    agg, scored = result["aggregate"], settings.task
     return {
         "method": method,
         "trained_on": trained_on,
         "scored_on": scored,
         "seed": seed,
-        "split": split,
-        "object_set": "novel",
-        "person_set": person_set,
-        "action_help": help_for(help_name, scored).label(),
+        "split": settings.split,
+        "object_set": settings.object_set,
+        "person_set": settings.person_set,
+        "action_help": settings.action_help.label(),
         "episodes": agg["episodes"],
         "rates": {flag: agg[flag]["rate"] for flag in FLAGS[scored]},
         "counts": {flag: agg[flag]["count"] for flag in FLAGS[scored]},
@@ -707,13 +692,10 @@ def run_pipeline(
         chosen = recipe.files() if recipe else rc.DATA[task][:1]
         return [files[f.name]["sha256"] for f in chosen if f.name in files]
 
-    def test_row(method, trained_on, scored, seed, settings, label, data, wall, videos=0):
-        result = evaluation(out, "test", scored, label, settings, profile, workers, say, videos)
-        help_name = "task" if settings.action_help.active else "none"
-        record = run_record(method, trained_on, scored, seed, "test", help_name,
-                            settings.person_set, result, data, wall)  # fmt: skip
-        runs.append(record)
-        evals.append(report.EvalEntry(f"{method} ({label})", scored, Path(result["out"])))
+    def test_row(method, trained_on, seed, settings, label, data, wall, videos=0):
+        result = evaluation(out, label, settings, workers, say, videos)
+        runs.append(run_record(method, trained_on, seed, settings, result, data, wall))
+        evals.append(report.EvalEntry(f"{method} ({label})", settings.task, Path(result["out"])))
 
     def timed(stage: str, since: float) -> None:
         stage_wall[stage] = stage_wall.get(stage, 0.0) + time.perf_counter() - since
@@ -827,8 +809,8 @@ def run_pipeline(
                 settings = settings_for(r.policy, scored, chosen["checkpoints"], profile, "test",
                                         help_name, options=r.policy_options)  # fmt: skip
                 label = f"{r.name}-seed{seed}-help-{help_name}"
-                test_row(r.method, r.task, scored, seed, settings, label, data_sha(r.task, r),
-                         wall, videos=profile.videos if round_number == 0 else 0)  # fmt: skip
+                test_row(r.method, r.task, seed, settings, label, data_sha(r.task, r), wall,
+                         videos=profile.videos if round_number == 0 else 0)  # fmt: skip
         if round_number == 0:  # the rows beside them: the expert, the floor, nearest neighbour
             for task in tasks:
                 for method in (m for m in UNTRAINED if m in methods):
@@ -838,7 +820,7 @@ def run_pipeline(
                         settings = settings_for(method, task, checkpoints, profile, "test",
                                                 person_set=person_set)  # fmt: skip
                         label = method + ("" if person_set == "train" else "-novel-person")
-                        test_row(method, task if nearest else "-", task, None, settings, label,
+                        test_row(method, task if nearest else "-", None, settings, label,
                                  data_sha(task) if nearest else [], None)  # fmt: skip
         timed("test", tick)
         if round_number < len(profile.seeds) - 1:  # where a multi-session run stands
@@ -874,7 +856,6 @@ def run_pipeline(
                 )
                 test_row(
                     method,
-                    task,
                     task,
                     seed,
                     settings,
