@@ -50,6 +50,7 @@ from pathlib import Path
 
 from baxter_imitate.doctor import versions
 from baxter_imitate.evaluation.action_help import help_for
+from baxter_imitate.evaluation.protocol import SPLITS
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate, help_settings
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
@@ -218,7 +219,7 @@ def main() -> None:
         help="the learned rows' action help: the task's lead and wrist hold, none, or a row "
         "of each",
     )
-    parser.add_argument("--split", choices=("test", "val"), default="test")
+    parser.add_argument("--split", choices=SPLITS, default="test")
     parser.add_argument("--out", type=Path, default=Path("results/closed_loop"))
     parser.add_argument("--json")
     parser.add_argument(

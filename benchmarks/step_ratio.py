@@ -37,7 +37,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 from closed_loop import oracle_goals  # noqa: E402
 
 from baxter_imitate.doctor import versions  # noqa: E402
-from baxter_imitate.evaluation.action_help import ActionHelp  # noqa: E402
+from baxter_imitate.evaluation.action_help import HOLD_WRIST_MODES, ActionHelp  # noqa: E402
+from baxter_imitate.evaluation.protocol import SPLITS  # noqa: E402
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate  # noqa: E402
 
 
@@ -58,8 +59,8 @@ def main() -> None:
     parser.add_argument("--task", default="pour", choices=tuple(FLAGS))
     parser.add_argument("--human-rates", nargs="+", default=["default"])
     parser.add_argument("--command-leads", nargs="+", default=["none"])
-    parser.add_argument("--hold-wrist", default="off", choices=("off", "orientation", "approach"))
-    parser.add_argument("--split", default="val", choices=("val", "test"))
+    parser.add_argument("--hold-wrist", default="off", choices=HOLD_WRIST_MODES)
+    parser.add_argument("--split", default="val", choices=SPLITS)
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--image-size", type=int, default=64)

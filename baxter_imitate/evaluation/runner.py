@@ -415,7 +415,7 @@ def _cmd_eval(args) -> int:
 def add_cli(subparsers) -> None:
     """Register ``eval`` on the CLI's subparsers."""
     from baxter_imitate.evaluation.action_help import HELP_CHOICES, HOLD_WRIST_MODES
-    from baxter_imitate.evaluation.protocol import SPLITS
+    from baxter_imitate.evaluation.protocol import PERSON_KEY, SPLITS
 
     p = subparsers.add_parser("eval", help="score a policy on the protocol's episodes")
     p.add_argument("--policy", required=True, help="expert, hold_still, hierarchy, or module:Class")
@@ -428,7 +428,7 @@ def add_cli(subparsers) -> None:
         default="test",
         help="protocol episodes: test (report) or val (make every choice here)",
     )
-    p.add_argument("--person-set", choices=("train", "novel"), default="train",
+    p.add_argument("--person-set", choices=tuple(PERSON_KEY), default="train",
                    help="the demonstrator's appearance set")  # fmt: skip
     p.add_argument("--episodes", type=int, default=50, help="the protocol group's first N seeds")
     p.add_argument(

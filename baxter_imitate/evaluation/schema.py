@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import json
 
+from baxter_imitate.evaluation.action_help import HOLD_WRIST_MODES
+from baxter_imitate.evaluation.protocol import PERSON_KEY, SPLITS
+
 _NUMBER = {"type": "number"}
 _RATE = {
     "type": "object",
@@ -72,16 +75,16 @@ EVAL_INFO_SCHEMA = {
                 "image_size": {"type": "integer", "minimum": 16},
                 "protocol_version": {"type": "integer", "minimum": 0},
                 "split": {
-                    "enum": ["test", "val"],
+                    "enum": list(SPLITS),
                     "description": "the protocol group: val (choices are made here) or test "
                     "(only reported)",
                 },
                 "person_set": {
-                    "enum": ["train", "novel"],
+                    "enum": list(PERSON_KEY),
                     "description": "the demonstrator's appearance set",
                 },
                 "hold_wrist": {
-                    "enum": ["off", "orientation", "approach"],
+                    "enum": list(HOLD_WRIST_MODES),
                     "description": "action help: the wrist hold "
                     "(baxter_imitate.evaluation.action_help)",
                 },
@@ -116,7 +119,7 @@ EVAL_INFO_SCHEMA = {
             "minimum": 0,
             "description": "the evaluation protocol whose seeds were run",
         },
-        "split": {"enum": ["test", "val"], "description": "the protocol group run"},
+        "split": {"enum": list(SPLITS), "description": "the protocol group run"},
         "action_help": {
             "type": "string",
             "description": "the help the policy's targets got, as a table row names it "
