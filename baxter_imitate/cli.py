@@ -48,10 +48,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     import baxter_imitate
+    from baxter_imitate.arguments import parse_key_value
     from baxter_imitate.evaluation.registry import make_policy
     from baxter_imitate.evaluation.rollout import run_episode
     from baxter_imitate.evaluation.video import write_mp4
-    from baxter_imitate.learning.trainer import parse_key_value
 
     gym.register_envs(baxter_imitate)
     from baxter_imitate.envs import LATEST_IDS

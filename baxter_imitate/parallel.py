@@ -34,7 +34,6 @@ initializer locally, and on a process's first task with Ray (cached for the next
 
 from __future__ import annotations
 
-import argparse
 import concurrent.futures
 import dataclasses
 import importlib.util
@@ -310,26 +309,3 @@ def _run_ray(fn, jobs, on_result, folder: str, workers, backend, initializer, in
         if started:
             ray.shutdown()
     return workers
-
-
-# ---------------------------------------------------------------------------- CLI
-def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--backend`` and ``--ray-address`` to a subcommand's parser."""
-    parser.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default="local",
-        help="where the workers run: local processes, or Ray tasks (" + INSTALL_HINT + ")",
-    )
-    parser.add_argument(
-        "--ray-address",
-        default=None,
-        metavar="ADDR",
-        help="the Ray cluster to use (e.g. auto, ray://head:10001); default: a local Ray "
-        "started for the run",
-    )
-
-
-def backend_from_args(args: argparse.Namespace) -> Backend:
-    """The :class:`Backend` that ``--backend`` and ``--ray-address`` ask for."""
-    return Backend(args.backend, args.ray_address)

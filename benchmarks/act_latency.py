@@ -36,7 +36,7 @@ def main() -> None:
     )  # fmt: skip
     parser.add_argument("--json")
     args = parser.parse_args()
-    from baxter_imitate.learning.trainer import parse_key_value
+    from baxter_imitate.arguments import parse_key_value
 
     options = dict(parse_key_value(o) for o in args.policy_arg)
     torch.set_num_threads(1)

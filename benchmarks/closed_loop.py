@@ -230,7 +230,7 @@ def main() -> None:
         "demos (on placing, with and without the gripper cue; repeatable)",
     )
     args = parser.parse_args()
-    from baxter_imitate.learning.trainer import parse_key_value
+    from baxter_imitate.arguments import parse_key_value
 
     options = tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg).items()))
     pour_hierarchy, tag = (), "pour"

@@ -124,7 +124,6 @@ import os
 import re
 import shlex
 import shutil
-import sys
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -133,7 +132,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from baxter_imitate import parallel
+from baxter_imitate import arguments, parallel
 from baxter_imitate.parallel import Backend
 
 FORMAT_VERSION = 2
@@ -1123,7 +1122,7 @@ def _cmd_generate(args) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         action_noise=args.action_noise,
-        backend=parallel.backend_from_args(args),
+        backend=arguments.backend_from_args(args),
     )
     return 0
 
@@ -1170,7 +1169,7 @@ def add_cli(subparsers) -> None:
         "data off the demonstrated path, kept even when the noisy demo fails (default 0)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    parallel.add_cli_arguments(p)
+    arguments.add_backend_arguments(p)
     p.set_defaults(func=_cmd_generate)
 
     p = subparsers.add_parser("dataset", help="inspect a generated dataset file")
@@ -1185,9 +1184,3 @@ def add_cli(subparsers) -> None:
     q.add_argument("--every", type=int, default=10, help="steps between columns")
     q.add_argument("--out", type=Path, default=Path("sheet.png"))
     q.set_defaults(func=_cmd_show)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    from baxter_imitate.cli import main
-
-    sys.exit(main(["generate", *sys.argv[1:]]))

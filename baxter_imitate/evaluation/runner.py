@@ -37,7 +37,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from baxter_imitate import parallel
+from baxter_imitate import arguments, parallel
 from baxter_imitate.evaluation.action_help import ActionHelp, with_help
 from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
 from baxter_imitate.parallel import Backend
@@ -385,15 +385,13 @@ def help_settings(task: str, action_help: str, hold_wrist, command_lead) -> dict
 
 
 def _cmd_eval(args) -> int:
-    from baxter_imitate.learning.trainer import parse_key_value
-
     settings = EvalSettings(
         policy=args.policy,
         task=args.task,
         object_set=args.object_set,
         episodes=args.episodes,
         checkpoints=tuple(str(c) for c in args.checkpoint or ()),
-        options=tuple(sorted(dict(parse_key_value(o) for o in args.policy_arg or ()).items())),
+        options=tuple(sorted(dict(map(arguments.parse_key_value, args.policy_arg or ())).items())),
         env_version=args.env_version,
         image_size=args.image_size,
         split=args.split,
@@ -406,7 +404,7 @@ def _cmd_eval(args) -> int:
         workers=args.workers,
         videos=args.videos,
         progress=not args.no_progress,
-        backend=parallel.backend_from_args(args),
+        backend=arguments.backend_from_args(args),
     )
     print(f"wrote {Path(args.out) / 'eval_info.json'}")
     return 0
@@ -449,5 +447,5 @@ def add_cli(subparsers) -> None:
     p.add_argument("--policy-arg", action="append", metavar="KEY=VALUE", help="policy option")
     p.add_argument("--out", type=Path, required=True, help="the results folder")
     p.add_argument("--no-progress", action="store_true")
-    parallel.add_cli_arguments(p)
+    arguments.add_backend_arguments(p)
     p.set_defaults(func=_cmd_eval)

@@ -45,6 +45,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader
 
+from baxter_imitate import arguments
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.learning.checkpoint import (
     CheckpointError,
@@ -496,13 +497,6 @@ def _validate(model, dataset, device, config, options, workers):
 
 
 # ---------------------------------------------------------------------------- CLI
-def _parse_value(text: str):
-    try:
-        return json.loads(text)
-    except ValueError:
-        return text
-
-
 def _cmd_train(args) -> int:
     from baxter_imitate.policies import trainable
 
@@ -534,14 +528,6 @@ def _cmd_train(args) -> int:
     return 0
 
 
-def parse_key_value(text: str) -> tuple[str, object]:
-    """``"key=value"`` -> ``("key", value)``, the value read as JSON when it parses."""
-    if "=" not in text:
-        raise ValueError(f"--set takes KEY=VALUE, got {text!r}")
-    key, value = text.split("=", 1)
-    return key.strip().replace("-", "_"), _parse_value(value)
-
-
 def add_cli(subparsers) -> None:
     """Register ``train <model>`` on the CLI's subparsers."""
     from baxter_imitate.policies import TRAINABLE
@@ -570,7 +556,7 @@ def add_cli(subparsers) -> None:
         "--set",
         dest="overrides",
         action="append",
-        type=parse_key_value,
+        type=arguments.parse_key_value,
         metavar="KEY=VALUE",
         help="override any configuration field (repeatable), e.g. --set k=2",
     )
