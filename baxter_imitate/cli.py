@@ -27,6 +27,8 @@ import os
 import sys
 from pathlib import Path
 
+from baxter_imitate.tasks.registry import TASKS
+
 # OpenMP's default busy-waiting makes torch with 2 threads about 10 times slower than with
 # one on a loaded 2-core machine (measured); it must be set before torch starts. A value the
 # user set wins.
@@ -94,7 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     def episode_parser(name: str, help_text: str, size_help: str, out: str):
         p = sub.add_parser(name, help=help_text)
-        p.add_argument("--task", choices=("pour", "place"), default="pour")
+        p.add_argument("--task", choices=TASKS, default="pour")
         p.add_argument("--seed", type=int, default=0)
         p.add_argument("--object-set", choices=("train", "novel"), default="train")
         p.add_argument("--size", type=int, default=256, help=size_help)

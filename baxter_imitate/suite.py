@@ -42,13 +42,15 @@ from dm_env import specs
 from gymnasium import spaces
 from gymnasium.envs.registration import parse_env_id
 
+from baxter_imitate.tasks.registry import TASKS, task_info
+
 NAMESPACE = "BaxterImitate"
-TASKS = ("pour", "place")
 # Success flags copied from the Gymnasium info into the observation, per task, with their specs.
 _FLAGS = {
-    "pour": ("reached", "poured", "is_success", "beads_in_target"),
-    "place": ("reached", "dropped", "is_success"),
-}
+    task: (*task_info(task).flags, "is_success", *(("beads_in_target",) if task_info(task).beads
+                                                    else ()))
+    for task in TASKS
+}  # fmt: skip
 _FLOAT_FLAGS = ("beads_in_target",)  # fractions in [0, 1]; every other flag is a bool
 
 
@@ -56,7 +58,7 @@ def registered_versions(task: str) -> list[int]:
     """The versions of ``BaxterImitate/<Task>-v<N>`` in ``gymnasium.registry``, ascending.
 
     Args:
-        task: ``"pour"`` or ``"place"`` (case-insensitive).
+        task: one of :data:`~baxter_imitate.tasks.registry.TASKS` (case-insensitive).
 
     """
     versions = []  # importing baxter_imitate (this package) has registered its ids
@@ -95,7 +97,7 @@ def load(
     """Make a task's environment with the dm_env interface.
 
     Args:
-        task: ``"pour"`` or ``"place"``.
+        task: one of :data:`~baxter_imitate.tasks.registry.TASKS`.
         version: the environment version (``BaxterImitate/<Task>-v<version>``); by default
             the newest one registered.
         seed: seeds the first reset (``reset(seed=seed)`` of the Gymnasium env; later

@@ -12,8 +12,13 @@ from baxter_imitate.envs.base import BaxterImitateEnv
 from baxter_imitate.envs.place_v0 import PlaceEnv
 from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
+from baxter_imitate.envs.pick_v1 import PickEnvV1
 from baxter_imitate.envs.pour_v1 import PourEnvV1
+from baxter_imitate.envs.pull_v1 import PullEnvV1
+from baxter_imitate.envs.push_v1 import PushEnvV1
+from baxter_imitate.envs.stack_v1 import StackEnvV1
 
+from baxter_imitate.tasks.registry import TASKS, latest_env_id
 from baxter_imitate.tasks.sim import EPISODE_STEPS as MAX_EPISODE_STEPS  # 20 s at 10 Hz
 
 ENVS = {
@@ -21,8 +26,13 @@ ENVS = {
     "BaxterImitate/Place-v0": "baxter_imitate.envs.place_v0:PlaceEnv",
     "BaxterImitate/Pour-v1": "baxter_imitate.envs.pour_v1:PourEnvV1",
     "BaxterImitate/Place-v1": "baxter_imitate.envs.place_v1:PlaceEnvV1",
+    "BaxterImitate/Pick-v1": "baxter_imitate.envs.pick_v1:PickEnvV1",
+    "BaxterImitate/Stack-v1": "baxter_imitate.envs.stack_v1:StackEnvV1",
+    "BaxterImitate/Push-v1": "baxter_imitate.envs.push_v1:PushEnvV1",
+    "BaxterImitate/Pull-v1": "baxter_imitate.envs.pull_v1:PullEnvV1",
 }
-LATEST_IDS = {"pour": "BaxterImitate/Pour-v1", "place": "BaxterImitate/Place-v1"}
+# the newest version of every task's env, in the registry's task order
+LATEST_IDS = {task: latest_env_id(task) for task in TASKS}
 
 __all__ = [
     "ENVS",
@@ -30,9 +40,13 @@ __all__ = [
     "MAX_EPISODE_STEPS",
     "BaxterImitateEnv",
     "PlaceEnv",
+    "PickEnvV1",
     "PlaceEnvV1",
     "PourEnv",
     "PourEnvV1",
+    "PullEnvV1",
+    "PushEnvV1",
+    "StackEnvV1",
     "register_envs",
 ]
 

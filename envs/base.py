@@ -1,4 +1,4 @@
-"""The Gymnasium environment shared by the Pour and Place tasks.
+"""The Gymnasium environment shared by every task.
 
 Subclasses fix the task and write its docstring (Description, Observation Space, Action
 Space, Success, Version History); all behaviour lives here and in the core modules it
@@ -19,6 +19,7 @@ from gymnasium import spaces
 
 from baxter_imitate.data.demo_cache import DemoCache
 from baxter_imitate.tasks.config import TaskConfig, sample_task_config
+from baxter_imitate.tasks.registry import TASKS, task_info
 from baxter_imitate.tasks.sim import CONTROL_HZ, DEMO_STEPS, TaskSim
 from baxter_imitate.world import robot
 from baxter_imitate.world.dynamics import LATEST_VERSION
@@ -94,7 +95,7 @@ class BaxterImitateEnv(gym.Env):
     """Third-person imitation on a simulated Baxter (see the task subclasses' docstrings).
 
     Args:
-        task: ``"pour"`` or ``"place"`` (fixed by the subclass).
+        task: one of :data:`~baxter_imitate.tasks.registry.TASKS` (fixed by the subclass).
         image_size: side of the square camera observations and of the human demo frames.
         cameras: the robot cameras to observe, from ``("head", "third_person")``.
         object_set: ``"train"`` or ``"novel"``: where reset draws its objects from.
@@ -126,8 +127,8 @@ class BaxterImitateEnv(gym.Env):
         person_set: str = "train",
     ) -> None:
         task = task or self.task
-        if task not in ("pour", "place"):
-            raise ValueError(f"task must be 'pour' or 'place', got {task!r}")
+        if task not in TASKS:
+            raise ValueError(f"task must be one of {TASKS}, got {task!r}")
         if not isinstance(image_size, int | np.integer) or not 16 <= image_size <= 1024:
             raise ValueError(f"image_size must be an integer in [16, 1024], got {image_size!r}")
         cameras = tuple(cameras)
@@ -279,3 +280,43 @@ class BaxterImitateEnv(gym.Env):
         info = self.sim.success_info()
         info["step"] = self.sim.steps
         return info
+
+
+def table_task_doc(summary: str, description: str, success: str, history: str) -> str:
+    """The docstring of a task that starts with the source on the table.
+
+    Its Observation and Action Space sections are the same for every task; ``summary``,
+    ``description``, ``success`` and ``history`` (already indented by 8 spaces) are the
+    task's own.
+    """
+    return f"""{summary}
+
+    Description:
+{description}
+        At every reset a human across the table demonstrates the same task with the same
+        objects: the video, recorded from the ``third_person`` camera (the robot's head
+        looking at the person), is ``info["human_demo"]`` (200 frames), performed at the
+        person's own, randomly varied pace. The objects, their places and the person are
+        drawn from the env's seeded generator; ``object_set="novel"`` draws shapes and
+        colours the ``"train"`` set never uses, ``person_set="novel"`` a person the
+        ``"train"`` set never draws.
+
+    Observation Space:
+        ``{{"pixels": {{camera: uint8[H, W, 3]}}, "agent_pos": float32[16]}}``: the head
+        image (``image_size`` square, 128 by default) and the 14 arm joint angles followed
+        by the left and right gripper openings in [0, 1] (0 closed), as in ``Pour-v1``.
+
+    Action Space:
+        ``float32[16]``: absolute targets for the 14 arm joints (radians) and the left and
+        right gripper commands in [0, 1] (0 closes), at 10 Hz, Baxter's joint speed limits
+        enforced, exactly as in ``Pour-v1``. 200 steps (``max_episode_steps``) are 20 s.
+        Baxter starts at its neutral pose with both grippers open.
+
+    Success:
+{success}
+        Thresholds: :mod:`baxter_imitate.tasks.success`. Reward: ``float(is_success)``;
+        no termination.
+
+    Version History:
+{history}
+    """

@@ -39,7 +39,9 @@ def test_every_env_is_registered_with_a_step_limit():
         spec = gym.spec(env_id)
         assert spec.max_episode_steps == 200
     assert set(ENV_IDS) == set(ENVS)
-    assert set(ENVS) == {f"BaxterImitate/{t}-v{v}" for t in ("Pour", "Place") for v in (0, 1)}
+    old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
+    assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in
+                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull")}  # fmt: skip
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -207,6 +209,13 @@ def test_docstring_sections_and_thresholds(env_id):
     ):
         assert section in cls.__doc__, section
     cm = {int(m) for m in re.findall(r"within (\d+) cm", cls.__doc__)}
-    assert cm == {round(success.REACH_RADIUS * 100)} == {round(success.DROP_RADIUS * 100)}
+    thresholds = {success.REACH_RADIUS, success.DROP_RADIUS, success.GOAL_RADIUS}
+    assert thresholds == {0.05}
+    if "Pick" in env_id:
+        assert cm == set() and f"{round(success.LIFT_HEIGHT * 100)} cm above" in cls.__doc__
+    elif "Stack" in env_id:
+        assert cm == {5, round(success.STACK_TOLERANCE * 100)}
+    else:
+        assert cm == {5}
     if "Pour" in env_id:
         assert f"{round(np.rad2deg(success.POUR_ANGLE))} degrees" in cls.__doc__

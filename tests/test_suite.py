@@ -55,7 +55,7 @@ def test_newest_version_and_errors():
     with pytest.raises(ValueError, match="registered versions"):
         suite.env_id("pour", 99)
     with pytest.raises(ValueError, match="task must be"):
-        suite.load("stack")
+        suite.load("stir")
 
 
 def test_specs_match_gym_spaces():

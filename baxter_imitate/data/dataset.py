@@ -134,6 +134,7 @@ import numpy as np
 
 from baxter_imitate import arguments, parallel
 from baxter_imitate.parallel import Backend
+from baxter_imitate.tasks.registry import TASKS, latest_env_id, task_info
 
 FORMAT_VERSION = 2
 N_STEPS = 200  # = baxter_imitate.tasks.sim.DEMO_STEPS; literal so reading a file loads no simulator
@@ -145,7 +146,7 @@ SPLIT_KEYS = {"train": 0, "val": 1, "test": 2}
 DEFAULT_COUNTS = {"train": 230, "val": 29, "test": 30}
 SPLIT_OBJECT_SETS = {"train": "train", "val": "train", "test": "novel"}
 ENV_VERSION = 1  # the environment version the demos are played in
-ENV_IDS = {"pour": "BaxterImitate/Pour-v1", "place": "BaxterImitate/Place-v1"}
+ENV_IDS = {task: latest_env_id(task) for task in TASKS}
 MAX_ATTEMPTS = 20
 MAX_ACTION_NOISE = 20.0  # degrees: beyond it the arm leaves the workspace, not the path
 NOISE_CORRELATION_S = 1.0
@@ -433,7 +434,7 @@ def _robot_demo(
         sim.step(row, observer=record, observe_every=every)
     info = _flags(sim.success_info())
     if not noisy and not info.get("is_success"):
-        failed = [k for k in ("reached", "poured", "dropped") if k in info and not info[k]]
+        failed = [k for k in task_info(config.task).flags if k in info and not info[k]]
         raise _AttemptError("robot " + ("not " + "/".join(failed) if failed else "failed"))
     return {
         "frames": np.stack(frames),

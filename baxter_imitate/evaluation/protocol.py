@@ -37,8 +37,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from baxter_imitate.tasks.registry import TASKS
+
 PROTOCOL_VERSION = 0
-TASK_KEY = {"pour": 0, "place": 1}
+TASK_KEY = {task: key for key, task in enumerate(TASKS)}  # pour 0, place 1, pick 2, ...
 SET_KEY = {"train": 0, "novel": 1}
 SPLIT_KEY = {"test": 0, "val": 1}
 PERSON_KEY = {"train": 0, "novel": 1}
@@ -64,7 +66,7 @@ def episode_seeds(
     """The protocol's episode seeds of one group (its first ``episodes``; all for ``None``).
 
     Args:
-        task: ``"pour"`` or ``"place"``.
+        task: one of :data:`~baxter_imitate.tasks.registry.TASKS`.
         object_set: ``"train"`` or ``"novel"`` objects.
         episodes: how many of the group's seeds, from its first.
         version: the protocol version (0).

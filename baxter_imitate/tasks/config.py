@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from baxter_imitate.tasks.registry import TASKS, task_info
 from baxter_imitate.world import props, workspace
 from baxter_imitate.world.human import HumanAppearance, check_person_set, sample_appearance
 
-TASKS = ("pour", "place")
 ARMS = ("left", "right")
 ACTORS = ("robot", "human")
 CONFIG_FORMAT = 1
@@ -44,21 +44,28 @@ class TaskConfig:
     """One episode's world.
 
     Attributes:
-        task: ``"pour"`` (beads from the held cup into the target cup) or ``"place"``
-            (the held object into the target box).
+        task: one of :data:`~baxter_imitate.tasks.registry.TASKS`, e.g. ``"pour"`` (beads
+            from the held cup into the target cup) or ``"place"`` (the held object into the
+            target box).
         object_set: the object set the props were drawn from (``"train"`` or ``"novel"``).
         arm: the robot arm that holds the source object and acts (``"left"``/``"right"``).
-        source: the held object: a :class:`~baxter_imitate.world.props.CupSpec` (pour) or a
-            :class:`~baxter_imitate.world.props.PlaceObjectSpec` (place).
+        source: the object the hand moves, of the task's source kind: a
+            :class:`~baxter_imitate.world.props.CupSpec` (pour) or a
+            :class:`~baxter_imitate.world.props.PlaceObjectSpec` (the others).
         source_xy: where the source object starts on the table (world x, y in metres).
-        target: the target cup (pour) or box (place).
-        target_xy: the target's centre on the table (world x, y in metres).
+        target: the target of the task's target kind (a cup, a box, an object to stack
+            on, a goal mark), or ``None`` for a task without one (pick).
+        target_xy: the target's centre on the table (world x, y in metres); ``None``
+            without a target.
         target_yaw: the target's rotation about the vertical (radians).
         beads: the beads that start in the source cup (pour only, else ``None``).
         human: the demonstrator's appearance.
         actor: who performs the task in the composed scene (``"robot"`` or ``"human"``).
         person_set: the person set ``human`` was drawn from (``"train"`` or ``"novel"``,
             :data:`~baxter_imitate.world.human.PERSON_SETS`).
+        source_yaw: the source's rotation about the vertical where it rests on the table
+            (radians; tasks that start with it on the table, 0 for those that start holding
+            it upright).
 
     """
 
@@ -67,38 +74,37 @@ class TaskConfig:
     arm: str
     source: props.CupSpec | props.PlaceObjectSpec
     source_xy: tuple[float, float]
-    target: props.CupSpec | props.BoxSpec
-    target_xy: tuple[float, float]
+    target: props.CupSpec | props.BoxSpec | props.PlaceObjectSpec | props.MarkerSpec | None
+    target_xy: tuple[float, float] | None
     target_yaw: float
     beads: props.BeadSpec | None
     human: HumanAppearance
     actor: str = "robot"
     person_set: str = "train"
+    source_yaw: float = 0.0
 
     def __post_init__(self) -> None:
         _check_choice("task", self.task, TASKS)
         _check_choice("arm", self.arm, ARMS)
         _check_choice("actor", self.actor, ACTORS)
         check_person_set(self.person_set)
+        info = task_info(self.task)
         object.__setattr__(self, "source_xy", _xy("source_xy", self.source_xy))
-        object.__setattr__(self, "target_xy", _xy("target_xy", self.target_xy))
         object.__setattr__(self, "target_yaw", float(self.target_yaw))
-        if self.task == "pour":
-            if not isinstance(self.source, props.CupSpec):
-                raise ValueError(f"pour needs a CupSpec source, got {type(self.source).__name__}")
-            if not isinstance(self.target, props.CupSpec):
-                raise ValueError(f"pour needs a CupSpec target, got {type(self.target).__name__}")
-            if self.beads is None:
-                raise ValueError("pour needs beads (a BeadSpec), got None")
+        object.__setattr__(self, "source_yaw", float(self.source_yaw))
+        if info.start == "held" and self.source_yaw != 0.0:
+            raise ValueError(f"{self.task} starts with the source held upright; source_yaw is 0")
+        _check_kind(self.task, "source", self.source, info.source)
+        _check_kind(self.task, "target", self.target, info.target)
+        if info.target is None:
+            if self.target_xy is not None:
+                raise ValueError(f"{self.task} has no target; set target_xy=None")
         else:
-            if not isinstance(self.source, props.PlaceObjectSpec):
-                raise ValueError(
-                    f"place needs a PlaceObjectSpec source, got {type(self.source).__name__}"
-                )
-            if not isinstance(self.target, props.BoxSpec):
-                raise ValueError(f"place needs a BoxSpec target, got {type(self.target).__name__}")
-            if self.beads is not None:
-                raise ValueError("place takes no beads; set beads=None")
+            object.__setattr__(self, "target_xy", _xy("target_xy", self.target_xy))
+        if info.beads and self.beads is None:
+            raise ValueError(f"{self.task} needs beads (a BeadSpec), got None")
+        if not info.beads and self.beads is not None:
+            raise ValueError(f"{self.task} takes no beads; set beads=None")
 
     def with_actor(self, actor: str) -> TaskConfig:
         """The same world with the robot or the human acting."""
@@ -107,10 +113,10 @@ class TaskConfig:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict; :meth:`from_dict` inverts it exactly.
 
-        ``person_set`` is written only when it is not ``"train"``, so a train
-        configuration's JSON is, byte for byte, what versions without person sets wrote
-        (demo cache keys, datasets and result files made before stay valid), and a JSON
-        without the field is a train configuration.
+        ``person_set`` is written only when it is not ``"train"``, and ``source_yaw`` only
+        for the tasks that start with the source on the table, so a pour or place train
+        configuration's JSON is, byte for byte, what versions without them wrote (demo
+        cache keys, datasets and result files made before stay valid).
         """
         d = {
             "format": CONFIG_FORMAT,
@@ -119,8 +125,8 @@ class TaskConfig:
             "arm": self.arm,
             "source": self.source.to_dict(),
             "source_xy": list(self.source_xy),
-            "target": self.target.to_dict(),
-            "target_xy": list(self.target_xy),
+            "target": None if self.target is None else self.target.to_dict(),
+            "target_xy": None if self.target_xy is None else list(self.target_xy),
             "target_yaw": self.target_yaw,
             "beads": None if self.beads is None else self.beads.to_dict(),
             "human": self.human.to_dict(),
@@ -128,6 +134,8 @@ class TaskConfig:
         }
         if self.person_set != "train":
             d["person_set"] = self.person_set
+        if task_info(self.task).start == "table":
+            d["source_yaw"] = self.source_yaw
         return d
 
     @classmethod
@@ -149,21 +157,22 @@ class TaskConfig:
         try:
             task = d["task"]
             _check_choice("task", task, TASKS)
-            source_cls = props.CupSpec if task == "pour" else props.PlaceObjectSpec
-            target_cls = props.CupSpec if task == "pour" else props.BoxSpec
+            info = task_info(task)
+            target_cls = SPEC_CLASSES.get(info.target)
             return cls(
                 task=task,
                 object_set=d["object_set"],
                 arm=d["arm"],
-                source=source_cls.from_dict(d["source"]),
+                source=SPEC_CLASSES[info.source].from_dict(d["source"]),
                 source_xy=tuple(d["source_xy"]),
-                target=target_cls.from_dict(d["target"]),
-                target_xy=tuple(d["target_xy"]),
+                target=None if d["target"] is None else target_cls.from_dict(d["target"]),
+                target_xy=None if d["target_xy"] is None else tuple(d["target_xy"]),
                 target_yaw=d["target_yaw"],
                 beads=None if d["beads"] is None else props.BeadSpec.from_dict(d["beads"]),
                 human=HumanAppearance.from_dict(d["human"]),
                 actor=d.get("actor", "robot"),
                 person_set=d.get("person_set", "train"),
+                source_yaw=d.get("source_yaw", 0.0),
             )
         except KeyError as err:
             raise ValueError(f"task configuration is missing the field {err.args[0]!r}") from err
@@ -182,6 +191,25 @@ class TaskConfig:
         return cls.from_dict(data)
 
 
+# the spec class of each prop kind of :mod:`baxter_imitate.tasks.registry`
+SPEC_CLASSES = {
+    "cup": props.CupSpec,
+    "box": props.BoxSpec,
+    "place_object": props.PlaceObjectSpec,
+    "marker": props.MarkerSpec,
+}
+
+
+def _check_kind(task: str, role: str, spec, kind: str | None) -> None:
+    if kind is None:
+        if spec is not None:
+            raise ValueError(f"{task} has no {role}; set {role}=None")
+        return
+    want = SPEC_CLASSES[kind]
+    if not isinstance(spec, want):
+        raise ValueError(f"{task} needs a {want.__name__} {role}, got {type(spec).__name__}")
+
+
 def _distance_to_segment(point, a, b) -> float:
     point, a, b = (np.asarray(v, float) for v in (point, a, b))
     ab = b - a
@@ -197,6 +225,9 @@ def sample_task_config(
     person_set: str = "train",
 ) -> TaskConfig:
     """Draw a task configuration: props from ``object_set``, poses within the workspace.
+
+    Pour and place (the tasks that start held) are drawn as below; the tasks that start
+    with the source on the table by :func:`_sample_table_config`.
 
     The demonstrator's appearance comes from ``person_set``
     (:func:`~baxter_imitate.world.human.sample_appearance`); both person sets make the same
@@ -218,6 +249,8 @@ def sample_task_config(
     _check_choice("task", task, TASKS)
     check_person_set(person_set)  # before any draw
     objects = props.load_object_set(object_set)
+    if task_info(task).start == "table":
+        return _sample_table_config(task, rng, objects, max_tries, person_set)
     if task == "pour":
         source = objects.sample_cup(rng)
         target = objects.sample_cup(rng)
@@ -254,5 +287,85 @@ def sample_task_config(
             )
     raise RuntimeError(
         f"could not place a {task} scene without overlaps in {max_tries} draws; "
+        "the workspace regions are too small for the object sizes"
+    )
+
+
+TABLE_YAW = 0.5  # rad: objects on the table stand at most this far from square to the robot
+SIDE_BAND = 0.02  # m: objects' centres keep out of |y| < this, so the acting arm is clear
+# push and pull move the object along x (away from / toward the robot) by this much (m)
+MOVE_DISTANCE = (0.12, 0.14)
+MOVE_SOURCE_X = {"push": (0.58, 0.66), "pull": (0.72, 0.80)}
+# where objects stand in the tasks that start with them on the table: the near part of
+# OBJECT_REGION, which Baxter reaches with a gripper pointing down
+TABLE_REGION = workspace.Region(x_min=0.58, x_max=0.80, y_min=-0.34, y_max=0.34)
+
+
+def _sample_table_config(
+    task: str, rng: np.random.Generator, objects: props.ObjectSet, max_tries: int, person_set: str
+) -> TaskConfig:
+    """Draw a configuration of a task that starts with the source on the table.
+
+    The draws, in order: the source object (of the task's shapes,
+    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`), the target (an object to
+    stack on, or a goal mark), the person, then placements until one fits. The source's
+    centre lies in :data:`TABLE_REGION`, outside the :data:`SIDE_BAND` about the midline,
+    and the acting arm is the one on its side. Stack: the target on the same side, its
+    footprint clear of the source's by
+    :data:`~baxter_imitate.world.workspace.OBJECT_CLEARANCE`. Push and pull: the source in
+    the near (push) or far (pull) band of :data:`MOVE_SOURCE_X`, the mark
+    :data:`MOVE_DISTANCE` further from (push) or nearer to (pull) the robot, straight
+    along x. Yaws are uniform within :data:`TABLE_YAW`.
+    """
+    info = task_info(task)
+    source = objects.sample_place_object(rng, objects.shapes_for(task, "source"))
+    target = None
+    if info.target == "place_object":
+        target = objects.sample_place_object(rng, objects.shapes_for(task, "target"))
+    elif info.target == "marker":
+        target = objects.sample_marker(rng)
+    human = sample_appearance(rng, person_set)
+    region = TABLE_REGION
+    for _ in range(max_tries):
+        source_yaw = float(rng.uniform(-TABLE_YAW, TABLE_YAW))
+        target_yaw = float(rng.uniform(-TABLE_YAW, TABLE_YAW)) if target is not None else 0.0
+        if task in MOVE_SOURCE_X:
+            x = rng.uniform(*MOVE_SOURCE_X[task])
+            y = rng.uniform(region.y_min, region.y_max)
+            shift = float(rng.uniform(*MOVE_DISTANCE)) * (1.0 if task == "push" else -1.0)
+            source_xy, target_xy = np.array([x, y]), np.array([x + shift, y])
+        else:
+            source_xy = region.sample(rng)
+            target_xy = None
+        if abs(source_xy[1]) < SIDE_BAND:
+            continue
+        arm = "left" if source_xy[1] > 0 else "right"
+        if info.target == "place_object":
+            target_xy = region.sample(rng)
+            if (target_xy[1] > 0) != (arm == "left") or abs(target_xy[1]) < SIDE_BAND:
+                continue
+            gap = np.linalg.norm(source_xy - target_xy) - props.footprint_radius(
+                source
+            ) - props.footprint_radius(target)
+            if gap < workspace.OBJECT_CLEARANCE:
+                continue
+        if target_xy is not None and not region.contains(target_xy):
+            continue
+        return TaskConfig(
+            task=task,
+            object_set=objects.name,
+            arm=arm,
+            source=source,
+            source_xy=tuple(float(v) for v in source_xy),
+            target=target,
+            target_xy=None if target_xy is None else tuple(float(v) for v in target_xy),
+            target_yaw=target_yaw,
+            beads=None,
+            human=human,
+            person_set=person_set,
+            source_yaw=source_yaw,
+        )
+    raise RuntimeError(
+        f"could not place a {task} scene in {max_tries} draws; "
         "the workspace regions are too small for the object sizes"
     )

@@ -7,10 +7,17 @@ axis (+z) points along the hand frame's +x. The hand frames: Baxter's ``<arm>_gr
 (z = approach, fingers along y) and the human's ``human_<side>_hand`` site (z out of the
 palm, x toward the thumb). :data:`PROP_IN_HAND` is that fixed rotation.
 
-At the start of an episode the source object is in the acting hand just above its place on
-the table: :func:`initial_state` poses the acting arm (robot) or the person (human) by
-inverse kinematics, moves the source object and its beads rigidly into the grasp, closes
-the gripper (or switches on the human's weld) and lets the physics settle.
+At the start of a pour or place episode the source object is in the acting hand just
+above its place on the table: :func:`initial_state` poses the acting arm (robot) or the
+person (human) by inverse kinematics, moves the source object and its beads rigidly into
+the grasp, closes the gripper (or switches on the human's weld) and lets the physics
+settle. The tasks that start with the source on the table (pick, stack, push, pull) start
+from Baxter's neutral pose with both grippers open, and the person at rest, arms hanging.
+
+Baxter grasps an object on the table from above (:data:`TOP_GRASP_IN_HAND`: approach
+straight down, the jaws across the object's y axis), since a side grasp at table height
+would put the gripper's base, 4 cm below its approach axis, into the table; the person
+keeps the thumb-up side grasp. Both hold the object at :func:`table_grasp_offset`.
 """
 
 from __future__ import annotations
@@ -18,11 +25,20 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.world import human, kinematics, props, robot
 from baxter_imitate.world.scene import HUMAN_PREFIX, Scene
 
 # Columns: the prop's x, y, z axes in the hand frame (approach z; prop axis along hand x).
 PROP_IN_HAND = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+# Columns: the prop's x, y, z axes in Baxter's hand frame for a grasp from above: the
+# approach (hand z) points down the prop's -z, the jaws (hand y) close along the prop's y.
+TOP_GRASP_IN_HAND = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+# the same grasp with the hand turned half a turn about its approach (the jaws are symmetric)
+TOP_GRASP_TURNED = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+# m: the lowest grasp point above an object's underside, so that the finger pads (2 cm
+# below the grip site) stay clear of the table top
+TOP_GRASP_MIN_HEIGHT = 0.025
 SETTLE_TIME = 0.3  # seconds of physics after placing the grasp, so contacts and beads settle
 ROBOT_APPROACH_YAW = 0.0  # the robot's hand points straight ahead (+x) at the start
 GRIP_SQUEEZE = 0.004  # m: fingers start this much inside the object's width
@@ -35,6 +51,15 @@ def grasp_offset(spec) -> np.ndarray:
     return props.place_object_grasp_offset(spec)
 
 
+def table_grasp_offset(spec: props.PlaceObjectSpec) -> np.ndarray:
+    """The grasp point of an object picked from the table, in its own frame.
+
+    The centre of the object, raised to :data:`TOP_GRASP_MIN_HEIGHT` for flat ones.
+    """
+    half = props.place_object_height(spec) / 2
+    return np.array([0.0, 0.0, max(half, TOP_GRASP_MIN_HEIGHT)])
+
+
 def grasp_width(spec) -> float:
     """The object's width across the jaw at its grasp point (metres)."""
     if isinstance(spec, props.CupSpec):
@@ -42,16 +67,24 @@ def grasp_width(spec) -> float:
     return props.place_object_grasp_width(spec)
 
 
-def hand_pose_for_object(obj_pos, obj_quat, offset) -> tuple[np.ndarray, np.ndarray]:
-    """World pose of the hand frame that holds an object at ``obj_pos, obj_quat``."""
+def hand_pose_for_object(
+    obj_pos, obj_quat, offset, in_hand: np.ndarray = PROP_IN_HAND
+) -> tuple[np.ndarray, np.ndarray]:
+    """World pose of the hand frame that holds an object at ``obj_pos, obj_quat``.
+
+    ``in_hand`` is the grasp's rotation (:data:`PROP_IN_HAND`, or
+    :data:`TOP_GRASP_IN_HAND` for Baxter's grasp from above).
+    """
     r_obj = kinematics.mat_from_quat(obj_quat)
     hand_pos = np.asarray(obj_pos, float) + r_obj @ offset
-    return hand_pos, kinematics.quat_from_mat(r_obj @ PROP_IN_HAND.T)
+    return hand_pos, kinematics.quat_from_mat(r_obj @ in_hand.T)
 
 
-def object_pose_in_hand(hand_pos, hand_quat, offset) -> tuple[np.ndarray, np.ndarray]:
+def object_pose_in_hand(
+    hand_pos, hand_quat, offset, in_hand: np.ndarray = PROP_IN_HAND
+) -> tuple[np.ndarray, np.ndarray]:
     """World pose of an object held by a hand frame at ``hand_pos, hand_quat``."""
-    r_obj = kinematics.mat_from_quat(hand_quat) @ PROP_IN_HAND
+    r_obj = kinematics.mat_from_quat(hand_quat) @ in_hand
     return np.asarray(hand_pos, float) - r_obj @ offset, kinematics.quat_from_mat(r_obj)
 
 
@@ -219,8 +252,44 @@ def human_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm]:
     return data, arm
 
 
+def robot_table_start_state(scene: Scene) -> mujoco.MjData:
+    """The start of a task with the source on the table: Baxter neutral, grippers open."""
+    model, baxter = scene.model, scene.robot
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    baxter.set_gripper_opening(data, 1.0, 1.0)
+    baxter.set_ctrl(data, robot.HOME_QPOS, np.ones(2))
+    mujoco.mj_forward(model, data)
+    _settle(scene, data)
+    return data
+
+
+def human_table_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm]:
+    """The person at rest beside a source on the table (the weld to its driver off).
+
+    Returns the state and the :class:`~baxter_imitate.world.human.HumanArm` of the hand
+    on the objects' side, warm-started at the rest pose.
+    """
+    model = scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    scene.robot.set_gripper_opening(data, 1.0, 1.0)
+    scene.robot.set_ctrl(data, robot.HOME_QPOS, np.ones(2))
+    human.set_human_qpos(model, data, human.REST_POSE, prefix=HUMAN_PREFIX)
+    arm = human.HumanArm(model, scene.human_side, prefix=HUMAN_PREFIX)
+    rest = human.pose_dict(human.REST_POSE)
+    arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
+    adr = scene.source_qpos_adr
+    data.mocap_pos[scene.driver_mocap] = data.qpos[adr : adr + 3]
+    data.mocap_quat[scene.driver_mocap] = data.qpos[adr + 3 : adr + 7]
+    mujoco.mj_forward(model, data)
+    _settle(scene, data)
+    return data, arm
+
+
 def initial_state(scene: Scene) -> mujoco.MjData:
-    """The start state of a scene: the robot or the human (per its config) holds the source."""
+    """The start state of a scene, for the robot or the human (per its config)."""
+    table = task_info(scene.config.task).start == "table"
     if scene.config.actor == "human":
-        return human_start_state(scene)[0]
-    return robot_start_state(scene)
+        return (human_table_start_state if table else human_start_state)(scene)[0]
+    return robot_table_start_state(scene) if table else robot_start_state(scene)

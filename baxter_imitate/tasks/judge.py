@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks import success
-from baxter_imitate.world import props
+from baxter_imitate.tasks.registry import task_info
+from baxter_imitate.world import props, workspace
 from baxter_imitate.world.scene import SOURCE, Scene
 
 
@@ -35,24 +36,80 @@ class SuccessJudge:
         config = scene.config
         self.scene = scene
         self.task = config.task
+        self.info_keys = task_info(config.task)
         self.released = released
-        self.target_pos = data.xpos[scene.target_body].copy()
-        self.target_quat = data.xquat[scene.target_body].copy()
+        has_target = scene.target_body >= 0
+        self.target_pos = data.xpos[scene.target_body].copy() if has_target else None
+        self.target_quat = data.xquat[scene.target_body].copy() if has_target else None
         if self.task == "pour":
             site = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_SITE, f"{SOURCE}_mouth")
             self._mouth_site = site
             self.rim_z = self.target_pos[2] + props.cup_rim_height(config.target)
-        else:
+        elif self.task == "place":
             self.rim_z = self.target_pos[2] + config.target.height
+        else:
+            self.start_center = self.source_center(data)
         self.reset()
 
     def reset(self) -> None:
         """Clear the flags (a new episode)."""
-        self.flags = success.PourFlags() if self.task == "pour" else success.PlaceFlags()
+        if self.task in ("push", "pull"):
+            self.flags = success.MoveFlags(task=self.task)
+        else:
+            self.flags = _FLAGS[self.task]()
+
+    def source_center(self, data: mujoco.MjData) -> np.ndarray:
+        """World position of a place object's centre (the grasp point of its frame)."""
+        scene = self.scene
+        rot = data.xmat[scene.source_body].reshape(3, 3)
+        offset = props.place_object_grasp_offset(scene.config.source)
+        return data.xpos[scene.source_body] + rot @ offset
+
+    def _source_speed(self, data: mujoco.MjData) -> float:
+        dof = self.scene.model.body_dofadr[self.scene.source_body]
+        return float(np.linalg.norm(data.qvel[dof : dof + 3]))
+
+    def _update_table_task(self, data: mujoco.MjData) -> None:
+        """The flags of the tasks that start with the source on the table."""
+        scene, config = self.scene, self.scene.config
+        center = self.source_center(data)
+        underside = float(center[2]) - props.place_object_height(config.source) / 2
+        released = self.released(data)
+        table_z = workspace.TABLE_TOP_Z
+        if self.task == "pick":
+            self.flags = success.update_pick(self.flags, underside, not released, table_z)
+        elif self.task == "stack":
+            rot = data.xmat[scene.target_body].reshape(3, 3)
+            top = data.xpos[scene.target_body] + rot @ np.array(
+                [0.0, 0.0, props.place_object_height(config.target)]
+            )
+            self.flags = success.update_stack(
+                self.flags,
+                center,
+                underside,
+                self._source_speed(data),
+                released,
+                top,
+                success.tilt_angle(rot[:, 2]),
+            )
+        else:
+            self.flags = success.update_move(
+                self.flags,
+                center,
+                self.start_center,
+                underside,
+                self._source_speed(data),
+                released,
+                self.target_pos[:2],
+                table_z,
+            )
 
     def update(self, data: mujoco.MjData) -> None:
         """Advance the flags by the state in ``data``."""
         scene, config = self.scene, self.scene.config
+        if self.task not in ("pour", "place"):
+            self._update_table_task(data)
+            return
         rot = data.xmat[scene.source_body].reshape(3, 3)
         if self.task == "pour":
             self.flags = success.update_pour(
@@ -96,6 +153,11 @@ class SuccessJudge:
         (``closest_m``, ``tilt_offset_m`` / ``release_offset_m``).
         """
         flags = self.flags
+        if self.task not in ("pour", "place"):
+            info = {name: bool(getattr(flags, name)) for name in self.info_keys.flags}
+            info["is_success"] = flags.is_success
+            info.update(flags.measures())
+            return info
         info = {"reached": flags.reached, "is_success": flags.is_success}
         if self.task == "pour":
             info["poured"] = flags.poured
@@ -104,3 +166,11 @@ class SuccessJudge:
             info["dropped"] = flags.dropped
         info.update(flags.measures())
         return info
+
+
+_FLAGS = {
+    "pour": success.PourFlags,
+    "place": success.PlaceFlags,
+    "pick": success.PickFlags,
+    "stack": success.StackFlags,
+}

@@ -35,6 +35,33 @@ Two continuous measures go with the flags, so that a near miss is told from a wi
 * ``release_offset_m``, place: the object centre's horizontal distance from the box's
   centre at the first step it was out of the hand after having been held; ``None`` if it
   never was.
+
+Pick (the *source* object rests on the table; the arm starts at its neutral pose):
+
+* ``grasped``: latched once the object has been in the hand (touching the acting gripper's
+  fingers, or in the person's grip) with its underside off the table.
+* ``lifted``: latched once, in the hand, its underside has been :data:`LIFT_HEIGHT` (10 cm)
+  above the table top. ``is_success = lifted``. ``lift_m``: the highest the underside
+  has been above the table top while in the hand (``None`` until grasped).
+
+Stack (the source onto the *target* object, both on the table):
+
+* ``reached``: latched once the source's centre has been within 5 cm, horizontally, of
+  the target's centre while the source's underside was above the target's top.
+* ``stacked``: latched once the source, released, has come to rest with its underside
+  within :data:`STACK_TOLERANCE` of the target's top face and its centre within 5 cm of
+  the target's, horizontally, while the target stands (tilted less than
+  :data:`UPRIGHT_TILT`). ``is_success = stacked``. ``closest_m`` and ``release_offset_m``
+  as for place, to the target's centre.
+
+Push and pull (the source over the table onto a goal *mark*):
+
+* ``moved``: latched once the object's centre has moved :data:`MOVED_DISTANCE` from its
+  start, horizontally.
+* ``at_goal``: latched once the object, released and at rest on the table (its underside
+  within :data:`ON_TABLE_TOLERANCE` of the table top), has its centre within 5 cm,
+  horizontally, of the mark's centre. ``is_success = at_goal``. ``closest_m``: the least
+  horizontal distance from the object's centre to the mark's at any step.
 """
 
 from __future__ import annotations
@@ -49,6 +76,12 @@ DROP_RADIUS = 0.05  # metres, horizontal, object centre to box centre
 POUR_ANGLE = np.deg2rad(90.0)  # tilt of the held cup's axis from upright
 BEAD_REST_SPEED = 0.1  # m/s: slower beads count as resting
 OBJECT_REST_SPEED = 0.02  # m/s: a dropped object slower than this has come to rest
+LIFT_HEIGHT = 0.10  # m: a picked object's underside above the table top
+STACK_TOLERANCE = 0.01  # m: a stacked object's underside to the target's top face
+UPRIGHT_TILT = np.deg2rad(15.0)  # a target tilted more than this has been knocked over
+MOVED_DISTANCE = 0.02  # m: an object this far from its start has been moved
+ON_TABLE_TOLERANCE = 0.01  # m: an object's underside this near the table top rests on it
+GOAL_RADIUS = 0.05  # m, horizontal: the object's centre to the goal mark's centre
 
 
 def horizontal_distance(a, b) -> float:
@@ -80,7 +113,14 @@ def object_over_box(object_pos, box_center_xy, box_rim_z: float) -> bool:
 
 
 # each task's continuous measures, as ``info`` names them: ``<field>_m`` is its flags' field
-MEASURES = {"pour": ("closest_m", "tilt_offset_m"), "place": ("closest_m", "release_offset_m")}
+MEASURES = {
+    "pour": ("closest_m", "tilt_offset_m"),
+    "place": ("closest_m", "release_offset_m"),
+    "pick": ("lift_m",),
+    "stack": ("closest_m", "release_offset_m"),
+    "push": ("closest_m",),
+    "pull": ("closest_m",),
+}
 
 
 def _measures(flags, task: str) -> dict:
@@ -129,6 +169,63 @@ class PlaceFlags:
     def measures(self) -> dict:
         """``closest_m`` and ``release_offset_m`` (``None`` where not yet measured)."""
         return _measures(self, "place")
+
+
+@dataclasses.dataclass(frozen=True)
+class PickFlags:
+    """Latched picking progress, and the lift measure (see the module docstring)."""
+
+    grasped: bool = False
+    lifted: bool = False
+    lift: float | None = None  # metres: the highest underside above the table, in hand
+
+    @property
+    def is_success(self) -> bool:
+        """The object was lifted 10 cm off the table in the hand."""
+        return self.lifted
+
+    def measures(self) -> dict:
+        """``lift_m`` (``None`` until grasped)."""
+        return _measures(self, "pick")
+
+
+@dataclasses.dataclass(frozen=True)
+class StackFlags:
+    """Latched stacking progress, and the continuous measures (see the module docstring)."""
+
+    reached: bool = False
+    stacked: bool = False
+    closest: float = math.inf
+    held: bool = False
+    release_offset: float | None = None
+
+    @property
+    def is_success(self) -> bool:
+        """The object was left at rest on top of the standing target."""
+        return self.stacked
+
+    def measures(self) -> dict:
+        """``closest_m`` and ``release_offset_m`` (``None`` where not yet measured)."""
+        return _measures(self, "stack")
+
+
+@dataclasses.dataclass(frozen=True)
+class MoveFlags:
+    """Latched push or pull progress, and the closest approach (see the module docstring)."""
+
+    task: str = "push"
+    moved: bool = False
+    at_goal: bool = False
+    closest: float = math.inf
+
+    @property
+    def is_success(self) -> bool:
+        """The object rests on the table within 5 cm of the mark."""
+        return self.at_goal
+
+    def measures(self) -> dict:
+        """``closest_m``."""
+        return _measures(self, self.task)
 
 
 def update_pour(
@@ -190,6 +287,105 @@ def update_place(
         closest=min(flags.closest, distance) if float(object_pos[2]) > box_rim_z else flags.closest,
         held=bool(flags.held or not released),
         release_offset=distance if let_go else flags.release_offset,
+    )
+
+
+def update_pick(flags: PickFlags, underside_z: float, held: bool, table_z: float) -> PickFlags:
+    """Advance the picking flags by one observed state.
+
+    Args:
+        flags: the flags so far.
+        underside_z: world height of the object's underside.
+        held: whether it is in the acting hand.
+        table_z: world height of the table top.
+
+    """
+    height = float(underside_z) - table_z
+    grasped = held and height > ON_TABLE_TOLERANCE
+    lift = flags.lift
+    if held and (flags.grasped or grasped):
+        lift = height if lift is None else max(lift, height)
+    return PickFlags(
+        grasped=bool(flags.grasped or grasped),
+        lifted=bool(flags.lifted or (held and height >= LIFT_HEIGHT)),
+        lift=lift,
+    )
+
+
+def update_stack(
+    flags: StackFlags,
+    object_pos,
+    underside_z: float,
+    object_speed: float,
+    released: bool,
+    target_top,
+    target_tilt: float,
+) -> StackFlags:
+    """Advance the stacking flags by one observed state.
+
+    Args:
+        flags: the flags so far.
+        object_pos: world position of the source's centre.
+        underside_z: world height of its underside.
+        object_speed: its linear speed (m/s).
+        released: whether it is out of the acting hand.
+        target_top: world position of the centre of the target's top face.
+        target_tilt: the target's tilt from upright (radians).
+
+    """
+    distance = horizontal_distance(object_pos, target_top)
+    above = float(underside_z) > float(target_top[2])
+    on_top = (
+        released
+        and object_speed < OBJECT_REST_SPEED
+        and abs(float(underside_z) - float(target_top[2])) <= STACK_TOLERANCE
+        and distance <= REACH_RADIUS
+        and target_tilt < UPRIGHT_TILT
+    )
+    let_go = released and flags.held and flags.release_offset is None
+    return StackFlags(
+        reached=bool(flags.reached or (above and distance <= REACH_RADIUS)),
+        stacked=bool(flags.stacked or on_top),
+        closest=min(flags.closest, distance) if above else flags.closest,
+        held=bool(flags.held or not released),
+        release_offset=distance if let_go else flags.release_offset,
+    )
+
+
+def update_move(
+    flags: MoveFlags,
+    object_pos,
+    start_pos,
+    underside_z: float,
+    object_speed: float,
+    released: bool,
+    goal_xy,
+    table_z: float,
+) -> MoveFlags:
+    """Advance the push or pull flags by one observed state.
+
+    Args:
+        flags: the flags so far.
+        object_pos: world position of the object's centre.
+        start_pos: its centre at the start of the episode.
+        underside_z: world height of its underside.
+        object_speed: its linear speed (m/s).
+        released: whether it is out of the acting hand.
+        goal_xy: (x, y) of the goal mark's centre.
+        table_z: world height of the table top.
+
+    """
+    distance = horizontal_distance(object_pos, goal_xy)
+    resting = (
+        released
+        and object_speed < OBJECT_REST_SPEED
+        and abs(float(underside_z) - table_z) <= ON_TABLE_TOLERANCE
+    )
+    return MoveFlags(
+        task=flags.task,
+        moved=bool(flags.moved or horizontal_distance(object_pos, start_pos) >= MOVED_DISTANCE),
+        at_goal=bool(flags.at_goal or (resting and distance <= GOAL_RADIUS)),
+        closest=min(flags.closest, distance),
     )
 
 

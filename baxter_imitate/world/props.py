@@ -1,13 +1,16 @@
 """Procedural props for the pouring and placing tasks, built with :class:`mujoco.MjSpec`.
 
-Four kinds of prop, each described by a frozen, validated, JSON round-trippable spec:
+Five kinds of prop, each described by a frozen, validated, JSON round-trippable spec:
 
 * :class:`CupSpec`: a hollow cup (one floor plus flat wall boxes) that holds beads;
   shapes ``straight``, ``tapered``, ``mug`` (straight with a handle), ``square``, ``hex``.
 * :class:`BeadSpec`: the pouring "liquid", free spheres placed on a lattice inside a cup.
 * :class:`BoxSpec`: an open-top box (floor plus four walls) that objects are placed into.
 * :class:`PlaceObjectSpec`: a small object a parallel gripper (jaw 0.04-0.11 m) can hold;
-  shapes ``block``, ``can``, ``ball``, ``toy_star``, ``toy_l``.
+  shapes ``block``, ``can``, ``ball``, ``toy_star``, ``toy_l``, and the broad, flat
+  ``slab`` and ``disc`` that the novel set stacks onto.
+* :class:`MarkerSpec`: a flat disc on the table, visual only, that marks where an object
+  is to be pushed or pulled (its radius is the 5 cm success radius).
 
 Frames. Every prop's body frame has its origin at the centre of the prop's underside and
 +z along its axis, pointing up out of the opening when the prop stands upright, so a prop
@@ -53,7 +56,7 @@ from baxter_imitate.world import collision
 from baxter_imitate.world.paths import asset_path
 
 CUP_SHAPES = ("straight", "tapered", "mug", "square", "hex")
-PLACE_OBJECT_SHAPES = ("block", "can", "ball", "toy_star", "toy_l")
+PLACE_OBJECT_SHAPES = ("block", "can", "ball", "toy_star", "toy_l", "slab", "disc")
 
 # Cup construction.
 TAPER_RATIO = 0.75  # bottom outer radius / rim outer radius of a tapered cup
@@ -304,6 +307,31 @@ class PlaceObjectSpec(_Spec):
         _check_str(c, "color_name", self.color_name)
 
 
+@dataclass(frozen=True)
+class MarkerSpec(_Spec):
+    """A goal mark on the table: a thin disc that nothing collides with.
+
+    Args:
+        radius: disc radius, 0.03-0.08 m (the catalogs use the 5 cm success radius).
+        rgba: colour, 4 numbers in [0, 1].
+        color_name: the palette name of ``rgba``, for metadata only.
+
+    """
+
+    radius: float
+    rgba: tuple[float, float, float, float]
+    color_name: str = ""
+
+    def __post_init__(self) -> None:
+        c = "MarkerSpec"
+        _set(self, "radius", _check_number(c, "radius", self.radius, 0.03, 0.08, " m"))
+        _set(self, "rgba", _check_rgba(c, self.rgba))
+        _check_str(c, "color_name", self.color_name)
+
+
+MARKER_THICKNESS = 0.002  # m: drawn just above the table top
+
+
 # ----------------------------------------------------------------------- cup geometry
 def _cup_sides(cup: CupSpec) -> int:
     return _CUP_SIDES[cup.shape]
@@ -411,11 +439,16 @@ def place_object_height(obj: PlaceObjectSpec) -> float:
     ``block``: a cube of side ``size``; ``can``: a cylinder of diameter ``size`` and height
     1.3 ``size``; ``ball``: a sphere of diameter ``size``; ``toy_star``: three crossed bars
     (tip to tip ``size``, 0.3 ``size`` wide) 0.5 ``size`` thick; ``toy_l``: an L of two
-    bars 0.3 ``size`` wide, 0.5 ``size`` thick, the long leg ``size`` along y.
+    bars 0.3 ``size`` wide, 0.5 ``size`` thick, the long leg ``size`` along y; ``slab``: a
+    square plate of side ``size``, 0.5 ``size`` thick; ``disc``: a cylinder of diameter
+    ``size``, 0.5 ``size`` thick.
     """
-    return (
-        obj.size * {"block": 1.0, "can": 1.3, "ball": 1.0, "toy_star": 0.5, "toy_l": 0.5}[obj.shape]
-    )
+    return obj.size * _HEIGHT_FACTOR[obj.shape]
+
+
+_HEIGHT_FACTOR = {
+    "block": 1.0, "can": 1.3, "ball": 1.0, "toy_star": 0.5, "toy_l": 0.5, "slab": 0.5, "disc": 0.5,
+}  # fmt: skip
 
 
 def place_object_grasp_offset(obj: PlaceObjectSpec) -> np.ndarray:
@@ -435,7 +468,7 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
     build (polygon corners, the mug's handle, the L's short leg), for any yaw.
 
     Raises:
-        TypeError: for anything but a cup, box or place-object spec.
+        TypeError: for anything but a cup, box, place-object or marker spec.
 
     """
     if isinstance(spec, CupSpec):
@@ -445,6 +478,8 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
         return corner
     if isinstance(spec, BoxSpec):
         return math.hypot(spec.size_x / 2, spec.size_y / 2)
+    if isinstance(spec, MarkerSpec):
+        return spec.radius
     if isinstance(spec, PlaceObjectSpec):
         s = spec.size
         return (
@@ -455,10 +490,13 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
                 "ball": 0.5,
                 "toy_star": math.hypot(0.5, 0.15),
                 "toy_l": math.hypot(0.75, 0.5),
+                "slab": math.sqrt(0.5),
+                "disc": 0.5,
             }[spec.shape]
         )
     raise TypeError(
-        f"footprint_radius: expected a CupSpec, BoxSpec or PlaceObjectSpec, got {spec!r}"
+        f"footprint_radius: expected a CupSpec, BoxSpec, PlaceObjectSpec or MarkerSpec, "
+        f"got {spec!r}"
     )
 
 
@@ -817,6 +855,12 @@ def add_place_object(
         parts.append(
             (g.mjGEOM_CYLINDER, [s / 2, h / 2, 0], [0, 0, h / 2], ident, math.pi * s**2 / 4 * h)
         )
+    elif obj.shape == "slab":
+        parts.append((g.mjGEOM_BOX, [s / 2, s / 2, h / 2], [0, 0, h / 2], ident, s * s * h))
+    elif obj.shape == "disc":
+        parts.append(
+            (g.mjGEOM_CYLINDER, [s / 2, h / 2, 0], [0, 0, h / 2], ident, math.pi * s**2 / 4 * h)
+        )
     elif obj.shape == "ball":
         parts.append((g.mjGEOM_SPHERE, [s / 2, 0, 0], [0, 0, h / 2], ident, math.pi / 6 * s**3))
     elif obj.shape == "toy_star":
@@ -853,6 +897,24 @@ def add_place_object(
     return body
 
 
+def add_marker(parent, marker: MarkerSpec, name: str, pos):
+    """Add a goal mark as a fixed body of ``parent``, its underside at ``pos``.
+
+    One visual cylinder ``<name>_geom`` that collides with nothing, and the site
+    ``<name>_center`` at the centre of its top face.
+    """
+    body = _new_body(parent, name, pos, (1.0, 0.0, 0.0, 0.0), free=False)
+    body.add_geom(
+        name=f"{name}_geom",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[marker.radius, MARKER_THICKNESS / 2, 0],
+        pos=[0, 0, MARKER_THICKNESS / 2],
+        **_geom_kwargs(collision.NONE, marker.rgba),
+    )
+    _add_site(body, f"{name}_center", (0, 0, MARKER_THICKNESS))
+    return body
+
+
 # -------------------------------------------------------------------------- object sets
 Rgba = tuple[float, float, float, float]
 Range = tuple[float, float]
@@ -884,11 +946,26 @@ class ObjectSet:
     bead_colors: Mapping[str, Rgba]
     bead_count: tuple[int, int]
     bead_radius: Range
+    marker_colors: Mapping[str, Rgba]
+    marker_radius: Range
+    task_shapes: Mapping[str, Mapping[str, tuple[str, ...]]] = dataclasses.field(
+        default_factory=dict
+    )
+
+    def shapes_for(self, task: str, role: str) -> tuple[str, ...]:
+        """The place-object shapes a task draws its ``role`` (``"source"``/``"target"``) from.
+
+        The catalog's ``task_shapes`` narrows a set's shapes for a task that needs a kind of
+        shape (nothing round to push, a flat top to stack on); otherwise the set's
+        ``place_objects`` shapes.
+        """
+        return tuple(self.task_shapes.get(task, {}).get(role, self.place_object_shapes))
 
     @property
     def shapes(self) -> set[str]:
-        """All shape names the set uses (cups and place objects)."""
-        return set(self.cup_shapes) | set(self.place_object_shapes)
+        """All shape names the set uses (cups, place objects and the tasks' own shapes)."""
+        own = {shape for roles in self.task_shapes.values() for v in roles.values() for shape in v}
+        return set(self.cup_shapes) | set(self.place_object_shapes) | own
 
     @property
     def colors(self) -> dict[str, Rgba]:
@@ -899,6 +976,7 @@ class ObjectSet:
             self.box_colors,
             self.place_object_colors,
             self.bead_colors,
+            self.marker_colors,
         ):
             out.update(palette)
         return out
@@ -936,9 +1014,19 @@ class ObjectSet:
             color_name=color,
         )
 
-    def sample_place_object(self, rng: np.random.Generator) -> PlaceObjectSpec:
-        """Draw an object to place: shape, colour, size, mass."""
-        shape = self.place_object_shapes[int(rng.integers(len(self.place_object_shapes)))]
+    def sample_place_object(
+        self, rng: np.random.Generator, shapes: Sequence[str] | None = None
+    ) -> PlaceObjectSpec:
+        """Draw an object to place: shape (from ``shapes``, default the set's), colour, size, mass.
+
+        Raises:
+            ValueError: if ``shapes`` is empty.
+
+        """
+        shapes = self.place_object_shapes if shapes is None else tuple(shapes)
+        if not shapes:
+            raise ValueError(f"object set {self.name!r}: no shape to draw an object from")
+        shape = shapes[int(rng.integers(len(shapes)))]
         color, rgba = self._color(rng, self.place_object_colors)
         return PlaceObjectSpec(
             shape=shape,
@@ -954,6 +1042,14 @@ class ObjectSet:
         count = int(rng.integers(self.bead_count[0], self.bead_count[1] + 1))
         return BeadSpec(
             count=count, radius=self._uniform(rng, self.bead_radius), rgba=rgba, color_name=color
+        )
+
+
+    def sample_marker(self, rng: np.random.Generator) -> MarkerSpec:
+        """Draw a goal mark: colour, radius."""
+        color, rgba = self._color(rng, self.marker_colors)
+        return MarkerSpec(
+            radius=self._uniform(rng, self.marker_radius), rgba=rgba, color_name=color
         )
 
 
@@ -988,6 +1084,15 @@ def load_object_set(name: str) -> ObjectSet:
         raise ValueError(f"unknown object set {name!r}; valid sets are {', '.join(sorted(sets))}")
     s = sets[name]
     cups, boxes, objs, beads = s["cups"], s["boxes"], s["place_objects"], s["beads"]
+    markers = s["markers"]
+    task_shapes = {
+        task: {role: tuple(shapes) for role, shapes in roles.items()}
+        for task, roles in s.get("task_shapes", {}).items()
+    }
+    for roles in task_shapes.values():
+        for shapes in roles.values():
+            for shape in shapes:
+                _check_choice("catalog task_shapes", "shapes", shape, PLACE_OBJECT_SHAPES)
     for shape in cups["shapes"]:
         _check_choice("catalog cups", "shapes", shape, CUP_SHAPES)
     for shape in objs["shapes"]:
@@ -1009,4 +1114,7 @@ def load_object_set(name: str) -> ObjectSet:
         bead_colors=_palette(beads),
         bead_count=(int(beads["count"][0]), int(beads["count"][1])),
         bead_radius=_pair(beads["radius"]),
+        marker_colors=_palette(markers),
+        marker_radius=_pair(markers["radius"]),
+        task_shapes=task_shapes,
     )

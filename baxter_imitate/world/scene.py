@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.world import collision, human, props, workspace
 from baxter_imitate.world.dynamics import Dynamics, dynamics
 from baxter_imitate.world.kinematics import look_at_quat, quat_from_yaw
@@ -178,12 +179,37 @@ def _load_asset_spec(*parts: str) -> mujoco.MjSpec:
 
 def _source_start_pos(config: TaskConfig) -> np.ndarray:
     x, y = config.source_xy
-    return np.array([x, y, workspace.TABLE_TOP_Z + SOURCE_START_LIFT])
+    lift = SOURCE_START_LIFT if task_info(config.task).start == "held" else 0.0
+    return np.array([x, y, workspace.TABLE_TOP_Z + lift])
 
 
 def _target_pos(config: TaskConfig) -> np.ndarray:
     x, y = config.target_xy
     return np.array([x, y, workspace.TABLE_TOP_Z])
+
+
+def _add_props(world, config: TaskConfig, source_pos) -> None:
+    """The source (and its beads) and the target, as the task's kinds say."""
+    info = task_info(config.task)
+    source_quat = quat_from_yaw(config.source_yaw)
+    if info.source == "cup":
+        props.add_cup(world, config.source, SOURCE, pos=source_pos, free=True)
+    else:
+        props.add_place_object(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
+    target_quat = quat_from_yaw(config.target_yaw)
+    if info.target == "cup":
+        props.add_cup(
+            world, config.target, TARGET, pos=_target_pos(config), quat=target_quat, free=False
+        )
+    elif info.target == "box":
+        props.add_box(world, config.target, TARGET, pos=_target_pos(config), quat=target_quat)
+    elif info.target == "place_object":
+        props.add_place_object(world, config.target, TARGET, pos=_target_pos(config),
+                               quat=target_quat)  # fmt: skip
+    elif info.target == "marker":
+        props.add_marker(world, config.target, TARGET, pos=_target_pos(config))
+    if info.beads:
+        props.add_beads(world, config.beads, config.source, source_pos, BEADS)
 
 
 def build_spec(config: TaskConfig, version: int | Dynamics | None = None) -> mujoco.MjSpec:
@@ -204,26 +230,7 @@ def build_spec(config: TaskConfig, version: int | Dynamics | None = None) -> muj
 
     source_pos = _source_start_pos(config)
     world = spec.worldbody
-    if config.task == "pour":
-        props.add_cup(world, config.source, SOURCE, pos=source_pos, free=True)
-        props.add_cup(
-            world,
-            config.target,
-            TARGET,
-            pos=_target_pos(config),
-            quat=quat_from_yaw(config.target_yaw),
-            free=False,
-        )
-        props.add_beads(world, config.beads, config.source, source_pos, BEADS)
-    else:
-        props.add_place_object(world, config.source, SOURCE, pos=source_pos, free=True)
-        props.add_box(
-            world,
-            config.target,
-            TARGET,
-            pos=_target_pos(config),
-            quat=quat_from_yaw(config.target_yaw),
-        )
+    _add_props(world, config, source_pos)
 
     if config.actor == "human":
         human_spec = _load_asset_spec("human", "human.xml")
@@ -234,7 +241,7 @@ def build_spec(config: TaskConfig, version: int | Dynamics | None = None) -> muj
         frame.attach_body(human_spec.body("human"), prefix=HUMAN_PREFIX)
         driver = world.add_body(name=SOURCE_DRIVER, mocap=True, pos=list(source_pos))
         driver.add_site(name=f"{SOURCE_DRIVER}_site", size=[0.005, 0, 0])
-        spec.add_equality(
+        weld = spec.add_equality(
             name=SOURCE_WELD,
             type=mujoco.mjtEq.mjEQ_WELD,
             objtype=mujoco.mjtObj.mjOBJ_BODY,
@@ -246,6 +253,8 @@ def build_spec(config: TaskConfig, version: int | Dynamics | None = None) -> muj
             data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1],
             solref=[0.004, 1.0],  # the default 0.02 lets a held cup lag its driver by ~18 deg
         )
+        # a source on the table is free until the person's hand closes on it
+        weld.active = task_info(config.task).start == "held"
     return spec
 
 

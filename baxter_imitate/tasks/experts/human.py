@@ -48,6 +48,7 @@ from baxter_imitate.tasks import grasping, success
 from baxter_imitate.tasks.config import TaskConfig
 from baxter_imitate.tasks.experts import plan as task_plans
 from baxter_imitate.tasks.judge import SuccessJudge
+from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.tasks.sim import DEMO_STEPS
 from baxter_imitate.world import human, kinematics, workspace
 from baxter_imitate.world.rendering import Renderer
@@ -238,6 +239,45 @@ def _choose_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm, grasp_p
     return best[1]
 
 
+def _table_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm) -> _HandPath:
+    """The plan of a task that starts with the source on the table, from the person's rest.
+
+    The plan's first keyframe is the object the resting hand would hold by the person's
+    grasp (:data:`~baxter_imitate.tasks.grasping.PROP_IN_HAND`).
+    """
+    model = scene.model
+    mujoco.mj_kinematics(model, data)
+    site = HUMAN_PREFIX + human.HAND_SITES[arm.side]
+    hand_pos, hand_quat = kinematics.site_pose(model, data, site)
+    _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3))
+    start = task_plans.table_start(scene, data, hand_pos, virtual_quat)
+    return _HandPath(task_plans.table_plan(scene.config, start))
+
+
+def _grab(scene: Scene, data: mujoco.MjData, hand) -> tuple[np.ndarray, np.ndarray]:
+    """Close the person's hand on the source where it is: weld it to its driver.
+
+    Returns the object's pose in the hand frame (position, quaternion), which
+    :func:`_carry` keeps while the hand moves.
+    """
+    adr = scene.source_qpos_adr
+    obj_pos, obj_quat = data.qpos[adr : adr + 3].copy(), data.qpos[adr + 3 : adr + 7].copy()
+    rot = kinematics.mat_from_quat(hand[1])
+    rel_pos = rot.T @ (obj_pos - np.asarray(hand[0], float))
+    rel_quat = kinematics.quat_mul(kinematics.quat_conj(hand[1]), obj_quat)
+    data.mocap_pos[scene.driver_mocap] = obj_pos
+    data.mocap_quat[scene.driver_mocap] = obj_quat
+    data.eq_active[scene.source_weld] = 1
+    return rel_pos, rel_quat
+
+
+def _carry(hand, grab) -> tuple[np.ndarray, np.ndarray]:
+    """The world pose of an object grabbed at ``grab`` (see :func:`_grab`) by ``hand``."""
+    rel_pos, rel_quat = grab
+    pos = np.asarray(hand[0], float) + kinematics.mat_from_quat(hand[1]) @ rel_pos
+    return pos, kinematics.quat_mul(np.asarray(hand[1], float), rel_quat)
+
+
 # ------------------------------------------------------------------------ success tracking
 # ------------------------------------------------------------------------ the recording
 class _Person:
@@ -340,12 +380,18 @@ def record_human_demo(
         )
     scene = compose_scene(config.with_actor("human"), version)
     model = scene.model
-    data, arm = grasping.human_start_state(scene)
-    offset = grasping.grasp_offset(scene.config.source)
     driver = scene.driver_mocap
-    obj_quat = data.mocap_quat[driver].copy()
-    grasp_pos = data.mocap_pos[driver] + kinematics.mat_from_quat(obj_quat) @ offset
-    path = _choose_path(scene, data, arm, grasp_pos, obj_quat)
+    from_table = task_info(config.task).start == "table"
+    if from_table:
+        data, arm = grasping.human_table_start_state(scene)
+        offset = None
+        path = _table_path(scene, data, arm)
+    else:
+        data, arm = grasping.human_start_state(scene)
+        offset = grasping.grasp_offset(scene.config.source)
+        obj_quat = data.mocap_quat[driver].copy()
+        grasp_pos = data.mocap_pos[driver] + kinematics.mat_from_quat(obj_quat) @ offset
+        path = _choose_path(scene, data, arm, grasp_pos, obj_quat)
     warp = sample_time_warp(rng, task_plans.duration(path.plan))
 
     steps_per_tick = int(round(1.0 / (CONTROL_HZ * model.opt.timestep)))
@@ -374,7 +420,8 @@ def record_human_demo(
     frames = np.empty((n_frames, image_size, image_size, 3), dtype=np.uint8)
     try:
         hand = pose_person(source_times[0])
-        held = True
+        held = not from_table
+        grab = None  # from the table: the object's pose in the hand, fixed at the grasp
         out = 0
         for tick in range(raw_length):
             judge.update(data)
@@ -395,12 +442,16 @@ def record_human_demo(
             if held and nxt[2] == "open":
                 data.eq_active[scene.source_weld] = 0
                 held = False
+            elif from_table and not held and nxt[2] == "closed":
+                grab = _grab(scene, data, hand)
+                held = True
             if held:  # the driver carries the object along the hand's path, every step
-                positions, quats = _between(
-                    grasping.object_pose_in_hand(hand[0], hand[1], offset),
-                    grasping.object_pose_in_hand(nxt[0], nxt[1], offset),
-                    steps_per_tick,
+                carried = (
+                    (lambda h: _carry(h, grab))
+                    if from_table
+                    else (lambda h: grasping.object_pose_in_hand(h[0], h[1], offset))
                 )
+                positions, quats = _between(carried(hand), carried(nxt), steps_per_tick)
             for j in range(steps_per_tick):
                 if held:
                     data.mocap_pos[driver] = positions[j]

@@ -20,7 +20,9 @@ point at least :data:`PLACE_HAND_CLEARANCE` above it), release, and lift the emp
 from __future__ import annotations
 
 import dataclasses
+import math
 
+import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
@@ -159,6 +161,190 @@ def place_plan(config: TaskConfig, start_pos, start_quat, target_pos) -> list[Ke
         _kf(PLACE_RELEASE_TIME + 0.5, release, q0, grip="open"),
         _kf(PLACE_RELEASE_TIME + 2.0, retreat, q0, grip="open"),
         _kf(PLACE_RELEASE_TIME + 3.0, retreat, q0, grip="open"),
+    ]
+
+
+# The tasks that start with the source on the table (the hand starts away from it).
+REACH_TIME = 2.5  # s: from the actor's start pose to above the object
+APPROACH_RAISE = 0.10  # m: the hand comes down onto the object from this high above
+GRASP_CLOSE_TIME = 0.7  # s: the hand waits at the grasp while the fingers close
+PICK_LIFT = 0.15  # m: a picked object is raised this far (the success line is 10 cm)
+STACK_RELEASE_CLEARANCE = 0.005  # m: the stacked object's underside above the target top
+MOVE_HOVER = 0.01  # m: a pulled object is carried this far above the table
+PUSH_CONTACT_GAP = 0.03  # m: the pushing fingers start this far behind the object
+PUSH_HEIGHT = 0.022  # m: the pushing grip site above the object's underside
+PUSH_OVERSHOOT = 0.005  # m: the push ends this much past the mark (the object lags)
+# m: Baxter's finger pads reach this far ahead of the grip site along the push
+PUSH_FINGER_DEPTH = 0.011
+
+
+@dataclasses.dataclass(frozen=True)
+class TableStart:
+    """Where things are at the start of a task that begins with the source on the table.
+
+    Attributes:
+        hand_pos: the actor's hand point (Baxter's grip site, the person's palm) at the start.
+        hand_quat: the orientation of the object the hand would hold there (through the
+            actor's own grasp), so that the plan's first segment moves the hand from it.
+        grasp_pos: the object's grasp point (:func:`~baxter_imitate.tasks.grasping.
+            table_grasp_offset`) in the world.
+        object_quat: the object's world orientation.
+        target_pos: the target's frame origin in the world (``None`` without a target).
+        target_top: the world height of the target's top face (stack; else ``None``).
+        back_extent: how far the object reaches from its centre along the push (push) or
+            against the pull (pull), horizontally (m).
+
+    """
+
+    hand_pos: np.ndarray
+    hand_quat: np.ndarray
+    grasp_pos: np.ndarray
+    object_quat: np.ndarray
+    target_pos: np.ndarray | None
+    target_top: float | None
+    back_extent: float
+
+
+def support(model: mujoco.MjModel, data: mujoco.MjData, body: int, direction) -> float:
+    """How far a body's geoms reach from its frame's origin along a world direction (m).
+
+    Exact for the boxes, cylinders and spheres the props are built of.
+    """
+    d = np.asarray(direction, float)
+    origin = data.xpos[body]
+    best = -np.inf
+    for g in np.flatnonzero(model.geom_bodyid == body):
+        rot = data.geom_xmat[g].reshape(3, 3)
+        size = model.geom_size[g]
+        local = rot.T @ d
+        kind = model.geom_type[g]
+        if kind == mujoco.mjtGeom.mjGEOM_BOX:
+            reach = float(np.abs(local) @ size)
+        elif kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+            side = math.sqrt(max(0.0, 1.0 - local[2] ** 2))
+            reach = size[0] * side + size[1] * abs(local[2])
+        else:
+            reach = float(model.geom_rbound[g])
+        best = max(best, float(d @ (data.geom_xpos[g] - origin)) + reach)
+    return best
+
+
+def table_start(scene, data: mujoco.MjData, hand_pos, hand_quat) -> TableStart:
+    """The :class:`TableStart` of a scene's state, for an actor's hand at ``hand_pos``."""
+    from baxter_imitate.tasks.grasping import table_grasp_offset
+
+    config, body = scene.config, scene.source_body
+    rot = data.xmat[body].reshape(3, 3)
+    grasp_pos = data.xpos[body] + rot @ table_grasp_offset(config.source)
+    target_pos = target_top = None
+    if scene.target_body >= 0:
+        target_pos = data.xpos[scene.target_body].copy()
+        if config.task == "stack":
+            target_top = float(target_pos[2]) + props.place_object_height(config.target)
+    push = np.array([1.0 if config.task == "push" else -1.0, 0.0, 0.0])
+    return TableStart(
+        hand_pos=np.asarray(hand_pos, float),
+        hand_quat=np.asarray(hand_quat, float),
+        grasp_pos=grasp_pos,
+        object_quat=data.xquat[body].copy(),
+        target_pos=target_pos,
+        target_top=target_top,
+        back_extent=support(scene.model, data, body, -push),
+    )
+
+
+def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
+    """Keyframes of a task that starts with the source on the table.
+
+    Every plan reaches from the actor's start pose to :data:`APPROACH_RAISE` above the
+    object in :data:`REACH_TIME`, then: **pick** comes down to the grasp, closes, lifts
+    the object by :data:`PICK_LIFT` and holds it there; **stack** picks it, carries it over
+    the target, lowers it to :data:`STACK_RELEASE_CLEARANCE` above the target's top,
+    releases and lifts away; **pull** picks it, drags it :data:`MOVE_HOVER` above the
+    table until its centre is over the mark, puts it down, releases and lifts away;
+    **push** comes down :data:`PUSH_CONTACT_GAP` behind the object at its centre's height,
+    pushes its back face along x until the centre is over the mark, and lifts away. The
+    grip is ``"closed"`` while the hand moves the object.
+    """
+    q0 = np.asarray(start.object_quat, float)
+    grasp = np.asarray(start.grasp_pos, float)
+    up = np.array([0.0, 0.0, APPROACH_RAISE])
+    reach = [_kf(0.0, start.hand_pos, start.hand_quat, "open")]
+    if config.task == "push":
+        return reach + _push(config, start, grasp)
+    t = REACH_TIME
+    frames = [
+        _kf(t, grasp + up, q0, "open"),
+        _kf(t + 1.0, grasp, q0, "open"),
+        _kf(t + 1.0 + GRASP_CLOSE_TIME, grasp, q0),
+    ]
+    t += 1.0 + GRASP_CLOSE_TIME
+    lift_to = grasp + np.array([0.0, 0.0, PICK_LIFT])
+    if config.task == "pick":
+        return reach + frames + [_kf(t + 1.5, lift_to, q0), _kf(t + 3.0, lift_to, q0)]
+    if config.task == "stack":
+        height = props.place_object_height(config.source)
+        release_z = start.target_top + STACK_RELEASE_CLEARANCE + (grasp[2] - _underside(
+            config, grasp))  # fmt: skip
+        carry_z = max(release_z, grasp[2]) + CARRY_CLEARANCE + 0.5 * height
+        target_xy = np.asarray(start.target_pos[:2], float)
+        over = np.array([target_xy[0], target_xy[1], carry_z])
+        release = np.array([target_xy[0], target_xy[1], release_z])
+        path = [
+            _kf(t + 1.0, [grasp[0], grasp[1], carry_z], q0),
+            _kf(t + 3.0, over, q0),
+            _kf(t + 4.0, release, q0),
+            _kf(t + 4.5, release, q0),
+        ]
+        t += 4.5
+    else:  # pull
+        goal = np.array([start.target_pos[0], start.target_pos[1], grasp[2]])
+        hover = np.array([0.0, 0.0, MOVE_HOVER])
+        path = [
+            _kf(t + 0.7, grasp + hover, q0),
+            _kf(t + 3.2, goal + hover, q0),
+            _kf(t + 3.9, goal, q0),
+            _kf(t + 4.2, goal, q0),
+        ]
+        t += 4.2
+        release = goal
+    retreat = release + np.array([0.0, 0.0, RETREAT_LIFT])
+    return reach + frames + path + [
+        _kf(t + 0.5, release, q0, "open"),
+        _kf(t + 2.0, retreat, q0, "open"),
+        _kf(t + 2.5, retreat, q0, "open"),
+    ]
+
+
+def _underside(config: TaskConfig, grasp) -> float:
+    """World height of the object's underside when its grasp point is at ``grasp``."""
+    from baxter_imitate.tasks.grasping import table_grasp_offset
+
+    return float(grasp[2]) - float(table_grasp_offset(config.source)[2])
+
+
+def _push(config: TaskConfig, start: TableStart, grasp) -> list[Keyframe]:
+    """The push after the reach: down behind the object, along x to the mark, up."""
+    direction = np.array([1.0, 0.0, 0.0])  # push: away from the robot
+    # low on the object, so that the push does not tip it over (friction at the table
+    # is as strong as at the fingers)
+    center = np.array([grasp[0], grasp[1], _underside(config, grasp) + PUSH_HEIGHT])
+    offset = start.back_extent + PUSH_FINGER_DEPTH
+    contact = center - direction * offset
+    behind = contact - direction * PUSH_CONTACT_GAP
+    goal = np.array([start.target_pos[0], start.target_pos[1], center[2]])
+    end = goal - direction * (offset - PUSH_OVERSHOOT)
+    up = np.array([0.0, 0.0, APPROACH_RAISE])
+    q = kinematics.quat_from_yaw(0.0)  # the pushing face square to the push
+    t = REACH_TIME
+    return [
+        _kf(t, behind + up, q, "open"),
+        _kf(t + 1.0, behind, q, "open"),
+        _kf(t + 1.5, contact, q, "open"),
+        _kf(t + 4.5, end, q),
+        _kf(t + 5.0, end, q, "open"),
+        _kf(t + 6.0, end + up, q, "open"),
+        _kf(t + 6.5, end + up, q, "open"),
     ]
 
 

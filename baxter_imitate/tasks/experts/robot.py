@@ -38,6 +38,7 @@ import numpy as np
 from baxter_imitate.policy import Policy
 from baxter_imitate.tasks import grasping
 from baxter_imitate.tasks.experts import plan as task_plans
+from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.tasks.sim import CONTROL_HZ, EPISODE_STEPS, TaskSim
 from baxter_imitate.world import kinematics, robot
 from baxter_imitate.world.scene import SOURCE
@@ -47,6 +48,7 @@ VELOCITY_MARGIN = 0.9  # consecutive targets differ by at most this fraction of 
 NULLSPACE_GAIN = 0.05  # per-iteration pull toward the start posture, in the task's null space
 IK_ITERS = 50  # iteration budget per control step (warm-started, a few are used)
 GRIP_CLOSED, GRIP_OPEN = 0.0, 1.0
+GRIP_CLOSE_STEPS = 5  # control steps over which a grasp from the table closes the gripper
 
 
 def _start_poses(sim: TaskSim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -88,6 +90,31 @@ def retime(qs: np.ndarray, grips: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return q_out, grips[np.clip(idx, 0, len(grips) - 1)]
 
 
+def _top_grasp(sim: TaskSim, start: task_plans.TableStart) -> np.ndarray:
+    """Of the two hand turns that grasp the object from above, the one nearer the start.
+
+    Each is solved at the grasp from the start posture; the one the IK reaches, with the
+    least joint travel from the start posture (wrist roll included), is kept.
+    """
+    arm = sim.config.arm
+    i = robot.ARMS.index(arm)
+    q_start = sim.scene.robot.arm_qpos(sim.data)[7 * i : 7 * i + 7]
+    best = None
+    for in_hand in (grasping.TOP_GRASP_IN_HAND, grasping.TOP_GRASP_TURNED):
+        pos, quat = grasping.hand_pose_for_object(
+            start.grasp_pos, start.object_quat, np.zeros(3), in_hand
+        )
+        result = kinematics.solve_ik(
+            sim.model, sim.data, robot.grip_site(arm), pos, quat, joints=robot.arm_joints(arm),
+            q_init=q_start, max_iters=400, nullspace_target=q_start,
+            nullspace_gain=NULLSPACE_GAIN,
+        )  # fmt: skip
+        key = (not result.success, float(np.abs(result.qpos - q_start).sum()))
+        if best is None or key < best[0]:
+            best = (key, in_hand)
+    return best[1]
+
+
 def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
     """The joint-target trajectory that performs the episode's task from its start state.
 
@@ -109,8 +136,17 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
     config, model, data, baxter = sim.config, sim.model, sim.data, sim.scene.robot
     arm = config.arm
     arm_slice = slice(7 * robot.ARMS.index(arm), 7 * robot.ARMS.index(arm) + 7)
-    start_pos, start_quat, target_pos = _start_poses(sim)
-    keyframes = task_plans.task_plan(config, start_pos, start_quat, target_pos)
+    info = task_info(config.task)
+    in_hand = grasping.PROP_IN_HAND
+    if info.start == "table":
+        hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(arm))
+        in_hand = _top_grasp(sim, task_plans.table_start(sim.scene, data, hand_pos, hand_quat))
+        _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
+        start = task_plans.table_start(sim.scene, data, hand_pos, virtual_quat)
+        keyframes = task_plans.table_plan(config, start)
+    else:
+        start_pos, start_quat, target_pos = _start_poses(sim)
+        keyframes = task_plans.task_plan(config, start_pos, start_quat, target_pos)
 
     q_arm = baxter.arm_qpos(data)[arm_slice]
     # Rows start from the commanded pose: the idle arm and its gripper keep their targets.
@@ -123,7 +159,7 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
     qs, grips = [q_arm.copy()], [hold[14 + robot.ARMS.index(arm)]]
     for t in times:
         pos, quat, grip = task_plans.sample(keyframes, t)
-        hand_pos, hand_quat = grasping.hand_pose_for_object(pos, quat, np.zeros(3))
+        hand_pos, hand_quat = grasping.hand_pose_for_object(pos, quat, np.zeros(3), in_hand)
         result = kinematics.solve_ik(
             model,
             data,
@@ -144,7 +180,7 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
             )
         q_arm = result.qpos
         qs.append(q_arm.copy())
-        grips.append(GRIP_CLOSED if grip == "closed" else GRIP_OPEN)
+        grips.append(GRIP_CLOSED if grip == "closed" or info.fist else GRIP_OPEN)
 
     warped_q, warped_grip = retime(np.array(qs), np.array(grips))
     settle = int(round(SETTLE_TIME * CONTROL_HZ))
@@ -156,7 +192,25 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
     out[n_path:, arm_slice] = warped_q[n_path - 1]
     out[:n_path, grip_col] = warped_grip[:n_path]
     out[n_path:, grip_col] = warped_grip[n_path - 1]
+    if info.start == "table" and not info.fist:
+        out[:, grip_col] = _ramp_closing(out[:, grip_col])
     return out.astype(np.float32)
+
+
+def _ramp_closing(grip: np.ndarray) -> np.ndarray:
+    """The gripper column with each close spread over :data:`GRIP_CLOSE_STEPS` steps.
+
+    A gripper commanded shut in one step slams its fingers into a light object on the
+    table at about half a metre a second and can knock it out of the grasp; closing it
+    over half a second puts them on the object gently. The plan holds the hand still
+    longer than that after each close.
+    """
+    out = grip.copy()
+    for k in np.flatnonzero((grip[1:] == GRIP_CLOSED) & (grip[:-1] == GRIP_OPEN)) + 1:
+        ramp = np.linspace(GRIP_OPEN, GRIP_CLOSED, GRIP_CLOSE_STEPS + 1)[1:]
+        n = min(GRIP_CLOSE_STEPS, len(out) - k)
+        out[k : k + n] = ramp[:n]
+    return out
 
 
 def _subtree_bodies(model: mujoco.MjModel, root: int) -> list[int]:

@@ -1,0 +1,188 @@
+"""The tasks that start with the source on the table: pick, stack, push and pull.
+
+Every one: its configuration round trip, a reset that reproduces the episode, the robot
+expert and the person succeeding, the success flags on hand-built states just inside and
+just outside each threshold, a novel object set disjoint from train, and no MuJoCo warning
+under random control.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+import pytest
+
+import baxter_imitate  # noqa: F401  (registers the envs)
+from baxter_imitate.envs import LATEST_IDS
+from baxter_imitate.evaluation.protocol import episode_seeds
+from baxter_imitate.tasks import success
+from baxter_imitate.tasks.config import TaskConfig, sample_task_config
+from baxter_imitate.tasks.experts.human import seeded_human_demo
+from baxter_imitate.tasks.experts.robot import plan_robot_trajectory
+from baxter_imitate.tasks.registry import TASK_INFO, TASKS, task_info
+from baxter_imitate.tasks.sim import EPISODE_STEPS, TaskSim
+from baxter_imitate.world import props
+
+TABLE_TASKS = [t for t in TASKS if task_info(t).start == "table"]
+
+
+def _run_expert(config: TaskConfig) -> tuple[dict, TaskSim]:
+    sim = TaskSim(config)
+    trajectory = plan_robot_trajectory(sim)
+    for k in range(EPISODE_STEPS):
+        sim.step(trajectory[min(k, len(trajectory) - 1)])
+    return sim.success_info(), sim
+
+
+def test_registry_is_consistent():
+    assert TASKS[:2] == ("pour", "place")  # the protocol's task keys 0 and 1 stay
+    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull"}
+    for name, info in TASK_INFO.items():
+        assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
+        assert set(success.MEASURES[name]) == set(info.measures)
+    with pytest.raises(ValueError, match="task must be one of"):
+        task_info("stir")
+
+
+@pytest.mark.parametrize("object_set", ["train", "novel"])
+@pytest.mark.parametrize("task", TABLE_TASKS)
+def test_config_round_trip_and_workspace(task, object_set):
+    for seed in range(5):
+        config = sample_task_config(task, np.random.default_rng(seed), object_set)
+        assert TaskConfig.from_json(config.to_json()) == config
+        assert "source_yaw" in config.to_dict()
+        assert config.object_set == object_set
+        assert (config.source_xy[1] > 0) == (config.arm == "left")
+        if task_info(task).target is None:
+            assert config.target is None and config.target_xy is None
+        if task in ("push", "pull"):
+            dx = config.target_xy[0] - config.source_xy[0]
+            assert (dx > 0) == (task == "push") and 0.12 <= abs(dx) <= 0.14
+
+
+def test_pour_and_place_configs_keep_their_json():
+    for task in ("pour", "place"):
+        config = sample_task_config(task, np.random.default_rng(0))
+        assert "source_yaw" not in config.to_dict()
+    with pytest.raises(ValueError, match="starts with the source held upright"):
+        config = sample_task_config("place", np.random.default_rng(0))
+        TaskConfig(**{**config.__dict__, "source_yaw": 0.1})
+    pick = sample_task_config("pick", np.random.default_rng(0))
+    with pytest.raises(ValueError, match="pick has no target"):
+        TaskConfig(**{**pick.__dict__, "target": props.MarkerSpec(0.05, (1, 1, 1, 1))})
+
+
+@pytest.mark.parametrize("task", TABLE_TASKS)
+def test_novel_set_is_disjoint_from_train(task):
+    train, novel = props.load_object_set("train"), props.load_object_set("novel")
+    for role in ("source", "target"):
+        assert not set(train.shapes_for(task, role)) & set(novel.shapes_for(task, role))
+    assert not set(train.marker_colors) & set(novel.marker_colors)
+    for seed in range(10):
+        a = sample_task_config(task, np.random.default_rng(seed), "train")
+        b = sample_task_config(task, np.random.default_rng(seed), "novel")
+        assert a.source.shape in train.shapes_for(task, "source")
+        assert b.source.shape in novel.shapes_for(task, "source")
+        assert a.source.color_name != b.source.color_name
+
+
+@pytest.mark.parametrize("task", TABLE_TASKS)
+def test_expert_and_person_succeed_and_reset_reproduces(task):
+    seed = episode_seeds(task, "novel", 1)[0]
+    config = sample_task_config(task, np.random.default_rng(seed), "novel")
+    first, sim = _run_expert(config)
+    assert first["is_success"], first
+    assert all(first[flag] for flag in task_info(task).flags), first
+    again, sim2 = _run_expert(TaskConfig.from_json(config.to_json()))
+    assert again == first
+    assert sim.data.qpos.tobytes() == sim2.data.qpos.tobytes()
+    demo = seeded_human_demo(config, 3, image_size=32)
+    assert demo.success["is_success"], demo.success
+    assert demo.video.shape == (200, 32, 32, 3)
+
+
+@pytest.mark.parametrize("task", TABLE_TASKS)
+def test_start_state_is_neutral_with_open_grippers(task):
+    sim = TaskSim(sample_task_config(task, np.random.default_rng(1)))
+    opening = sim.agent_pos()[14:]
+    assert np.all(opening > 0.95), opening
+    np.testing.assert_allclose(sim.agent_pos()[:14], np.tile([0, -0.55, 0, 0.75, 0, 1.26, 0], 2),
+                               atol=0.02)  # fmt: skip
+    info = sim.success_info()
+    assert not info["is_success"] and not any(info[f] for f in task_info(task).flags)
+
+
+@pytest.mark.parametrize("env_id", [LATEST_IDS[t] for t in TABLE_TASKS])
+def test_random_control_gives_no_mujoco_warning(env_id):
+    env = gym.make(env_id, image_size=16)
+    env.reset(seed=0)
+    space = env.action_space
+    space.seed(0)
+    for _ in range(40):
+        env.step(space.sample())
+    warnings = env.unwrapped.sim.data.warning
+    assert all(w.number == 0 for w in warnings), [
+        (mujoco.mjtWarning(i).name, w.number) for i, w in enumerate(warnings) if w.number
+    ]
+    env.close()
+
+
+# ------------------------------------------------------------ flags on hand-built states
+TABLE_Z = 0.75
+
+
+def test_pick_flags_at_the_lift_line():
+    flags = success.PickFlags()
+    flags = success.update_pick(flags, TABLE_Z + 0.005, held=True, table_z=TABLE_Z)
+    assert not flags.grasped  # in the hand but still on the table
+    flags = success.update_pick(flags, TABLE_Z + 0.0999, held=True, table_z=TABLE_Z)
+    assert flags.grasped and not flags.lifted and math.isclose(flags.lift, 0.0999)
+    assert not success.update_pick(flags, TABLE_Z + 0.2, held=False, table_z=TABLE_Z).lifted
+    flags = success.update_pick(flags, TABLE_Z + 0.1001, held=True, table_z=TABLE_Z)
+    assert flags.lifted and flags.is_success
+    assert success.update_pick(flags, TABLE_Z, held=False, table_z=TABLE_Z).lifted  # latched
+    assert flags.measures() == {"lift_m": pytest.approx(0.1001)}
+
+
+def _stack(dx: float, dz: float, released=True, speed=0.0, tilt=0.0):
+    top = np.array([0.7, 0.1, TABLE_Z + 0.05])
+    center = top + np.array([dx, 0.0, 0.03 + dz])
+    return success.update_stack(success.StackFlags(held=True), center, top[2] + dz, speed,
+                                released, top, tilt)  # fmt: skip
+
+
+def test_stack_flags_at_each_threshold():
+    tol, r = success.STACK_TOLERANCE, success.REACH_RADIUS
+    assert _stack(0.0, tol - 1e-4).stacked
+    assert not _stack(0.0, tol + 1e-4).stacked  # hovering above the target
+    assert _stack(r - 1e-4, 0.0).stacked and not _stack(r + 1e-4, 0.0).stacked
+    assert not _stack(0.0, 0.0, released=False).stacked
+    assert not _stack(0.0, 0.0, speed=success.OBJECT_REST_SPEED + 1e-3).stacked
+    assert not _stack(0.0, 0.0, tilt=success.UPRIGHT_TILT + 1e-3).stacked
+    assert _stack(0.0, 0.0).release_offset == 0.0
+
+
+def _move(goal_dx: float, lift: float = 0.0, released=True, speed=0.0):
+    start = np.array([0.6, 0.1, TABLE_Z + 0.03])
+    center = start + np.array([0.13, 0.0, lift])
+    goal = (0.73 + goal_dx, 0.1)
+    return success.update_move(success.MoveFlags(task="push"), center, start,
+                               TABLE_Z + lift, speed, released, goal, TABLE_Z)  # fmt: skip
+
+
+def test_move_flags_at_each_threshold():
+    g, on = success.GOAL_RADIUS, success.ON_TABLE_TOLERANCE
+    assert _move(g - 1e-4).at_goal and not _move(g + 1e-4).at_goal
+    assert _move(0.0, lift=on - 1e-4).at_goal and not _move(0.0, lift=on + 1e-4).at_goal
+    assert not _move(0.0, released=False).at_goal
+    assert not _move(0.0, speed=success.OBJECT_REST_SPEED + 1e-3).at_goal
+    flags = _move(0.02)
+    assert flags.moved and flags.closest == pytest.approx(0.02)
+    assert flags.measures() == {"closest_m": pytest.approx(0.02)}
+    near = success.update_move(success.MoveFlags(), np.array([0.61, 0.1, 0.78]),
+                               np.array([0.6, 0.1, 0.78]), TABLE_Z, 0.0, True, (0.9, 0.1),
+                               TABLE_Z)  # fmt: skip
+    assert not near.moved  # 1 cm is not a move
