@@ -963,7 +963,8 @@ def readme_block(summary: dict | None) -> str:
         body = (
             "The comparison's real run (`python benchmarks/paper_tables.py`) has not finished "
             "yet, so no table stands here; until it has, the figures are the measured history "
-            "below, which chose its options on the test episodes."
+            "of the manual's Results page (`docs/results.md`), which chose its options on the "
+            "test episodes."
         )
     else:
         versions = summary["versions"]
