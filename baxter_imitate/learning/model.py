@@ -1,6 +1,6 @@
 """The contract between a model and the training loop.
 
-A model says how to compute its losses; :class:`~baxter_imitate.learning.trainer.Trainer`
+A model says how to compute its losses; :func:`~baxter_imitate.learning.trainer.train`
 does everything else (devices, seeding, data loading, epochs, progress, logs, checkpoints,
 resume). The pattern is pix2pix's ``optimize_parameters``: one model may own several
 optimizers (a GAN's generator and discriminator), so :meth:`TrainableModel.train_step`
