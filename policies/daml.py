@@ -1,50 +1,32 @@
 """DAML as a baseline: a policy that adapts to one human video with a learned loss.
 
 Yu et al. 2018, *One-Shot Imitation from Observing Humans via Domain-Adaptive
-Meta-Learning*. The paper compares its hierarchy against DAML (Table 2: 11.84 degrees
-joint RMSE on pouring; Table 4: 25 % reaches, 15 % pours). DAML meta-learns two things
-together:
+Meta-Learning*, the paper's comparison row (Table 2: 11.84 degrees joint RMSE on pouring;
+Table 4: 25 % reaches, 15 % pours). DAML meta-learns two things together:
 
 * a **policy** ``pi_theta(s_t, r_t) -> a_{t+k}`` (the published architecture, see
-  ``shared/reference/paper.md``): 4 conv layers (16 filters, 5x5, stride 2, layer norm,
-  ReLU) on the robot's image with a learned *image bias* concatenated as extra input
-  channels, a spatial soft-argmax (the expected image position of each of the 16 feature
-  maps: 32 features), concatenated with the robot state and a learned 20-d *bias* vector
-  (the bias transformation of Finn et al.), then 3 fully connected layers of 200 and a
-  linear output to the 16-value action;
-* a **temporal adaptation loss** ``L_phi``: the policy's last hidden activations over the
-  human video (``T x 200``) go through temporal convolutions (conv1d k=10, 32 filters,
-  layer norm, ReLU; conv1d k=10, 32, layer norm, ReLU; conv1d k=1 to the action dimension)
-  and the loss is the mean of its squared output. It needs no action labels, which a
-  human video does not have.
+  ``shared/reference/paper.md``): 4 conv layers (16 filters, 5x5, stride 2, layer norm) with
+  a learned *image bias*, a spatial soft-argmax (32 features), the robot state and a learned
+  20-d *bias* vector, then 3 fully connected layers of 200 to the 16-value action;
+* a **temporal adaptation loss** ``L_phi``: temporal convolutions over the policy's last
+  hidden activations on the human video, whose mean square is the loss. It needs no action
+  labels, which a human video does not have.
 
-**Meta-training** (second order, plain PyTorch): for every demo of a meta-batch, the inner
-step(s) ``theta' = theta - alpha * clip(grad_theta L_phi(theta; human video), -10, 10)``
-are taken with :func:`torch.func.functional_call` and ``torch.autograd.grad(...,
-create_graph=True)``; the outer loss is behaviour cloning of the paired robot demo (its
-images, states and action labels) under ``theta'``; one Adam step updates ``theta`` and
-``phi``. ``phi`` gets its gradient only through the inner step's graph (the derivative of
-``grad_theta L_phi`` with respect to ``phi``): a first-order approximation would leave the
-learned loss untrained. **At test time** (:class:`DAMLPolicy`) ``reset`` runs the inner
-step(s) on the episode's human video, and the adapted policy maps each head image and joint
-state to an action.
+**Meta-training** is second order, in plain PyTorch: per demo, the inner step
+``theta' = theta - alpha * clip(grad_theta L_phi(theta; human video), -10, 10)``
+(:func:`torch.func.functional_call`, ``torch.autograd.grad(..., create_graph=True)``), then
+behaviour cloning of the paired robot demo under ``theta'``; one Adam step updates ``theta``
+and ``phi``, which gets its gradient only through the inner step's graph (a first-order
+approximation would leave the learned loss untrained). **At test time** :class:`DAMLPolicy`
+runs the inner step in ``reset`` on the episode's human video.
 
-Where we differ from the DAML paper, each a field of :class:`DAMLConfig`:
-
-* **Action.** Ours is the env's action (14 joint targets and 2 gripper commands). The
-  joints are predicted like the inverse model's (``policies/inverse_model.py``): per-joint
-  standardised by train-split statistics and, with ``predict_delta``, as the change
-  ``a_{t+k} - r_t`` from the current joints; the gripper commands are logits trained with
-  binary cross-entropy. DAML regressed its robot's actions with a squared loss.
-* **The human video has no robot state**: its frames are fed the train split's mean state
-  (zero in the standardised units the network sees).
-* **Subsampled video and demo** (``human_frames``, ``robot_steps``): the inner loss sees
-  evenly spaced frames of the 200-step human video (a random phase in training) and the
-  outer loss a random batch of the robot demo's steps, so a CPU step stays cheap.
-
-Presets: ``paper`` (DAML's network and inner loop at the paper's 128 px, the whole video and
-demo per task) and ``cpu`` (64 px, a subsample of each; measured rates in
-:class:`DAMLConfig`).
+Where we differ, each a field of :class:`DAMLConfig`: the **action** is the env's (joints
+standardised and optionally predicted as a change, like the inverse model's; gripper logits
+with binary cross-entropy); the **human video has no robot state**, so its frames get the
+train split's mean state; the inner loss sees **subsampled** video frames and the outer loss
+a random batch of the demo's steps (``human_frames``, ``robot_steps``), so a CPU step stays
+cheap. Presets: ``paper`` (128 px, whole videos) and ``cpu`` (64 px, subsampled; its measured
+rates in :class:`DAMLConfig`).
 """
 
 from __future__ import annotations

@@ -10,38 +10,23 @@ head outputs the next step's action ``a_{t+1}``: 14 arm joint angles and 2 gripp
 
 So that Table 2 compares structure, not capacity or training, the model *is* the inverse
 model with other inputs (:class:`EndToEnd` subclasses
-:class:`~baxter_imitate.policies.inverse_model.InverseModel`): the same trunk, head, losses
-(joint MSE on train-split-standardised targets, gripper BCE), optimiser, metrics and
-options under the same names (``use_state`` feeds the current observation ``r_t`` into the
-head, ``predict_delta`` predicts the joint change from ``r_t``, ``normalize_targets``,
-``crop``, ``width``, ``k``...). Only the inputs differ. MIME's target is the next step's
-action (``k = 1``, the default); ``k`` steps ahead is the inverse model's horizon, which a
-fair comparison offers both (:class:`~baxter_imitate.data.loaders.EndToEndDataset`). The
-85 % crop is the same for every image of a sample, random in training and centred
-otherwise.
+:class:`~baxter_imitate.policies.inverse_model.InverseModel`): the same trunk, head, losses,
+optimiser, metrics and options under the same names (``use_state``, ``predict_delta``,
+``normalize_targets``, ``crop``, ``width``, ``k``...). Only the inputs differ. MIME's target
+is the next step's action (``k = 1``, the default); ``k`` steps ahead is the inverse model's
+horizon, which a fair comparison offers both
+(:class:`~baxter_imitate.data.loaders.EndToEndDataset`).
 
 Paper (see ``shared/reference/paper.md``): "consecutive human frames around t plus the robot
 image at t -> the action at t (joint angles at t+1)"; neither paper gives the number of
 frames or the network, so ours is the inverse model's trunk and head and ``c = 2`` (five
 human frames, the goal generator's context variant in the paper's code).
 
-The ``cpu`` preset is the inverse model's (width 16, 54 px crops of 64 px images, head
-256-128, batch 64) for 3 epochs instead of 4, because a sample is 6 images through the trunk
-instead of 2. Measured on this project's 2-core machine (torch 2.13 CPU,
-``OMP_WAIT_POLICY=PASSIVE``, samples per CPU-second of one thread, which do not depend on the
-load): train steps on batches of 64 run **52 samples per CPU-s** (the inverse model's cpu
-preset 160, 3.1 times as many: the trunk dominates; 0.93 M parameters against 0.80 M) and
-the DataLoader reads 400 samples per CPU-s (6 frames a sample). An epoch of the 64 px pour
-file (230 x 199 = 45,770 samples) and its validation (5,771) cost about 1,050 CPU-s, so the
-3 epochs cost about **53 minutes of one core**, 2.5 times the inverse model's 4 epochs
-(which took 22 minutes on the shared machine): within the hour with one core free, about
-half that with two. The machine was loaded (load average 7-8 on its 2 cores) while we
-measured the whole loop: 40 steps ran 25 samples/s wall-clock, which would take 1.7 hours.
-Pour + place (``--data`` twice) has twice the samples: the same preset costs twice as much.
-
-:class:`EndToEndPolicy` runs a trained model in the env: like the hierarchy it walks through
-the human video at :data:`~baxter_imitate.policies.hierarchy.HUMAN_RATE` dataset steps per
-env step and sends the predicted action.
+The ``cpu`` preset is the inverse model's for 3 epochs instead of 4, because a sample is 6
+images through the trunk instead of 2 (about 53 minutes of one core on the 64 px pour file;
+the measured rates: the manual's Results page). :class:`EndToEndPolicy` walks through the
+human video at :data:`~baxter_imitate.policies.hierarchy.HUMAN_RATE` dataset steps per env
+step, like the hierarchy, and sends the predicted action.
 """
 
 from __future__ import annotations

@@ -1,44 +1,32 @@
 """The gripper cue (our departure): when to open the gripper, read from the human video.
 
-The paper's hierarchy gives the low level only an imagined image of the robot's next view,
-and its inverse model reads the gripper command from that image. For placing, the goal
-images carry the release too faintly at 64 px (a few pixels of a small object falling into
-a box), and the inverse model mostly keeps the gripper as it is: the learned hierarchy
-reached the box in 35 of 50 novel-object episodes and dropped the object in 1. The person
-in the video shows when to let go: their hand comes down over the box, rests, lets go and
-rises. This model reads that from the human frames ``h_{t + o}`` for each offset ``o`` in
-``offsets`` (default ``t - 10 .. t + 20`` in steps of 10; 10 dataset steps are about 0.6 s
-of a placing demo) and outputs the probability that each gripper is open at step ``t``;
+The paper's inverse model reads the gripper command from the imagined goal image. For
+placing, the goal images carry the release too faintly at 64 px (a few pixels of a small
+object falling into a box), and the inverse model mostly keeps the gripper as it is. The
+person in the video shows when to let go: their hand comes down over the box, rests, lets go
+and rises. This model reads that from the human frames ``h_{t + o}`` for each offset ``o`` in
+``offsets`` (default ``t - 10 .. t + 20`` in steps of 10, about 0.6 s apart) and outputs the
+probability that each gripper is open at step ``t``;
 :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`, given a cue, sends a
 schedule fitted to it over the whole video (at most one change per gripper:
-:func:`fit_schedule`) in place of the inverse model's commands. The high level then says
-where the robot's view should go (the goal image) and what the hands should do (the cue).
+:func:`fit_schedule`) in place of the inverse model's commands.
 
-Design, each measured on placing (README, "Where it stands"; 30 novel-object test demos,
-50 closed-loop episodes):
+Design, each chosen by a measurement on placing (the manual's Results page):
 
 * **The label is the person's hand** (``label="person"``): open from the first frame past
-  the task plan's release time (:func:`~baxter_imitate.tasks.experts.plan.release_time`,
-  via ``human/time_warp``). The robot's commands (``"robot"``) release at one dataset step
-  in every placing demo whatever the person does (the scripted robot keeps one pace), which
-  the person's frames cannot show.
-* **Early fusion** (``fusion="early"``): the frames enter the trunk stacked on the channel
-  axis, so its first convolution sees the motion between them (a few pixels at 64 px).
-  Late fusion (each frame through the trunk alone, the pooled features side by side, the
-  inverse model's way) fired early on the hand's approach to the box and never learned the
-  release on the novel objects.
-* **Colour augmentation** (``color_augment``): the novel set's boxes are saturated reds
-  and blues where the train set's are light; without it a cue trained on the train
-  objects fails on them.
+  the plan's release time (:func:`~baxter_imitate.tasks.experts.plan.release_time`, via
+  ``human/time_warp``). The robot's commands (``"robot"``) release at one dataset step in
+  every demo whatever the person does, which the person's frames cannot show.
+* **Early fusion** (``fusion="early"``): the frames are stacked on the channel axis, so the
+  first convolution sees the motion between them; late fusion (the inverse model's way)
+  fired on the hand's approach to the box.
+* **Colour augmentation** (``color_augment``): the novel set's boxes are saturated reds and
+  blues where the train set's are light.
 
 The network is the inverse model's ResNet-18-style trunk
 (:class:`~baxter_imitate.policies.inverse_model.ResNetTrunk`), one block a stage, and a
-fully connected head to two logits, trained with binary cross-entropy. The same random
-crop of ``crop`` of the side is taken from every frame of a sample in training, the centre
-crop otherwise. The ``cpu`` preset (width 16, 54 px crops of 64 px images, 3 epochs) is
-small because the task is: one label that changes at most once a demo. On two placing files
-(380 demos) it trained in 12 minutes on one thread of the 2-core machine with another
-training on the other core.
+fully connected head to two logits (binary cross-entropy). The ``cpu`` preset (width 16,
+3 epochs) is small because the task is: one label that changes at most once a demo.
 """
 
 from __future__ import annotations

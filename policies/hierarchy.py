@@ -1,94 +1,33 @@
 """The paper's decoupled hierarchical controller as a policy: goal generator + inverse model.
 
-:class:`HierarchicalPolicy` alternates the two levels at every env step:
+:class:`HierarchicalPolicy` runs the two levels at every env step, as the paper does, and
+plans again from where the robot really is (a receding horizon; the paper's code ran the
+controller a fixed 100 steps per goal):
 
-1. **Where it is in the human video.** The human video and the robot's episode are not
-   aligned in time, and they run at different rates: a dataset demo brings the person's
-   performance and the robot's (``T`` control steps of 0.1 s, recorded at 20 Hz) both to
-   200 steps, so one env step corresponds to about ``200 / T`` dataset steps (1.38 for
-   pouring, whose expert takes 145 steps; 1.74 for placing, 115). The policy advances its
-   human-video index by ``human_rate`` (default: that ratio for the task, or
-   :data:`PHASE_HUMAN_RATE` for a generator whose human frames are paired by phase, below)
-   per env step, ``t_h(n) = min(199, round(n * human_rate))``.
+1. **Where it is in the human video.** The video and the robot's episode are not aligned in
+   time and run at different rates, so the policy advances its human-video index by
+   ``human_rate`` dataset steps per env step (:data:`HUMAN_RATE`, the dataset's pairing
+   ratio: 200 dataset steps over the expert's env steps; :data:`PHASE_HUMAN_RATE` for a
+   generator whose human frames are paired by phase).
 2. **The sub-goal.** Every ``replan_every`` env steps the goal generator imagines the
-   robot's view ``k`` dataset steps ahead (its configuration's ``k``, 10: about 0.7 s of
-   robot motion): ``s_hat = G(h_t, s_t, h_{t+k})`` from the human frames at ``t_h`` and
-   ``t_h + k`` and the current head image ``s_t``.
-3. **The action.** The inverse model maps ``(s_t, s_hat)`` (and, if it was trained with
-   ``use_state``, the current ``agent_pos``) to the 14 joint targets and 2 gripper commands
-   that reach it. Its targets lie ``k_inv`` dataset steps ahead (its configuration's
-   ``k``), which is :attr:`HierarchicalPolicy.target_horizon` ``= k_inv / human_rate`` env
-   steps; the policy sends them as they are. How much of the way to command each step (a
-   command lead) and whether to hold the hands' orientation are evaluation options that
-   every joint-target policy is offered alike
-   (:mod:`baxter_imitate.evaluation.action_help`); the next step plans again from where
-   the robot really is (receding horizon; the paper's code instead ran the controller a
-   fixed 100 steps per goal and never checked it was reached).
+   robot's view ``k`` dataset steps ahead, ``G(h_t, s_t, h_{t+k})``; or, in our departures,
+   from its previous goal (``chain_goals``) or from the first view (a ``from_start``
+   generator), which do not wait for a robot that lags the video.
+3. **The action.** The inverse model maps ``(s_t, goal)`` (and ``agent_pos`` with
+   ``use_state``) to joint targets and gripper commands, sent as they are; they lie
+   :attr:`HierarchicalPolicy.target_horizon` env steps ahead. A command lead and a held
+   wrist are evaluation options every policy is offered
+   (:mod:`baxter_imitate.evaluation.action_help`), so they are not built in here.
 
-**Chained goals** (``chain_goals=True``, our departure). The paper's generator re-renders
-the *current* view the way the human image changed, so its goal is relative: once the robot
-lags the video (a goal that understates the motion, a servo slower than the person), every
-new goal is again "a little ahead of where the robot is" and the lag never closes. With
-chaining the generator's ``s_t`` input is its own previous goal instead of the head image:
-starting from the first view, it imagines the robot's video at the human video's pace, one
-goal every ``k`` dataset steps, ``g_{n+1} = G(h_{nk}, g_n, h_{(n+1)k})``; the inverse model
-still acts from the real head image and state, so it closes on goals that do not wait for
-it (as perfect goals do not). Errors of the imagined video then accumulate instead; measure
-both (``benchmarks/closed_loop.py --policy-arg chain_goals=true``).
-
-**Goals from the first view** (a generator trained with ``from_start=True``, our
-departure): every goal is imagined from the first head image and the first human frame,
-``g_n = G(h_0, s_0, h_{nk})``, one every ``k`` dataset steps, on the chained goals'
-schedule; like them it does not wait for a robot that lags, and unlike them it does not
-feed the generator its own output. The policy reads the mode from the generator's
-configuration.
-
-**Human frames paired by phase** (a generator trained with ``human_align="phase"``, our
-departure): the paper pairs the person's frame and the robot's by dataset step, but the
-person keeps another pace than the robot, so by step a human frame stands beside robot
-views up to 30 steps apart and the generator cannot tell which to imagine. Trained on the
-robot view of the moment the human frame shows, it imagines the robot where the person is;
-the policy asks for goals on the same schedule, so the robot follows the person's pace
-(its pauses included) rather than the scripted robot's. The person's video holds pauses
-at both ends and a slower pace than the robot's, so such a generator's default
-``human_rate`` is :data:`PHASE_HUMAN_RATE`, faster than the dataset ratio (measured on
-pouring: 1.38, 1.6, 2.0 and 2.4 frames an env step poured 21, 23, 26 and 26 of 50 with the
-generator's second epoch, and 1.6, 2.0 and 2.4 poured 27, 30 and 33 of 50 with its fourth, the
-shipped one; 2.4 also poured 29 of the held-out seeds 50-99, against 26 at 2.0).
-
-**A gripper cue** (``gripper_cue``, our departure): a
-:class:`~baxter_imitate.policies.gripper_cue.GripperCue` reads the two gripper commands from
-the human frames ``h_{t_h + o}`` (its configuration's offsets, clipped to the video) and
-they replace the inverse model's, which reads them from faint goal images. The arm still
-follows the goal image alone. A demo's gripper changes at most once, so by default
-(``gripper_fit``) the policy reads the cue over the whole human video at ``reset`` and
-keeps the closest schedule with at most one change per gripper
-(:func:`~baxter_imitate.policies.gripper_cue.fit_schedule`), which a blip of the cue cannot
-open; ``gripper_fit=False`` thresholds the cue at every step instead. ``gripper_lead``
-sends the schedule that many dataset steps ahead of ``t_h`` (default
-:data:`GRIPPER_LEAD`, 40): the person lets go later in the paired video than the robot
-does (dataset step 114-145 against 113), and the arm, which follows the robot's timing,
-is over the box well before the person's release (opening at the person's true release
-step minus 15, 30 and 40 dropped 18, 26 and 26 of 50).
-
-**An ensemble of goal generators** (several given, our departure): each imagines its goal
-from the same inputs on the same schedule (each chains from its own previous goal), the
-inverse model reads every goal in one batch and the policy commands the mean of its
-targets. Generators trained apart (another seed or recipe, against one inverse model) err
-in different directions, and the mean of their targets can spread less than either: on
-pouring, the shipped generator and the one-run recipe's (seed 0, epoch 3) poured 42 and 36
-of seeds 0-49 and 50-99 together (78 of 100, 95 reached), against 39 and 34 for the shipped
-one alone and 42 and 35 for the other (``shipped:hierarchy-pour-ensemble-cpu``; within
-noise of the better member, README "Where it stands"). The members must agree on the image size and
-on what sets the schedule (``k``, ``from_start``, ``human_align``, ``human_context``);
-:attr:`HierarchicalPolicy.subgoal` is the first member's goal.
-
-With ``perfect_goals`` (a dataset demo's robot video) the policy skips the goal generator
-and uses the demo's true future frames: the paper's "given perfect information" row.
-
-Images are resized to the models' training size when the env renders another
-(``cv2.INTER_AREA``); the imagined sub-goal is exposed as :attr:`HierarchicalPolicy.subgoal`
-so a rollout video can show human demo | robot view | imagined goal (the paper's Figure 4).
+The modes are read from the checkpoints: a ``gripper_cue`` checkpoint replaces the inverse
+model's gripper commands by a schedule fitted over the whole human video at ``reset``
+(at most one change per gripper, sent :data:`GRIPPER_LEAD` dataset steps ahead); several
+goal generators make an ensemble that commands the mean of the inverse model's targets for
+their goals (they must agree on the image size and the schedule); ``perfect_goals`` uses a
+dataset demo's true frames (the paper's "perfect information" row). Images of another size
+than the models' are resized; :attr:`HierarchicalPolicy.subgoal` exposes the goal so rollout
+videos show human demo | robot view | imagined goal (the paper's Figure 4). Why each mode
+exists and what it measured: the manual's Learning and Results pages (``docs/``).
 """
 
 from __future__ import annotations
@@ -104,10 +43,12 @@ from baxter_imitate.policy import Policy
 # Dataset steps per env step: 200 over the scripted expert's control steps (env v1).
 HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
 # Dataset steps ahead of the policy's human frame at which a gripper cue's schedule is sent:
-# the best of the leads measured on placing (0, 20, 30, 40, 50; README, "Where it stands")
+# the person lets go later in the paired video than the robot; the best of the leads
+# measured on placing (0, 20, 30, 40, 50: docs/results.md, "Where it stands")
 GRIPPER_LEAD = 40
-# Dataset steps per env step for a generator trained with human_align="phase": the best of
-# the rates measured with one (README, "Where it stands")
+# Dataset steps per env step for a generator trained with human_align="phase" (the person
+# pauses at both ends and is slower than the robot): the best of the rates measured with
+# one, 2.4 poured 33 of 50 against 30 at 2.0 (docs/results.md, "Human frames paired by phase")
 PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
 
 

@@ -13,55 +13,22 @@ between ``s_t`` and ``s_{t+1}``, fully connected layers (code: 512-256-128-64-32
 14 absolute joint angles, MSE, Adam lr 1e-3 and weight decay 1e-5, random crop of 85 % of
 the 128 px image. Where we differ, and why:
 
-* **From scratch.** Nothing can be downloaded here, so there are no ImageNet weights.
-* **Grippers.** Our action has 16 values: the paper's 14 joints plus the two gripper
-  commands, trained with binary cross-entropy (the commands are 0/1 labels) weighted by
-  ``gripper_weight``; the joints keep the paper's MSE.
-* **Target normalisation** (``normalize_targets``, on by default; the paper has none): the
-  joint loss is the MSE of per-joint standardised targets so that the joints that move
-  little are not drowned by those that move a lot; the metrics are always in radians.
-* **Optional departures**, off in both presets like the paper, both tested:
-  ``use_state`` feeds the current observation ``agent_pos_t`` (14 joints, 2 gripper
-  openings, standardised) into the head; ``predict_delta`` predicts the joint change
-  ``a_{t+k} - r_t`` (the gripper commands stay absolute) and adds ``r_t`` back;
-  ``pool="spatial_softmax"`` pools the trunk's last map into learned keypoints' image
-  coordinates (:class:`SpatialSoftmax`) instead of averaging it away.
-* **Small images.** The ``cpu`` preset trains on 64 px datasets (54 px crops) with a 3x3
-  stride-2 stem and no max-pool (ResNet's 7x7 stride-2 stem plus max-pool would shrink a
-  54 px crop to 14 px before the first stage and to 2 px at the last one); the ``paper``
-  preset keeps ResNet's stem at 128 px.
-* **Shared batch norm.** Both images pass through the trunk as one batch, so in training
-  the batch-norm statistics are those of the ``s_t`` and ``s_{t+k}`` images together (the
-  same module applied twice would normalise each set by its own statistics).
+* **From scratch**: nothing can be downloaded here, so there are no ImageNet weights.
+* **Grippers**: 16 outputs, the two gripper commands trained with binary cross-entropy
+  (they are 0/1 labels) weighted by ``gripper_weight``; the joints keep the paper's MSE.
+* **Target normalisation** (``normalize_targets``, on): the MSE of per-joint standardised
+  targets, so the joints that move little are not drowned; metrics stay in radians.
+* **Optional departures**, off in both presets like the paper: ``use_state`` (the current
+  ``agent_pos_t`` into the head), ``predict_delta`` (predict ``a_{t+k} - r_t``),
+  ``pool="spatial_softmax"`` (learned keypoints' image coordinates, :class:`SpatialSoftmax`).
+* **Small images**: the ``cpu`` preset's 54 px crops get a 3x3 stride-2 stem and no
+  max-pool (ResNet's stem would shrink them to 2 px by the last stage); ``paper`` keeps it.
+* **Shared batch norm**: both images pass the trunk as one batch, so its statistics are
+  those of ``s_t`` and ``s_{t+k}`` together.
 
-The ``cpu`` preset was sized on this project's 2-core machine: train steps on batches of 64
-pairs of 54 px crops (``python -m baxter_imitate.policies.inverse_model --bench``), torch
-2.13 CPU, median of 5 steps, samples/s. The machine was never quiet (2 to 5 other CPU-bound
-jobs), so the wall-clock rates are those of a shared machine; samples per CPU-second of one
-thread do not depend on the load:
-
-=====  ======  ===============  =====================  ========  =================
-width  params  2 thr., default  2 thr., PASSIVE wait   1 thread  per CPU-s, 1 thr.
-=====  ======  ===============  =====================  ========  =================
-16     0.80 M  17               176-235                199-209   ~200
-24     1.71 M  17-18            74-91                  78-85     ~85
-32     2.96 M  11-15            58-63                  55-61     ~60
-=====  ======  ===============  =====================  ========  =================
-
-On a shared machine OpenMP's default busy-wait makes two threads 10 times *slower* than one
-(its threads spin on cores the other jobs hold); ``OMP_WAIT_POLICY=PASSIVE`` in the
-environment (before torch starts) or ``torch.set_num_threads(1)`` avoids it. The cost grows
-about as the square of the width (2.3 times from 16 to 24, 3.3 times from 16 to 32). End to
-end on the real 64 px pour dataset (a DataLoader with 1 worker, reading costs ~0.5 ms of CPU
-a sample, and train steps, 2 threads, PASSIVE wait, the machine shared) width 16 ran **140
-samples/s: about 5.5 minutes an epoch** of 230 x 199 = 45,770 samples, plus ~15 s validating
-29 x 199 samples (forward ~550 samples/s). We pick **width 16 and 4 epochs** (about 22
-minutes shared; a quiet machine, with up to twice the CPU, should take half): the same
-budget buys about 1.7 epochs at width 24 or 1.2 at width 32, and on 45k strongly correlated
-samples (consecutive frames of 230 demos) passes over the data matter more than a wider
-trunk on 64 px inputs that hold little detail. A check on the real data: 200 steps (12,800
-samples) of this preset already reach a joint RMSE of about 11 degrees on the first 1,024
-validation samples.
+The ``cpu`` preset (width 16, 4 epochs) was sized on this project's 2-core machine: about
+5.5 minutes an epoch of the 64 px pour file; ``python -m baxter_imitate.policies.inverse_model
+--bench`` measures the train step (the rates per width: the manual's Results page).
 """
 
 from __future__ import annotations
@@ -169,7 +136,7 @@ class InverseModelConfig:
             the reverse; open is an opening above :data:`GRIPPER_OPEN`), relative to the
             others (our departure: a placing demo has one release, about 10 of its 190
             samples, and at weight 1 the model mostly learns "keep the gripper as it is").
-            Measured on placing (README, "Where it stands"): weights 4 and 20 made it open
+            Measured on placing (docs/results.md, "Where it stands"): weights 4 and 20 made it open
             early, not drop more; the measured models keep 1.
         goal_generator: a goal-generator checkpoint (same ``k`` and image size), frozen
             during training: the goal image of every sample is the one *it* imagines from

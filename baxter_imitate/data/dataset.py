@@ -3,117 +3,28 @@
 The paper trains on MIME: pairs of a third-person human video and a kinesthetic robot
 demonstration of the same task with the same objects, paired but not aligned in time. This
 module generates the equivalent from the simulated tasks (:func:`generate`), stores it as
-one HDF5 file per task and reads it back (:func:`open_dataset`, :func:`read_demo`); the
-PyTorch datasets live in :mod:`baxter_imitate.data.loaders`.
+one HDF5 file per task (format :data:`FORMAT_VERSION`, robomimic style) and reads it back
+(:func:`open_dataset`, :func:`read_demo`, :func:`replay_options`); the PyTorch datasets
+live in :mod:`baxter_imitate.data.loaders`. The file's every attribute and array is
+described in the manual's Dataset page (``docs/dataset.md``).
 
-Every demo is one :class:`~baxter_imitate.tasks.config.TaskConfig` played twice: by the scripted
-robot expert (:func:`~baxter_imitate.tasks.experts.robot.plan_robot_trajectory`, recorded from the
-robot's ``head`` camera at :data:`ROBOT_RECORD_HZ` = 20 Hz, twice per 10 Hz control step) and
-by the scripted human demonstrator
-(:func:`~baxter_imitate.tasks.experts.human.record_human_demo`, recorded from the
-``third_person`` camera at the person's own, randomly varied pace). Both are brought to
-:data:`N_STEPS` = 200 steps, as in the paper, by subsampling:
-``robot/time_index[j] = round(j * (T_raw - 1) / 199)`` of the ``T_raw`` = 2T + 1 raw frames
-of the expert's T control steps, so no robot frame repeats. T is the plan's length and
-hardly varies: the scripted robot keeps one pace (the person's varies, see
-:func:`~baxter_imitate.tasks.experts.human.sample_time_warp`), so ``T_raw`` clusters around
-about 291 frames for pouring and 231 for placing. Only demos whose robot *and* human
-performances succeed are kept; a failure is retried with the next ``attempt`` (new seeds)
-and counted in the file's ``failures`` attribute.
+Every demo is one :class:`~baxter_imitate.tasks.config.TaskConfig` played twice, by the
+scripted robot expert (recorded from its ``head`` camera at :data:`ROBOT_RECORD_HZ`, twice
+per control step, so that :data:`N_STEPS` = 200 steps are a true subsample) and by the
+scripted person (the ``third_person`` camera, at their own varied pace); both are brought to
+200 steps, as in the paper, and the raw lengths and time warps are kept so the misalignment
+is known. Only demos whose two performances succeed are kept (a failure is retried and
+counted); ``action_noise`` makes off-path data for the inverse model instead, kept whether
+it succeeds or not.
 
-``--action-noise DEG`` makes data for the inverse model off the demonstrated path (the
-paper's future work: self-supervised robot data a simulator can label): the robot expert's
-actions get a smooth joint noise (:func:`joint_noise`), its labels stay the joints it really
-reached, ``robot/raw_actions`` holds the executed (noisy) actions, and its demos are kept
-whether or not they succeed (``robot_success`` says which did).
-
-Seeds: demo ``i`` of split ``s`` at attempt ``a`` draws its configuration from
-``np.random.default_rng(config_seed)`` and the human's performance from
-``np.random.default_rng(demo_seed)``, both taken from
-``np.random.SeedSequence(seed, spawn_key=(SPLIT_KEYS[s], i, a))``; the arrays therefore do
-not depend on the number of workers or the order they finish in. The same two seeds passed
-to the environments (``options={"task_config": ...}``) replay the scene.
-
-HDF5 layout (format version 2)
-------------------------------
-::
-
-    /                                 file attributes:
-        format_version   2
-        complete         True (written last)
-        package_version  baxter-imitate version that wrote the file
-        mujoco_version   MuJoCo version
-        versions         JSON: Python and package versions (baxter_imitate.doctor.versions)
-        task             "pour" | "place"
-        env_id           "BaxterImitate/Pour-v1" | "BaxterImitate/Place-v1" (the env
-                         version whose dynamics played the demos)
-        env_version      1
-        env_kwargs       JSON: gym.make keyword arguments matching the data
-        env_args         JSON, robomimic style: {"env_name", "type", "env_kwargs"}
-        image_size       side of every (square) image
-        n_steps          200
-        seed             the --seed
-        settings         JSON: task, n_train, n_val, n_test, image_size, seed, n_steps,
-                         format_version, env_version, package_version, and
-                         action_noise when not 0 (a rerun must match it exactly)
-        splits           JSON: {split: number of demos}
-        object_sets      JSON: {split: object set}
-        failures         JSON: {split: failed expert attempts that were retried}
-        failure_reasons  JSON: {reason: count}
-        total            number of demos in all splits
-    /data/<split>/                    split in train | val | test
-        attributes: num_demos, object_set
-    /data/<split>/demo_<i>/           i = 0 .. num_demos-1
-        attributes:
-            complete           True (written last)
-            index, split, attempt, config_seed, demo_seed, num_samples (= 200)
-            config             TaskConfig.to_json() (actor "robot"; the human demo used
-                               the same world with actor "human")
-            object_set
-            robot_raw_length   T_raw: robot frames recorded (2 x control steps + 1)
-            robot_record_hz    20: the rate of the raw robot frames
-            human_raw_length   the human performance's raw length (record_human_demo)
-            robot_success      JSON: TaskSim.success_info() at the end of the robot demo
-            human_success      JSON: the human demo's success flags
-            human_beads_in_target, human_speed (the person's overall pace factor)
-        human/images      uint8  (200, S, S, 3)  third_person camera, RGB, top-left origin
-        human/time_warp   float64 (200,)         plan time (s) every human frame shows
-        robot/images      uint8  (200, S, S, 3)  head camera s_t
-        robot/agent_pos   float32 (200, 16)      observation r_t, the env's agent_pos: 14
-                                                 arm joints (rad, robot.ARM_JOINTS order)
-                                                 + left/right gripper *opening* in [0, 1]
-        robot/actions     float32 (200, 16)      action label a_t, in the env's action
-                                                 space: the 14 arm joints of r_t (rad; as
-                                                 targets they bring the arm to r_t) +
-                                                 left/right gripper *command* in force
-                                                 when frame t was recorded (0 closes,
-                                                 1 opens)
-        robot/time_index  int32  (200,)          raw frame of every output step
-        robot/time        float64 (200,)         its time (s) = time_index / 20 Hz
-        robot/raw_agent_pos float32 (T_raw, 16)  r at every raw frame (20 Hz)
-        robot/raw_actions float32 (T, 16)        the expert's joint targets and gripper
-                                                 commands per 10 Hz control step
-                                                 (the env's action space; T_raw = 2T + 1)
-
-Format 1 (baxter-imitate 0.1, env v0) stored ``robot/joints`` (the openings) where format 2
-has ``robot/agent_pos``, and no ``robot/actions``: a model trained on it learned gripper
-openings (about 0.62 for a held cup) that, sent as commands, open the hand.
-
-Images are chunked one frame per chunk and gzip-compressed (level 4).
-
-Atomicity and resume
---------------------
-Workers write each finished demo to its own small file ``<out>.parts/<split>/demo_<i>.h5``
-(a temporary name, then an atomic rename), so a kill leaves every finished demo whole and
-nothing of the unfinished ones. When all demos exist, the parent copies them into
-``<out>.tmp`` and renames that to ``<out>`` (atomic), then deletes the parts folder: the
-dataset file is either complete or absent. Rerunning the same command resumes from the
-parts; a rerun that finds a complete file with the same settings does nothing, and one with
-different settings is refused.
-
-Workers run on a :mod:`baxter_imitate.parallel` backend: local processes (``spawn``) or Ray
-tasks (``--backend ray``), whose part files travel back to this machine; the file is the same
-on either, and a run interrupted on one resumes on the other.
+Why it is built this way: demo ``i`` of a split draws its seeds from
+``SeedSequence(seed, spawn_key=(split, i, attempt))``, so the file does not depend on the
+number of workers or the order they finish in; each worker writes a finished demo to its own
+part file (a temporary name, then a rename) and the parent assembles the file and renames it
+into place, so a kill leaves either a complete file or the parts a rerun resumes from, and a
+writer lock keeps a second run off the same file. Workers run on a
+:mod:`baxter_imitate.parallel` backend (local processes or Ray); the bytes are the same on
+either.
 """
 
 from __future__ import annotations

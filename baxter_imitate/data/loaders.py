@@ -1,45 +1,27 @@
 """PyTorch datasets over a paired dataset file (see :mod:`baxter_imitate.data.dataset`).
 
-Three datasets, one per model family of the paper, each indexing every ``(demo, t)`` of a
-split whose targets exist (``t + k <= 199``):
+One dataset per model family, each indexing every ``(demo, t)`` of a split whose targets
+exist: :class:`GoalGeneratorDataset` (``(h_t, s_t, h_{t+k}) -> s_{t+k}``, the paper's
+pix2pix jitter: resize to 140/128 and one random crop for all images of a sample),
+:class:`InverseModelDataset` (``(s_t, s_{t+k}) -> a_{t+k}``, a random 85 % crop),
+:class:`EndToEndDataset` (human frames around ``h_t`` and ``s_t`` -> ``a_{t+1}``),
+:class:`GripperCueDataset` (human frames -> the person's gripper state) and, for Table 1's
+unpaired CycleGAN, :class:`UnpairedImageDataset` (a human and a robot frame of different
+demos).
 
-* :class:`GoalGeneratorDataset`: ``(h_t, s_t, h_{t+k}) -> s_{t+k}``, ``k = 10``; optionally
-  ``human_context`` extra human frames on each side of ``h_t`` and ``h_{t+k}``, and
-  ``unroll`` steps of ``k`` a sample spans (the generator's training on chains of its own
-  goals). Jitter as in the paper (pix2pix): every image is resized to
-  ``round(S * 140 / 128)`` and the same random ``S x S`` crop is taken from all images of a
-  sample.
-* :class:`InverseModelDataset`: ``(s_t, s_{t+k}) -> r_{t+k}``, ``k = 1``; a random crop of
-  85 % of the side (the same for both images).
-* :class:`EndToEndDataset`: human frames ``h_{t-c} .. h_{t+c}`` and ``s_t`` -> ``r_{t+1}``;
-  the inverse model's crop.
+Every item is a dict of tensors. Images are float32, channels first, in **[-1, 1]** (the
+generator's tanh range), several frames of one input stacked on the channel axis. Two kinds
+of 16-value vectors are never mixed up: ``target`` is an **action** (``robot/actions``: 14
+joint angles, then the gripper *commands*, what ``env.step`` takes) and ``agent_pos_t`` an
+**observation** (the same joints, then the gripper *openings*); a model trained on openings
+as commands opens the hand it should keep closed.
 
-and, for the unpaired CycleGAN ablation of Table 1, :class:`UnpairedImageDataset`: one human
-frame and a robot frame of another demo, drawn at random (no pairs), the goal generator's
-jitter drawn for each.
-
-Every item is a dict of tensors. Images are float32, channels first, in **[-1, 1]**
-(``x / 127.5 - 1``, the generator's tanh range), several frames of one input stacked on the
-channel axis (frame-major: ``[f0 RGB, f1 RGB, ...]``). Two kinds of 16-value vectors, never
-mixed up (unless ``with_gripper=False``, which keeps the 14 arm joints of both):
-
-* ``target`` is an **action** (the file's ``robot/actions``): 14 arm joint angles (radians,
-  :data:`baxter_imitate.world.robot.ARM_JOINTS` order), then the left and right gripper
-  *commands* (0 closes, 1 opens): what a policy sends to ``env.step``;
-* ``agent_pos_t`` is an **observation** (``robot/agent_pos``, the env's ``agent_pos``): the
-  same 14 joints, then the gripper *openings* in [0, 1].
-
-``demo`` and ``t`` (int64) say where a sample comes from.
-
-Augmentation is on for the ``train`` split and off otherwise, unless ``augment`` says. Off,
-the goal generator gets the full frames and the cropping datasets the **centre** crop (the
-robomimic convention: train random crop, evaluate on the centre crop of the same size).
-Random draws come from :mod:`torch`'s generator, which :class:`torch.utils.data.DataLoader`
-seeds differently in each worker (``torch.manual_seed`` makes a run repeatable).
-
-The HDF5 file is opened lazily on the first item in each process, never in ``__init__``
-(which only reads the index), so ``DataLoader(num_workers > 0)`` works: every worker opens
-its own handle.
+Augmentation is on for the ``train`` split and off otherwise, where the goal generator gets
+the full frames and the cropping datasets the centre crop (robomimic's convention). Random
+draws come from torch's generator, which :class:`torch.utils.data.DataLoader` seeds
+differently in each worker. The HDF5 file is opened lazily on the first item in each
+process, never in ``__init__``, so ``DataLoader(num_workers > 0)`` works: every worker opens
+its own handle. The full description of each item: the manual's Dataset page.
 """
 
 from __future__ import annotations
