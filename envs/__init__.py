@@ -14,6 +14,7 @@ from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
 from baxter_imitate.envs.pick_v1 import PickEnvV1
 from baxter_imitate.envs.pour_v1 import PourEnvV1
+from baxter_imitate.envs.press_v1 import PressEnvV1
 from baxter_imitate.envs.pull_v1 import PullEnvV1
 from baxter_imitate.envs.push_v1 import PushEnvV1
 from baxter_imitate.envs.stack_v1 import StackEnvV1
@@ -30,6 +31,7 @@ ENVS = {
     "BaxterImitate/Stack-v1": "baxter_imitate.envs.stack_v1:StackEnvV1",
     "BaxterImitate/Push-v1": "baxter_imitate.envs.push_v1:PushEnvV1",
     "BaxterImitate/Pull-v1": "baxter_imitate.envs.pull_v1:PullEnvV1",
+    "BaxterImitate/Press-v1": "baxter_imitate.envs.press_v1:PressEnvV1",
 }
 # the newest version of every task's env, in the registry's task order
 LATEST_IDS = {task: latest_env_id(task) for task in TASKS}
@@ -44,6 +46,7 @@ __all__ = [
     "PlaceEnvV1",
     "PourEnv",
     "PourEnvV1",
+    "PressEnvV1",
     "PullEnvV1",
     "PushEnvV1",
     "StackEnvV1",

@@ -8,7 +8,7 @@ from baxter_imitate.envs.base import BaxterImitateEnv, table_task_doc
 class PushEnvV1(BaxterImitateEnv):
     __doc__ = table_task_doc(
         "Push the object onto the goal mark, imitating a human's third-person video.",
-        """        A block (a slab or a disc in the novel set) rests on the table, and a flat goal mark
+        """        A block (a slab in the novel set) rests on the table, and a flat goal mark
         12-14 cm beyond it, away from the robot. Baxter pushes with its closed fingers.""",
         """        ``info["moved"]`` latches once the object's centre has moved 2 cm;
         ``info["at_goal"]`` once, released and at rest on the table, its centre is

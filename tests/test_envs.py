@@ -41,7 +41,7 @@ def test_every_env_is_registered_with_a_step_limit():
     assert set(ENV_IDS) == set(ENVS)
     old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
     assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in
-                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull")}  # fmt: skip
+                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Press")}  # fmt: skip
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -213,6 +213,8 @@ def test_docstring_sections_and_thresholds(env_id):
     assert thresholds == {0.05}
     if "Pick" in env_id:
         assert cm == set() and f"{round(success.LIFT_HEIGHT * 100)} cm above" in cls.__doc__
+    elif "Press" in env_id:
+        assert cm == set() and f"{round(success.PRESS_DEPTH * 1000)} mm below" in cls.__doc__
     elif "Stack" in env_id:
         assert cm == {5, round(success.STACK_TOLERANCE * 100)}
     else:

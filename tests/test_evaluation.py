@@ -12,6 +12,7 @@ from baxter_imitate.evaluation.protocol import episode_seeds
 from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.runner import EvalSettings, aggregate, evaluate, wilson_interval
 from baxter_imitate.policy import HoldStill
+from baxter_imitate.tasks.registry import TASKS
 
 gym.register_envs(baxter_imitate)
 
@@ -39,7 +40,7 @@ def test_every_protocol_group_is_disjoint_from_every_other():
         assert len(seeds) == len(set(seeds)) == SPLIT_EPISODES[g["split"]]
         for s in seeds:
             assert seen.setdefault(s, key) == key, f"seed {s} is in {seen[s]} and {key}"
-    assert len(groups()) == 16 and SPLIT_EPISODES == {"test": 100, "val": 50}
+    assert len(groups()) == 8 * len(TASKS) and SPLIT_EPISODES == {"test": 100, "val": 50}
     # the validation group's first seeds are published too
     assert episode_seeds("pour", "novel", 2, split="val") == [1265305294, 3644074672]
     with pytest.raises(ValueError, match="50 val episodes"):

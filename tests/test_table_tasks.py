@@ -1,4 +1,4 @@
-"""The tasks that start with the source on the table: pick, stack, push and pull.
+"""The tasks that start with the source on the table: pick, stack, push, pull and press.
 
 Every one: its configuration round trip, a reset that reproduces the episode, the robot
 expert and the person succeeding, the success flags on hand-built states just inside and
@@ -39,7 +39,7 @@ def _run_expert(config: TaskConfig) -> tuple[dict, TaskSim]:
 
 def test_registry_is_consistent():
     assert TASKS[:2] == ("pour", "place")  # the protocol's task keys 0 and 1 stay
-    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull"}
+    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "press"}
     for name, info in TASK_INFO.items():
         assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
         assert set(success.MEASURES[name]) == set(info.measures)
@@ -81,11 +81,18 @@ def test_novel_set_is_disjoint_from_train(task):
     for role in ("source", "target"):
         assert not set(train.shapes_for(task, role)) & set(novel.shapes_for(task, role))
     assert not set(train.marker_colors) & set(novel.marker_colors)
+    assert not set(train.button_colors) & set(novel.button_colors)
+    assert not set(train.button_base_colors) & set(novel.button_base_colors)
+    assert not set(train.button_cap_shapes) & set(novel.button_cap_shapes)
     for seed in range(10):
         a = sample_task_config(task, np.random.default_rng(seed), "train")
         b = sample_task_config(task, np.random.default_rng(seed), "novel")
-        assert a.source.shape in train.shapes_for(task, "source")
-        assert b.source.shape in novel.shapes_for(task, "source")
+        if task_info(task).source == "button":
+            assert a.source.cap_shape in train.button_cap_shapes
+            assert b.source.cap_shape in novel.button_cap_shapes
+        else:
+            assert a.source.shape in train.shapes_for(task, "source")
+            assert b.source.shape in novel.shapes_for(task, "source")
         assert a.source.color_name != b.source.color_name
 
 
@@ -186,3 +193,22 @@ def test_move_flags_at_each_threshold():
                                np.array([0.6, 0.1, 0.78]), TABLE_Z, 0.0, True, (0.9, 0.1),
                                TABLE_Z)  # fmt: skip
     assert not near.moved  # 1 cm is not a move
+
+
+def test_press_flags_at_the_depth_line():
+    flags = success.update_press(success.PressFlags(), success.PRESS_DEPTH - 1e-4)
+    assert not flags.pressed
+    flags = success.update_press(flags, success.PRESS_DEPTH + 1e-4)
+    assert flags.pressed and flags.is_success
+    flags = success.update_press(flags, 0.0)
+    assert flags.pressed and flags.measures() == {"depth_m": pytest.approx(0.0081)}
+
+
+def test_button_rests_up_and_stops_at_its_travel():
+    sim = TaskSim(sample_task_config("press", np.random.default_rng(2)))
+    adr = sim.scene.source_qpos_adr
+    assert abs(sim.data.qpos[adr]) < 2e-4  # the spring holds the cap at its rest
+    model = sim.model
+    joint = model.joint("source_press")
+    assert tuple(joint.range) == (-props.BUTTON_TRAVEL, 0.0)
+    assert sim.data.ncon == 0  # the cap slides inside its base without touching it

@@ -197,6 +197,7 @@ SPEC_CLASSES = {
     "box": props.BoxSpec,
     "place_object": props.PlaceObjectSpec,
     "marker": props.MarkerSpec,
+    "button": props.ButtonSpec,
 }
 
 
@@ -307,7 +308,7 @@ def _sample_table_config(
     """Draw a configuration of a task that starts with the source on the table.
 
     The draws, in order: the source object (of the task's shapes,
-    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`), the target (an object to
+    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button for press), the target (an object to
     stack on, or a goal mark), the person, then placements until one fits. The source's
     centre lies in :data:`TABLE_REGION`, outside the :data:`SIDE_BAND` about the midline,
     and the acting arm is the one on its side. Stack: the target on the same side, its
@@ -318,7 +319,10 @@ def _sample_table_config(
     along x. Yaws are uniform within :data:`TABLE_YAW`.
     """
     info = task_info(task)
-    source = objects.sample_place_object(rng, objects.shapes_for(task, "source"))
+    if info.source == "button":
+        source = objects.sample_button(rng)
+    else:
+        source = objects.sample_place_object(rng, objects.shapes_for(task, "source"))
     target = None
     if info.target == "place_object":
         target = objects.sample_place_object(rng, objects.shapes_for(task, "target"))

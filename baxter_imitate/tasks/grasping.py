@@ -279,9 +279,9 @@ def human_table_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm
     arm = human.HumanArm(model, scene.human_side, prefix=HUMAN_PREFIX)
     rest = human.pose_dict(human.REST_POSE)
     arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
-    adr = scene.source_qpos_adr
-    data.mocap_pos[scene.driver_mocap] = data.qpos[adr : adr + 3]
-    data.mocap_quat[scene.driver_mocap] = data.qpos[adr + 3 : adr + 7]
+    mujoco.mj_kinematics(model, data)
+    data.mocap_pos[scene.driver_mocap] = data.xpos[scene.source_body]
+    data.mocap_quat[scene.driver_mocap] = data.xquat[scene.source_body]
     mujoco.mj_forward(model, data)
     _settle(scene, data)
     return data, arm

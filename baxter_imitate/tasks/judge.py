@@ -47,7 +47,7 @@ class SuccessJudge:
             self.rim_z = self.target_pos[2] + props.cup_rim_height(config.target)
         elif self.task == "place":
             self.rim_z = self.target_pos[2] + config.target.height
-        else:
+        elif self.task != "press":
             self.start_center = self.source_center(data)
         self.reset()
 
@@ -72,6 +72,10 @@ class SuccessJudge:
     def _update_table_task(self, data: mujoco.MjData) -> None:
         """The flags of the tasks that start with the source on the table."""
         scene, config = self.scene, self.scene.config
+        if self.task == "press":
+            depth = -float(data.qpos[scene.source_qpos_adr])
+            self.flags = success.update_press(self.flags, depth)
+            return
         center = self.source_center(data)
         underside = float(center[2]) - props.place_object_height(config.source) / 2
         released = self.released(data)
@@ -173,4 +177,5 @@ _FLAGS = {
     "place": success.PlaceFlags,
     "pick": success.PickFlags,
     "stack": success.StackFlags,
+    "press": success.PressFlags,
 }

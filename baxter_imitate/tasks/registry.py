@@ -11,14 +11,14 @@ Two ways to start (:attr:`TaskInfo.start`):
 * ``"held"``: the acting hand holds the source just above its place (pour, place), as in
   the paper's pouring and placing demos, which begin with the object in hand.
 * ``"table"``: the source rests on the table and the arm starts at Baxter's neutral pose
-  with the gripper open (pick, stack, push, pull): the robot must reach and grasp it.
+  with the gripper open (pick, stack, push, pull, press): the robot must reach for it.
 """
 
 from __future__ import annotations
 
 import dataclasses
 
-SOURCE_KINDS = ("cup", "place_object")
+SOURCE_KINDS = ("cup", "place_object", "button")
 TARGET_KINDS = ("cup", "box", "place_object", "marker", None)
 STARTS = ("held", "table")
 
@@ -30,7 +30,8 @@ class TaskInfo:
     Attributes:
         name: the task's name (``env`` ids use :attr:`env_name`).
         env_name: the Gymnasium id's task part, ``BaxterImitate/<env_name>-v1``.
-        source: the prop the acting hand moves: ``"cup"`` or ``"place_object"``.
+        source: the prop the acting hand moves: ``"cup"``, ``"place_object"`` or
+            ``"button"`` (its cap).
         target: the prop or mark it is moved to (``None``: none, e.g. pick).
         beads: whether the source cup holds beads.
         start: ``"held"`` or ``"table"`` (see the module docstring).
@@ -97,6 +98,11 @@ _INFOS = (
         "pull", "Pull", "place_object", "marker", False, "table", "at_goal",
         ("moved", "at_goal"), ("closest_m",),
         "the object dragged toward the robot, released at rest within 5 cm of the mark",
+    ),
+    TaskInfo(
+        "press", "Press", "button", None, False, "table", "pressed", ("pressed",), ("depth_m",),
+        "the button's cap pressed 8 mm down (of its 12 mm travel)",
+        fist=True,
     ),
 )  # fmt: skip
 

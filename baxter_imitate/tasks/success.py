@@ -54,6 +54,11 @@ Stack (the source onto the *target* object, both on the table):
   :data:`UPRIGHT_TILT`). ``is_success = stacked``. ``closest_m`` and ``release_offset_m``
   as for place, to the target's centre.
 
+Press (a push button's cap, on a spring, in a base on the table):
+
+* ``pressed``: latched once the cap has been :data:`PRESS_DEPTH` (8 mm of its 12 mm
+  travel) below its rest. ``is_success = pressed``. ``depth_m``: the deepest it has been.
+
 Push and pull (the source over the table onto a goal *mark*):
 
 * ``moved``: latched once the object's centre has moved :data:`MOVED_DISTANCE` from its
@@ -82,6 +87,7 @@ UPRIGHT_TILT = np.deg2rad(15.0)  # a target tilted more than this has been knock
 MOVED_DISTANCE = 0.02  # m: an object this far from its start has been moved
 ON_TABLE_TOLERANCE = 0.01  # m: an object's underside this near the table top rests on it
 GOAL_RADIUS = 0.05  # m, horizontal: the object's centre to the goal mark's centre
+PRESS_DEPTH = 0.008  # m: a button's cap pushed this far down (of 12 mm) has been pressed
 
 
 def horizontal_distance(a, b) -> float:
@@ -120,6 +126,7 @@ MEASURES = {
     "stack": ("closest_m", "release_offset_m"),
     "push": ("closest_m",),
     "pull": ("closest_m",),
+    "press": ("depth_m",),
 }
 
 
@@ -287,6 +294,30 @@ def update_place(
         closest=min(flags.closest, distance) if float(object_pos[2]) > box_rim_z else flags.closest,
         held=bool(flags.held or not released),
         release_offset=distance if let_go else flags.release_offset,
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class PressFlags:
+    """Latched button pressing, and the deepest press (see the module docstring)."""
+
+    pressed: bool = False
+    depth: float = 0.0  # metres below the cap's rest
+
+    @property
+    def is_success(self) -> bool:
+        """The cap went down 8 mm."""
+        return self.pressed
+
+    def measures(self) -> dict:
+        """``depth_m``."""
+        return _measures(self, "press")
+
+
+def update_press(flags: PressFlags, depth: float) -> PressFlags:
+    """Advance the pressing flags by the cap's depth below its rest (m)."""
+    return PressFlags(
+        pressed=bool(flags.pressed or depth >= PRESS_DEPTH), depth=max(flags.depth, float(depth))
     )
 
 

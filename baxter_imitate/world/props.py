@@ -11,6 +11,7 @@ Five kinds of prop, each described by a frozen, validated, JSON round-trippable 
   ``slab`` and ``disc`` that the novel set stacks onto.
 * :class:`MarkerSpec`: a flat disc on the table, visual only, that marks where an object
   is to be pushed or pulled (its radius is the 5 cm success radius).
+* :class:`ButtonSpec`: a push button: a cap on a spring-loaded slide joint in a fixed base.
 
 Frames. Every prop's body frame has its origin at the centre of the prop's underside and
 +z along its axis, pointing up out of the opening when the prop stands upright, so a prop
@@ -331,6 +332,57 @@ class MarkerSpec(_Spec):
 
 MARKER_THICKNESS = 0.002  # m: drawn just above the table top
 
+BUTTON_CAP_SHAPES = ("round", "square")
+BUTTON_TRAVEL = 0.012  # m: how far the cap goes down before it stops
+BUTTON_CAP_HEIGHT = 0.018  # m: the cap stands this far above its base at rest
+BUTTON_STIFFNESS = 150.0  # N/m: the spring that returns the cap (1.8 N at the stop)
+BUTTON_DAMPING = 2.0  # N s/m
+BUTTON_CAP_MASS = 0.02  # kg
+
+
+@dataclass(frozen=True)
+class ButtonSpec(_Spec):
+    """A push button: a square base fixed on the table, a cap that slides down into it.
+
+    Args:
+        cap_shape: one of :data:`BUTTON_CAP_SHAPES`.
+        cap_size: the cap's radius (round) or half-width (square), 0.015-0.03 m.
+        base_size: the base's side, 0.07-0.12 m.
+        base_height: the base's height, 0.015-0.04 m.
+        rgba: the cap's colour.
+        base_rgba: the base's colour.
+        color_name, base_color_name: the palette names, for metadata only.
+
+    """
+
+    cap_shape: str
+    cap_size: float
+    base_size: float
+    base_height: float
+    rgba: tuple[float, float, float, float]
+    base_rgba: tuple[float, float, float, float]
+    color_name: str = ""
+    base_color_name: str = ""
+
+    _tuple_fields: ClassVar[tuple[str, ...]] = ("rgba", "base_rgba")
+
+    def __post_init__(self) -> None:
+        c = "ButtonSpec"
+        _check_choice(c, "cap_shape", self.cap_shape, BUTTON_CAP_SHAPES)
+        _set(self, "cap_size", _check_number(c, "cap_size", self.cap_size, 0.015, 0.03, " m"))
+        _set(self, "base_size", _check_number(c, "base_size", self.base_size, 0.07, 0.12, " m"))
+        _set(self, "base_height",
+             _check_number(c, "base_height", self.base_height, 0.015, 0.04, " m"))  # fmt: skip
+        _set(self, "rgba", _check_rgba(c, self.rgba))
+        _set(self, "base_rgba", _check_rgba(c, self.base_rgba))
+        _check_str(c, "color_name", self.color_name)
+        _check_str(c, "base_color_name", self.base_color_name)
+
+
+def button_top_height(button: ButtonSpec) -> float:
+    """Height of the cap's top above the base's underside at rest [m]."""
+    return button.base_height + BUTTON_CAP_HEIGHT
+
 
 # ----------------------------------------------------------------------- cup geometry
 def _cup_sides(cup: CupSpec) -> int:
@@ -480,6 +532,8 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
         return math.hypot(spec.size_x / 2, spec.size_y / 2)
     if isinstance(spec, MarkerSpec):
         return spec.radius
+    if isinstance(spec, ButtonSpec):
+        return math.sqrt(0.5) * spec.base_size
     if isinstance(spec, PlaceObjectSpec):
         s = spec.size
         return (
@@ -897,6 +951,59 @@ def add_place_object(
     return body
 
 
+# The cap slides into its base, and MuJoCo's parent filter skips no contact of a child of a
+# body fixed to the world: cap and base collide with what takes SOLID (Baxter's fingers,
+# objects) but not with each other (contype & conaffinity is 0 both ways).
+_BUTTON_PART = (collision.SOLID_BIT, 0)
+
+
+def add_button(parent, button: ButtonSpec, name: str, pos, quat=(1.0, 0.0, 0.0, 0.0)):
+    """Add a push button: a fixed base ``<name>_base`` and its cap, the body ``name``.
+
+    The cap slides on the joint ``<name>_press`` (axis +z, range ``[-BUTTON_TRAVEL, 0]``,
+    a spring that holds it up); its top face's centre is the site ``<name>_top``. Both
+    collide with Baxter's fingers (:data:`_BUTTON_PART`), not with each other.
+    """
+    base = _new_body(parent, f"{name}_base", pos, quat, free=False)
+    half, h = button.base_size / 2, button.base_height
+    base.add_geom(
+        name=f"{name}_base_geom",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[half, half, h / 2],
+        pos=[0, 0, h / 2],
+        mass=0.5,
+        **_geom_kwargs(_BUTTON_PART, button.base_rgba),
+    )
+    cap = base.add_body(name=name, pos=[0.0, 0.0, h])
+    cap.add_joint(
+        name=f"{name}_press",
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=[0, 0, 1],
+        range=[-BUTTON_TRAVEL, 0.0],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        stiffness=BUTTON_STIFFNESS,
+        springref=BUTTON_CAP_MASS * 9.81 / BUTTON_STIFFNESS,  # at rest at 0 under gravity
+        damping=BUTTON_DAMPING,
+    )
+    top = BUTTON_CAP_HEIGHT
+    # the cap reaches down into the base so that pressed it still shows its sides
+    body_half = (top + BUTTON_TRAVEL) / 2
+    if button.cap_shape == "round":
+        kind, size = mujoco.mjtGeom.mjGEOM_CYLINDER, [button.cap_size, body_half, 0]
+    else:
+        kind, size = mujoco.mjtGeom.mjGEOM_BOX, [button.cap_size, button.cap_size, body_half]
+    cap.add_geom(
+        name=f"{name}_cap",
+        type=kind,
+        size=size,
+        pos=[0, 0, top - body_half],
+        mass=BUTTON_CAP_MASS,
+        **_geom_kwargs(_BUTTON_PART, button.rgba),
+    )
+    _add_site(cap, f"{name}_top", (0, 0, top))
+    return cap
+
+
 def add_marker(parent, marker: MarkerSpec, name: str, pos):
     """Add a goal mark as a fixed body of ``parent``, its underside at ``pos``.
 
@@ -948,6 +1055,12 @@ class ObjectSet:
     bead_radius: Range
     marker_colors: Mapping[str, Rgba]
     marker_radius: Range
+    button_cap_shapes: tuple[str, ...]
+    button_colors: Mapping[str, Rgba]
+    button_base_colors: Mapping[str, Rgba]
+    button_cap_size: Range
+    button_base_size: Range
+    button_base_height: Range
     task_shapes: Mapping[str, Mapping[str, tuple[str, ...]]] = dataclasses.field(
         default_factory=dict
     )
@@ -965,7 +1078,8 @@ class ObjectSet:
     def shapes(self) -> set[str]:
         """All shape names the set uses (cups, place objects and the tasks' own shapes)."""
         own = {shape for roles in self.task_shapes.values() for v in roles.values() for shape in v}
-        return set(self.cup_shapes) | set(self.place_object_shapes) | own
+        caps = {f"button_{shape}" for shape in self.button_cap_shapes}
+        return set(self.cup_shapes) | set(self.place_object_shapes) | own | caps
 
     @property
     def colors(self) -> dict[str, Rgba]:
@@ -977,6 +1091,8 @@ class ObjectSet:
             self.place_object_colors,
             self.bead_colors,
             self.marker_colors,
+            self.button_colors,
+            self.button_base_colors,
         ):
             out.update(palette)
         return out
@@ -1045,6 +1161,22 @@ class ObjectSet:
         )
 
 
+    def sample_button(self, rng: np.random.Generator) -> ButtonSpec:
+        """Draw a push button: cap shape and colour, base colour, sizes."""
+        shape = self.button_cap_shapes[int(rng.integers(len(self.button_cap_shapes)))]
+        color, rgba = self._color(rng, self.button_colors)
+        base_color, base_rgba = self._color(rng, self.button_base_colors)
+        return ButtonSpec(
+            cap_shape=shape,
+            cap_size=self._uniform(rng, self.button_cap_size),
+            base_size=self._uniform(rng, self.button_base_size),
+            base_height=self._uniform(rng, self.button_base_height),
+            rgba=rgba,
+            base_rgba=base_rgba,
+            color_name=color,
+            base_color_name=base_color,
+        )
+
     def sample_marker(self, rng: np.random.Generator) -> MarkerSpec:
         """Draw a goal mark: colour, radius."""
         color, rgba = self._color(rng, self.marker_colors)
@@ -1084,7 +1216,9 @@ def load_object_set(name: str) -> ObjectSet:
         raise ValueError(f"unknown object set {name!r}; valid sets are {', '.join(sorted(sets))}")
     s = sets[name]
     cups, boxes, objs, beads = s["cups"], s["boxes"], s["place_objects"], s["beads"]
-    markers = s["markers"]
+    markers, buttons = s["markers"], s["buttons"]
+    for shape in buttons["cap_shapes"]:
+        _check_choice("catalog buttons", "cap_shapes", shape, BUTTON_CAP_SHAPES)
     task_shapes = {
         task: {role: tuple(shapes) for role, shapes in roles.items()}
         for task, roles in s.get("task_shapes", {}).items()
@@ -1116,5 +1250,11 @@ def load_object_set(name: str) -> ObjectSet:
         bead_radius=_pair(beads["radius"]),
         marker_colors=_palette(markers),
         marker_radius=_pair(markers["radius"]),
+        button_cap_shapes=tuple(buttons["cap_shapes"]),
+        button_colors=_palette(buttons),
+        button_base_colors=_palette({"colors": buttons["base_colors"]}),
+        button_cap_size=_pair(buttons["cap_size"]),
+        button_base_size=_pair(buttons["base_size"]),
+        button_base_height=_pair(buttons["base_height"]),
         task_shapes=task_shapes,
     )

@@ -50,7 +50,7 @@ from baxter_imitate.tasks.experts import plan as task_plans
 from baxter_imitate.tasks.judge import SuccessJudge
 from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.tasks.sim import DEMO_STEPS
-from baxter_imitate.world import human, kinematics, workspace
+from baxter_imitate.world import human, kinematics, props, workspace
 from baxter_imitate.world.rendering import Renderer
 from baxter_imitate.world.scene import HUMAN_PREFIX, Scene, compose_scene
 
@@ -188,8 +188,9 @@ class _HandPath:
     (the IK leaves it free), so only the grasp point and the axis are prescribed.
     """
 
-    def __init__(self, plan):
+    def __init__(self, plan, hand_drop: float = 0.0):
         self.plan = plan
+        self.hand_drop = hand_drop  # m: the hand's lowest point below its hand point
 
     def target(self, time: float) -> tuple[np.ndarray, np.ndarray, str]:
         pos, quat, grip = task_plans.sample(self.plan, time)
@@ -239,6 +240,11 @@ def _choose_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm, grasp_p
     return best[1]
 
 
+# m: the edge of the person's thumb-up hand below the palm's centre (the hand site), the
+# part that presses a button
+HAND_DROP = 0.04
+
+
 def _table_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm) -> _HandPath:
     """The plan of a task that starts with the source on the table, from the person's rest.
 
@@ -250,32 +256,44 @@ def _table_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm) -> _Hand
     site = HUMAN_PREFIX + human.HAND_SITES[arm.side]
     hand_pos, hand_quat = kinematics.site_pose(model, data, site)
     _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3))
-    start = task_plans.table_start(scene, data, hand_pos, virtual_quat)
-    return _HandPath(task_plans.table_plan(scene.config, start))
+    start = task_plans.table_start(scene, data, hand_pos, virtual_quat, hand_drop=HAND_DROP)
+    return _HandPath(task_plans.table_plan(scene.config, start), HAND_DROP)
 
 
-def _grab(scene: Scene, data: mujoco.MjData, hand) -> tuple[np.ndarray, np.ndarray]:
-    """Close the person's hand on the source where it is: weld it to its driver.
+def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
+    """The person's hand takes the source where it is: the weld to its driver goes on.
 
-    Returns the object's pose in the hand frame (position, quaternion), which
-    :func:`_carry` keeps while the hand moves.
+    Returns the function from a hand pose ``(pos, quat, ...)`` to the source's pose
+    that the driver follows from then on: the grasp's rigid carry for an object; for a
+    button's cap, its rest pose pushed down as far as the hand's lowest point
+    (``hand_drop`` below the palm) goes below the cap's top, within its travel.
     """
-    adr = scene.source_qpos_adr
-    obj_pos, obj_quat = data.qpos[adr : adr + 3].copy(), data.qpos[adr + 3 : adr + 7].copy()
-    rot = kinematics.mat_from_quat(hand[1])
-    rel_pos = rot.T @ (obj_pos - np.asarray(hand[0], float))
-    rel_quat = kinematics.quat_mul(kinematics.quat_conj(hand[1]), obj_quat)
+    mujoco.mj_kinematics(scene.model, data)
+    body = scene.source_body
+    obj_pos, obj_quat = data.xpos[body].copy(), data.xquat[body].copy()
     data.mocap_pos[scene.driver_mocap] = obj_pos
     data.mocap_quat[scene.driver_mocap] = obj_quat
     data.eq_active[scene.source_weld] = 1
-    return rel_pos, rel_quat
+    if task_info(scene.config.task).source == "button":
+        rest = obj_pos + kinematics.mat_from_quat(obj_quat) @ np.array(
+            [0.0, 0.0, -data.qpos[scene.source_qpos_adr]]
+        )
+        top = float(rest[2]) + props.BUTTON_CAP_HEIGHT
 
+        def press(h):
+            depth = float(np.clip(top - (float(h[0][2]) - hand_drop), 0.0, props.BUTTON_TRAVEL))
+            return rest - np.array([0.0, 0.0, depth]), obj_quat
 
-def _carry(hand, grab) -> tuple[np.ndarray, np.ndarray]:
-    """The world pose of an object grabbed at ``grab`` (see :func:`_grab`) by ``hand``."""
-    rel_pos, rel_quat = grab
-    pos = np.asarray(hand[0], float) + kinematics.mat_from_quat(hand[1]) @ rel_pos
-    return pos, kinematics.quat_mul(np.asarray(hand[1], float), rel_quat)
+        return press
+    rot = kinematics.mat_from_quat(hand[1])
+    rel_pos = rot.T @ (obj_pos - np.asarray(hand[0], float))
+    rel_quat = kinematics.quat_mul(kinematics.quat_conj(hand[1]), obj_quat)
+
+    def carry(h):
+        pos = np.asarray(h[0], float) + kinematics.mat_from_quat(h[1]) @ rel_pos
+        return pos, kinematics.quat_mul(np.asarray(h[1], float), rel_quat)
+
+    return carry
 
 
 # ------------------------------------------------------------------------ success tracking
@@ -443,14 +461,11 @@ def record_human_demo(
                 data.eq_active[scene.source_weld] = 0
                 held = False
             elif from_table and not held and nxt[2] == "closed":
-                grab = _grab(scene, data, hand)
+                grab = _grab(scene, data, hand, path.hand_drop)
                 held = True
             if held:  # the driver carries the object along the hand's path, every step
-                carried = (
-                    (lambda h: _carry(h, grab))
-                    if from_table
-                    else (lambda h: grasping.object_pose_in_hand(h[0], h[1], offset))
-                )
+                carried = grab if from_table else (
+                    lambda h: grasping.object_pose_in_hand(h[0], h[1], offset))  # fmt: skip
                 positions, quats = _between(carried(hand), carried(nxt), steps_per_tick)
             for j in range(steps_per_tick):
                 if held:

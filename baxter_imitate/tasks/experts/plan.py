@@ -26,6 +26,7 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
+from baxter_imitate.tasks.registry import task_info
 from baxter_imitate.world import kinematics, props
 
 POUR_TILT = np.deg2rad(125.0)  # beads leave every cup shape past ~100 degrees
@@ -172,6 +173,7 @@ PICK_LIFT = 0.15  # m: a picked object is raised this far (the success line is 1
 STACK_RELEASE_CLEARANCE = 0.005  # m: the stacked object's underside above the target top
 MOVE_HOVER = 0.01  # m: a pulled object is carried this far above the table
 PUSH_CONTACT_GAP = 0.03  # m: the pushing fingers start this far behind the object
+PRESS_OVERTRAVEL = 0.004  # m: the press aims this far past the cap's stop
 PUSH_HEIGHT = 0.022  # m: the pushing grip site above the object's underside
 PUSH_OVERSHOOT = 0.005  # m: the push ends this much past the mark (the object lags)
 # m: Baxter's finger pads reach this far ahead of the grip site along the push
@@ -193,6 +195,9 @@ class TableStart:
         target_top: the world height of the target's top face (stack; else ``None``).
         back_extent: how far the object reaches from its centre along the push (push) or
             against the pull (pull), horizontally (m).
+        hand_drop: how far the actor's hand reaches below its hand point (Baxter's
+            fingertips below the grip site, the edge of the person's hand below the palm),
+            so that a press puts that lowest point on the button (m).
 
     """
 
@@ -203,6 +208,7 @@ class TableStart:
     target_pos: np.ndarray | None
     target_top: float | None
     back_extent: float
+    hand_drop: float = 0.0
 
 
 def support(model: mujoco.MjModel, data: mujoco.MjData, body: int, direction) -> float:
@@ -229,13 +235,21 @@ def support(model: mujoco.MjModel, data: mujoco.MjData, body: int, direction) ->
     return best
 
 
-def table_start(scene, data: mujoco.MjData, hand_pos, hand_quat) -> TableStart:
-    """The :class:`TableStart` of a scene's state, for an actor's hand at ``hand_pos``."""
+def table_start(
+    scene, data: mujoco.MjData, hand_pos, hand_quat, hand_drop: float = 0.0
+) -> TableStart:
+    """The :class:`TableStart` of a scene's state, for an actor's hand at ``hand_pos``.
+
+    The grasp point of a button is its cap's top.
+    """
     from baxter_imitate.tasks.grasping import table_grasp_offset
 
     config, body = scene.config, scene.source_body
     rot = data.xmat[body].reshape(3, 3)
-    grasp_pos = data.xpos[body] + rot @ table_grasp_offset(config.source)
+    if task_info(config.task).source == "button":
+        grasp_pos = data.xpos[body] + rot @ np.array([0.0, 0.0, props.BUTTON_CAP_HEIGHT])
+    else:
+        grasp_pos = data.xpos[body] + rot @ table_grasp_offset(config.source)
     target_pos = target_top = None
     if scene.target_body >= 0:
         target_pos = data.xpos[scene.target_body].copy()
@@ -250,6 +264,7 @@ def table_start(scene, data: mujoco.MjData, hand_pos, hand_quat) -> TableStart:
         target_pos=target_pos,
         target_top=target_top,
         back_extent=support(scene.model, data, body, -push),
+        hand_drop=float(hand_drop),
     )
 
 
@@ -264,7 +279,8 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     table until its centre is over the mark, puts it down, releases and lifts away;
     **push** comes down :data:`PUSH_CONTACT_GAP` behind the object at its centre's height,
     pushes its back face along x until the centre is over the mark, and lifts away. The
-    grip is ``"closed"`` while the hand moves the object.
+    grip is ``"closed"`` while the hand moves the object. **press** comes down onto the cap
+    and pushes it through its travel and :data:`PRESS_OVERTRAVEL` beyond, holds, lifts.
     """
     q0 = np.asarray(start.object_quat, float)
     grasp = np.asarray(start.grasp_pos, float)
@@ -272,6 +288,8 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     reach = [_kf(0.0, start.hand_pos, start.hand_quat, "open")]
     if config.task == "push":
         return reach + _push(config, start, grasp)
+    if config.task == "press":
+        return reach + _press(start, grasp)
     t = REACH_TIME
     frames = [
         _kf(t, grasp + up, q0, "open"),
@@ -345,6 +363,24 @@ def _push(config: TaskConfig, start: TableStart, grasp) -> list[Keyframe]:
         _kf(t + 5.0, end, q, "open"),
         _kf(t + 6.0, end + up, q, "open"),
         _kf(t + 6.5, end + up, q, "open"),
+    ]
+
+
+def _press(start: TableStart, top) -> list[Keyframe]:
+    """The press after the reach: down onto the cap, through its travel, hold, up."""
+    q = np.asarray(start.object_quat, float)
+    touch = np.asarray(top, float) + np.array([0.0, 0.0, start.hand_drop])
+    pressed = touch - np.array([0.0, 0.0, props.BUTTON_TRAVEL + PRESS_OVERTRAVEL])
+    up = touch + np.array([0.0, 0.0, APPROACH_RAISE])
+    t = REACH_TIME
+    return [
+        _kf(t, up, q, "open"),
+        _kf(t + 1.0, touch, q, "open"),
+        _kf(t + 2.0, pressed, q),
+        _kf(t + 2.7, pressed, q),
+        _kf(t + 3.5, touch, q, "open"),
+        _kf(t + 4.5, up, q, "open"),
+        _kf(t + 5.0, up, q, "open"),
     ]
 
 

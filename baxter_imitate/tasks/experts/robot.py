@@ -48,6 +48,7 @@ VELOCITY_MARGIN = 0.9  # consecutive targets differ by at most this fraction of 
 NULLSPACE_GAIN = 0.05  # per-iteration pull toward the start posture, in the task's null space
 IK_ITERS = 50  # iteration budget per control step (warm-started, a few are used)
 GRIP_CLOSED, GRIP_OPEN = 0.0, 1.0
+FINGERTIP_DROP = 0.02  # m: Baxter's finger pads reach this far past the grip site
 GRIP_CLOSE_STEPS = 5  # control steps over which a grasp from the table closes the gripper
 
 
@@ -142,7 +143,9 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
         hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(arm))
         in_hand = _top_grasp(sim, task_plans.table_start(sim.scene, data, hand_pos, hand_quat))
         _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
-        start = task_plans.table_start(sim.scene, data, hand_pos, virtual_quat)
+        start = task_plans.table_start(
+            sim.scene, data, hand_pos, virtual_quat, hand_drop=FINGERTIP_DROP
+        )
         keyframes = task_plans.table_plan(config, start)
     else:
         start_pos, start_quat, target_pos = _start_poses(sim)

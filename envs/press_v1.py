@@ -1,0 +1,21 @@
+"""``BaxterImitate/Press-v1``."""
+
+from __future__ import annotations
+
+from baxter_imitate.envs.base import BaxterImitateEnv, table_task_doc
+
+
+class PressEnvV1(BaxterImitateEnv):
+    __doc__ = table_task_doc(
+        "Press the push button, imitating a human's third-person video.",
+        """        A push button stands on the table on one side: a cap (round; square in the
+        novel set) on a spring, 12 mm of travel, in a square base. Baxter presses it with
+        its closed fingers.""",
+        """        ``info["pressed"]`` latches once the cap has been 8 mm below its rest;
+        ``info["is_success"] = pressed``; ``info["depth_m"]`` is the deepest the cap has
+        been (m).""",
+        """        * v1: initial release (baxter-imitate 0.5.0), with Pour-v1's simulation settings.""",
+    )
+
+    task = "press"
+    version = 1
