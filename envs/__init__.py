@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 from baxter_imitate.envs.base import BaxterImitateEnv
+from baxter_imitate.envs.drop_v1 import DropEnvV1
 from baxter_imitate.envs.place_v0 import PlaceEnv
 from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
@@ -31,6 +32,7 @@ ENVS = {
     "BaxterImitate/Stack-v1": "baxter_imitate.envs.stack_v1:StackEnvV1",
     "BaxterImitate/Push-v1": "baxter_imitate.envs.push_v1:PushEnvV1",
     "BaxterImitate/Pull-v1": "baxter_imitate.envs.pull_v1:PullEnvV1",
+    "BaxterImitate/Drop-v1": "baxter_imitate.envs.drop_v1:DropEnvV1",
     "BaxterImitate/Press-v1": "baxter_imitate.envs.press_v1:PressEnvV1",
 }
 # the newest version of every task's env, in the registry's task order
@@ -41,6 +43,7 @@ __all__ = [
     "LATEST_IDS",
     "MAX_EPISODE_STEPS",
     "BaxterImitateEnv",
+    "DropEnvV1",
     "PlaceEnv",
     "PickEnvV1",
     "PlaceEnvV1",

@@ -41,7 +41,7 @@ def test_every_env_is_registered_with_a_step_limit():
     assert set(ENV_IDS) == set(ENVS)
     old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
     assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in
-                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Press")}  # fmt: skip
+                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Drop", "Press")}  # fmt: skip
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

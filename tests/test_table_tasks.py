@@ -1,4 +1,4 @@
-"""The tasks that start with the source on the table: pick, stack, push, pull and press.
+"""The tasks that start with the source on the table: pick, stack, push, pull, drop and press.
 
 Every one: its configuration round trip, a reset that reproduces the episode, the robot
 expert and the person succeeding, the success flags on hand-built states just inside and
@@ -39,7 +39,7 @@ def _run_expert(config: TaskConfig) -> tuple[dict, TaskSim]:
 
 def test_registry_is_consistent():
     assert TASKS[:2] == ("pour", "place")  # the protocol's task keys 0 and 1 stay
-    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "press"}
+    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "drop", "press"}
     for name, info in TASK_INFO.items():
         assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
         assert set(success.MEASURES[name]) == set(info.measures)
@@ -212,3 +212,25 @@ def test_button_rests_up_and_stops_at_its_travel():
     joint = model.joint("source_press")
     assert tuple(joint.range) == (-props.BUTTON_TRAVEL, 0.0)
     assert sim.data.ncon == 0  # the cap slides inside its base without touching it
+
+
+def _drop(hand_height: float, inside=True, speed=0.0):
+    rim = TABLE_Z + 0.07
+    flags = success.DropFlags()
+    center = np.array([0.7, 0.1, rim + hand_height + 0.03])
+    flags = success.update_drop(flags, center, rim + hand_height, 0.0, False, False, (0.7, 0.1),
+                                rim)  # fmt: skip
+    falling = center - np.array([0.0, 0.0, 0.05])  # first seen released 5 cm lower
+    flags = success.update_drop(flags, falling, rim + hand_height - 0.05, 1.0, True, False,
+                                (0.7, 0.1), rim)  # fmt: skip
+    resting = np.array([0.7, 0.1, TABLE_Z + 0.04])
+    return success.update_drop(flags, resting, TABLE_Z + 0.01, speed, True, inside, (0.7, 0.1),
+                               rim)  # fmt: skip
+
+
+def test_drop_flags_at_the_release_height():
+    h = success.DROP_HEIGHT
+    assert _drop(h + 1e-4).dropped and not _drop(h - 1e-4).dropped
+    assert _drop(h + 1e-4).release_height == pytest.approx(h + 1e-4)  # the last held step
+    assert not _drop(h + 0.02, inside=False).dropped
+    assert not _drop(h + 0.02, speed=success.OBJECT_REST_SPEED + 1e-3).dropped

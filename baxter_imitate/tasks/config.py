@@ -311,8 +311,8 @@ def _sample_table_config(
     :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button for press), the target (an object to
     stack on, or a goal mark), the person, then placements until one fits. The source's
     centre lies in :data:`TABLE_REGION`, outside the :data:`SIDE_BAND` about the midline,
-    and the acting arm is the one on its side. Stack: the target on the same side, its
-    footprint clear of the source's by
+    and the acting arm is the one on its side. Stack and drop: the target (an object, a
+    box) on the same side, its footprint clear of the source's by
     :data:`~baxter_imitate.world.workspace.OBJECT_CLEARANCE`. Push and pull: the source in
     the near (push) or far (pull) band of :data:`MOVE_SOURCE_X`, the mark
     :data:`MOVE_DISTANCE` further from (push) or nearer to (pull) the robot, straight
@@ -326,6 +326,8 @@ def _sample_table_config(
     target = None
     if info.target == "place_object":
         target = objects.sample_place_object(rng, objects.shapes_for(task, "target"))
+    elif info.target == "box":
+        target = objects.sample_box(rng)
     elif info.target == "marker":
         target = objects.sample_marker(rng)
     human = sample_appearance(rng, person_set)
@@ -344,7 +346,7 @@ def _sample_table_config(
         if abs(source_xy[1]) < SIDE_BAND:
             continue
         arm = "left" if source_xy[1] > 0 else "right"
-        if info.target == "place_object":
+        if info.target in ("place_object", "box"):
             target_xy = region.sample(rng)
             if (target_xy[1] > 0) != (arm == "left") or abs(target_xy[1]) < SIDE_BAND:
                 continue

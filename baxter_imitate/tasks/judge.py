@@ -82,6 +82,18 @@ class SuccessJudge:
         table_z = workspace.TABLE_TOP_Z
         if self.task == "pick":
             self.flags = success.update_pick(self.flags, underside, not released, table_z)
+        elif self.task == "drop":
+            box = config.target
+            self.flags = success.update_drop(
+                self.flags,
+                center,
+                underside,
+                self._source_speed(data),
+                released,
+                props.point_inside_box(center, self.target_pos, self.target_quat, box),
+                self.target_pos[:2],
+                float(self.target_pos[2]) + box.height,
+            )
         elif self.task == "stack":
             rot = data.xmat[scene.target_body].reshape(3, 3)
             top = data.xpos[scene.target_body] + rot @ np.array(
@@ -178,4 +190,5 @@ _FLAGS = {
     "pick": success.PickFlags,
     "stack": success.StackFlags,
     "press": success.PressFlags,
+    "drop": success.DropFlags,
 }

@@ -11,7 +11,7 @@ Two ways to start (:attr:`TaskInfo.start`):
 * ``"held"``: the acting hand holds the source just above its place (pour, place), as in
   the paper's pouring and placing demos, which begin with the object in hand.
 * ``"table"``: the source rests on the table and the arm starts at Baxter's neutral pose
-  with the gripper open (pick, stack, push, pull, press): the robot must reach for it.
+  with the gripper open (pick, stack, push, pull, drop, press): the robot must reach for it.
 """
 
 from __future__ import annotations
@@ -98,6 +98,11 @@ _INFOS = (
         "pull", "Pull", "place_object", "marker", False, "table", "at_goal",
         ("moved", "at_goal"), ("closest_m",),
         "the object dragged toward the robot, released at rest within 5 cm of the mark",
+    ),
+    TaskInfo(
+        "drop", "Drop", "place_object", "box", False, "table", "dropped", ("reached", "dropped"),
+        ("closest_m", "release_height_m"),
+        "the object let go 5 cm or more above the box's rim, at rest inside the box",
     ),
     TaskInfo(
         "press", "Press", "button", None, False, "table", "pressed", ("pressed",), ("depth_m",),

@@ -54,6 +54,15 @@ Stack (the source onto the *target* object, both on the table):
   :data:`UPRIGHT_TILT`). ``is_success = stacked``. ``closest_m`` and ``release_offset_m``
   as for place, to the target's centre.
 
+Drop (the source from the table into the target *box*, let go from above):
+
+* ``reached``: as for place.
+* ``dropped``: latched once the object, let go with its underside at least
+  :data:`DROP_HEIGHT` (5 cm) above the box's rim (at the last step in the hand), has
+  come to rest inside the box.
+  ``is_success = dropped``. ``closest_m`` as for place; ``release_height_m``: its
+  underside's height above the rim at the last step it was in the hand.
+
 Press (a push button's cap, on a spring, in a base on the table):
 
 * ``pressed``: latched once the cap has been :data:`PRESS_DEPTH` (8 mm of its 12 mm
@@ -87,6 +96,7 @@ UPRIGHT_TILT = np.deg2rad(15.0)  # a target tilted more than this has been knock
 MOVED_DISTANCE = 0.02  # m: an object this far from its start has been moved
 ON_TABLE_TOLERANCE = 0.01  # m: an object's underside this near the table top rests on it
 GOAL_RADIUS = 0.05  # m, horizontal: the object's centre to the goal mark's centre
+DROP_HEIGHT = 0.05  # m: a dropped object's underside above the box's rim when let go
 PRESS_DEPTH = 0.008  # m: a button's cap pushed this far down (of 12 mm) has been pressed
 
 
@@ -127,6 +137,7 @@ MEASURES = {
     "push": ("closest_m",),
     "pull": ("closest_m",),
     "press": ("depth_m",),
+    "drop": ("closest_m", "release_height_m"),
 }
 
 
@@ -312,6 +323,57 @@ class PressFlags:
     def measures(self) -> dict:
         """``depth_m``."""
         return _measures(self, "press")
+
+
+@dataclasses.dataclass(frozen=True)
+class DropFlags:
+    """Latched dropping progress, and the continuous measures (see the module docstring)."""
+
+    reached: bool = False
+    dropped: bool = False
+    closest: float = math.inf
+    held: bool = False
+    release_height: float | None = None  # m: underside above the rim when let go
+    last_held_height: float | None = None  # m: underside above the rim, last step in hand
+
+    @property
+    def is_success(self) -> bool:
+        """The object was let go from 5 cm above the rim and rests in the box."""
+        return self.dropped
+
+    def measures(self) -> dict:
+        """``closest_m`` and ``release_height_m``."""
+        return _measures(self, "drop")
+
+
+def update_drop(
+    flags: DropFlags,
+    object_pos,
+    underside_z: float,
+    object_speed: float,
+    released: bool,
+    inside_box: bool,
+    box_center_xy,
+    box_rim_z: float,
+) -> DropFlags:
+    """Advance the dropping flags by one observed state (arguments as :func:`update_place`,
+    plus the object's underside height)."""
+    distance = horizontal_distance(object_pos, box_center_xy)
+    height = float(underside_z) - box_rim_z
+    let_go = released and flags.held and flags.release_height is None
+    # the last step in the hand: by the end of the step the fingers open, an object
+    # falls 5 cm, so its height when first seen released is not where it was let go
+    release_height = flags.last_held_height if let_go else flags.release_height
+    high = release_height is not None and release_height >= DROP_HEIGHT
+    at_rest = released and inside_box and object_speed < OBJECT_REST_SPEED
+    return DropFlags(
+        reached=bool(flags.reached or object_over_box(object_pos, box_center_xy, box_rim_z)),
+        dropped=bool(flags.dropped or (high and at_rest)),
+        closest=min(flags.closest, distance) if float(object_pos[2]) > box_rim_z else flags.closest,
+        held=bool(flags.held or not released),
+        release_height=release_height,
+        last_held_height=flags.last_held_height if released else height,
+    )
 
 
 def update_press(flags: PressFlags, depth: float) -> PressFlags:

@@ -170,6 +170,7 @@ REACH_TIME = 2.5  # s: from the actor's start pose to above the object
 APPROACH_RAISE = 0.10  # m: the hand comes down onto the object from this high above
 GRASP_CLOSE_TIME = 0.7  # s: the hand waits at the grasp while the fingers close
 PICK_LIFT = 0.15  # m: a picked object is raised this far (the success line is 10 cm)
+DROP_RELEASE_HEIGHT = 0.08  # m: a dropped object's underside above the rim when let go
 STACK_RELEASE_CLEARANCE = 0.005  # m: the stacked object's underside above the target top
 MOVE_HOVER = 0.01  # m: a pulled object is carried this far above the table
 PUSH_CONTACT_GAP = 0.03  # m: the pushing fingers start this far behind the object
@@ -275,7 +276,8 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     object in :data:`REACH_TIME`, then: **pick** comes down to the grasp, closes, lifts
     the object by :data:`PICK_LIFT` and holds it there; **stack** picks it, carries it over
     the target, lowers it to :data:`STACK_RELEASE_CLEARANCE` above the target's top,
-    releases and lifts away; **pull** picks it, drags it :data:`MOVE_HOVER` above the
+    releases and lifts away; **drop** picks it, carries it :data:`DROP_RELEASE_HEIGHT`
+    above the box's rim over its centre and lets go; **pull** picks it, drags it :data:`MOVE_HOVER` above the
     table until its centre is over the mark, puts it down, releases and lifts away;
     **push** comes down :data:`PUSH_CONTACT_GAP` behind the object at its centre's height,
     pushes its back face along x until the centre is over the mark, and lifts away. The
@@ -315,6 +317,18 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
             _kf(t + 4.5, release, q0),
         ]
         t += 4.5
+    elif config.task == "drop":
+        offset = grasp[2] - _underside(config, grasp)
+        rim_z = float(start.target_pos[2]) + config.target.height
+        release_z = rim_z + DROP_RELEASE_HEIGHT + offset
+        target_xy = np.asarray(start.target_pos[:2], float)
+        release = np.array([target_xy[0], target_xy[1], release_z])
+        path = [
+            _kf(t + 1.2, [grasp[0], grasp[1], release_z], q0),
+            _kf(t + 3.2, release, q0),
+            _kf(t + 3.7, release, q0),
+        ]
+        t += 3.7
     else:  # pull
         goal = np.array([start.target_pos[0], start.target_pos[1], grasp[2]])
         hover = np.array([0.0, 0.0, MOVE_HOVER])
