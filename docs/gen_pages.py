@@ -78,6 +78,8 @@ def env_pages() -> None:
             f"[`{cls.__name__}`][{path}] | {newest} |"
         )
     for task, env_id in LATEST_IDS.items():
+        if env_id not in classes:
+            raise ValueError(f"LATEST_IDS names {env_id} for {task!r}; ENVS does not register it")
         cls = classes[env_id]
         summary.append(f"* [{task.capitalize()}]({task}.md)")
         doc = inspect.getdoc(cls) or "(no docstring)"
