@@ -62,9 +62,10 @@ def registered_versions(task: str) -> list[int]:
 
     """
     versions = []  # importing baxter_imitate (this package) has registered its ids
+    want = task_info(task.lower()).env_name.lower()
     for env_id in gym.registry:
         namespace, name, version = parse_env_id(env_id)
-        if namespace == NAMESPACE and name.lower() == task.lower() and version is not None:
+        if namespace == NAMESPACE and name.lower() == want and version is not None:
             versions.append(int(version))
     return sorted(versions)
 
@@ -80,15 +81,16 @@ def env_id(task: str, version: int | None = None) -> str:
         raise ValueError(f"task must be one of {TASKS}, got {task!r}")
     versions = registered_versions(task)
     if not versions:
-        raise ValueError(f"no {NAMESPACE}/{task.capitalize()}-v<N> id is registered with Gymnasium")
+        name = task_info(task).env_name
+        raise ValueError(f"no {NAMESPACE}/{name}-v<N> id is registered with Gymnasium")
     if version is None:
         version = versions[-1]
     elif version not in versions:
         raise ValueError(
-            f"{NAMESPACE}/{task.capitalize()}-v{version} is not registered; "
+            f"{NAMESPACE}/{task_info(task).env_name}-v{version} is not registered; "
             f"registered versions: {versions}"
         )
-    return f"{NAMESPACE}/{task.capitalize()}-v{int(version)}"
+    return f"{NAMESPACE}/{task_info(task).env_name}-v{int(version)}"
 
 
 def load(

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import gymnasium as gym
 from baxter_imitate.envs.base import BaxterImitateEnv
+from baxter_imitate.envs.close_book_v1 import CloseBookEnvV1
 from baxter_imitate.envs.drop_v1 import DropEnvV1
+from baxter_imitate.envs.pick_v1 import PickEnvV1
 from baxter_imitate.envs.place_v0 import PlaceEnv
 from baxter_imitate.envs.place_v1 import PlaceEnvV1
 from baxter_imitate.envs.pour_v0 import PourEnv
-from baxter_imitate.envs.pick_v1 import PickEnvV1
 from baxter_imitate.envs.pour_v1 import PourEnvV1
 from baxter_imitate.envs.press_v1 import PressEnvV1
 from baxter_imitate.envs.pull_v1 import PullEnvV1
@@ -34,6 +35,7 @@ ENVS = {
     "BaxterImitate/Pull-v1": "baxter_imitate.envs.pull_v1:PullEnvV1",
     "BaxterImitate/Drop-v1": "baxter_imitate.envs.drop_v1:DropEnvV1",
     "BaxterImitate/Press-v1": "baxter_imitate.envs.press_v1:PressEnvV1",
+    "BaxterImitate/CloseBook-v1": "baxter_imitate.envs.close_book_v1:CloseBookEnvV1",
 }
 # the newest version of every task's env, in the registry's task order
 LATEST_IDS = {task: latest_env_id(task) for task in TASKS}
@@ -43,6 +45,7 @@ __all__ = [
     "LATEST_IDS",
     "MAX_EPISODE_STEPS",
     "BaxterImitateEnv",
+    "CloseBookEnvV1",
     "DropEnvV1",
     "PlaceEnv",
     "PickEnvV1",

@@ -19,7 +19,7 @@ from gymnasium import spaces
 
 from baxter_imitate.data.demo_cache import DemoCache
 from baxter_imitate.tasks.config import TaskConfig, sample_task_config
-from baxter_imitate.tasks.registry import TASKS, task_info
+from baxter_imitate.tasks.registry import TASKS
 from baxter_imitate.tasks.sim import CONTROL_HZ, DEMO_STEPS, TaskSim
 from baxter_imitate.world import robot
 from baxter_imitate.world.dynamics import LATEST_VERSION

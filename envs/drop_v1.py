@@ -5,7 +5,7 @@ from __future__ import annotations
 from baxter_imitate.envs.base import BaxterImitateEnv, table_task_doc
 
 
-class DropEnvV1(BaxterImitateEnv):
+class DropEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below)
     __doc__ = table_task_doc(
         "Drop the object into the box from above, imitating a human's third-person video.",
         """        A small object (a block or a can; toy shapes and a ball in the novel set) and
@@ -17,7 +17,7 @@ class DropEnvV1(BaxterImitateEnv):
         ``info["is_success"] = dropped``; ``info["closest_m"]`` and
         ``info["release_height_m"]`` measure the approach and the height it was let go
         from (m).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), with Pour-v1's simulation settings.""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
     )
 
     task = "drop"

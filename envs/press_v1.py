@@ -5,7 +5,7 @@ from __future__ import annotations
 from baxter_imitate.envs.base import BaxterImitateEnv, table_task_doc
 
 
-class PressEnvV1(BaxterImitateEnv):
+class PressEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below)
     __doc__ = table_task_doc(
         "Press the push button, imitating a human's third-person video.",
         """        A push button stands on the table on one side: a cap (round; square in the
@@ -14,7 +14,7 @@ class PressEnvV1(BaxterImitateEnv):
         """        ``info["pressed"]`` latches once the cap has been 8 mm below its rest;
         ``info["is_success"] = pressed``; ``info["depth_m"]`` is the deepest the cap has
         been (m).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), with Pour-v1's simulation settings.""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
     )
 
     task = "press"

@@ -5,7 +5,7 @@ from __future__ import annotations
 from baxter_imitate.envs.base import BaxterImitateEnv, table_task_doc
 
 
-class PullEnvV1(BaxterImitateEnv):
+class PullEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below)
     __doc__ = table_task_doc(
         "Pull the object toward the robot onto the goal mark, imitating a third-person video.",
         """        An object (a block or a can; toy shapes and a ball in the novel set) rests on the
@@ -15,7 +15,7 @@ class PullEnvV1(BaxterImitateEnv):
         ``info["at_goal"]`` once, released and at rest on the table, its centre is
         within 5 cm (horizontally) of the mark's; ``info["is_success"] = at_goal``;
         ``info["closest_m"]`` is the closest its centre has come to the mark's (m).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), with Pour-v1's simulation settings.""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
     )
 
     task = "pull"

@@ -40,8 +40,8 @@ def test_every_env_is_registered_with_a_step_limit():
         assert spec.max_episode_steps == 200
     assert set(ENV_IDS) == set(ENVS)
     old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
-    assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in
-                               ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Drop", "Press")}  # fmt: skip
+    new = ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Drop", "Press", "CloseBook")
+    assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in new}
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -213,6 +213,10 @@ def test_docstring_sections_and_thresholds(env_id):
     assert thresholds == {0.05}
     if "Pick" in env_id:
         assert cm == set() and f"{round(success.LIFT_HEIGHT * 100)} cm above" in cls.__doc__
+    elif "CloseBook" in env_id:
+        assert cm == set() and f"within {round(np.rad2deg(success.CLOSED_ANGLE))} degrees" in (
+            " ".join(cls.__doc__.split())
+        )
     elif "Press" in env_id:
         assert cm == set() and f"{round(success.PRESS_DEPTH * 1000)} mm below" in cls.__doc__
     elif "Stack" in env_id:

@@ -1,4 +1,5 @@
-"""The tasks that start with the source on the table: pick, stack, push, pull, drop and press.
+"""The tasks that start with the source on the table: pick, stack, push, pull, drop, press and
+close_book.
 
 Every one: its configuration round trip, a reset that reproduces the episode, the robot
 expert and the person succeeding, the success flags on hand-built states just inside and
@@ -14,9 +15,9 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 import pytest
+from baxter_imitate.envs import LATEST_IDS
 
 import baxter_imitate  # noqa: F401  (registers the envs)
-from baxter_imitate.envs import LATEST_IDS
 from baxter_imitate.evaluation.protocol import episode_seeds
 from baxter_imitate.tasks import success
 from baxter_imitate.tasks.config import TaskConfig, sample_task_config
@@ -39,7 +40,7 @@ def _run_expert(config: TaskConfig) -> tuple[dict, TaskSim]:
 
 def test_registry_is_consistent():
     assert TASKS[:2] == ("pour", "place")  # the protocol's task keys 0 and 1 stay
-    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "drop", "press"}
+    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "drop", "press", "close_book"}
     for name, info in TASK_INFO.items():
         assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
         assert set(success.MEASURES[name]) == set(info.measures)
@@ -84,12 +85,16 @@ def test_novel_set_is_disjoint_from_train(task):
     assert not set(train.button_colors) & set(novel.button_colors)
     assert not set(train.button_base_colors) & set(novel.button_base_colors)
     assert not set(train.button_cap_shapes) & set(novel.button_cap_shapes)
+    assert not set(train.book_colors) & set(novel.book_colors)
+    assert train.book_length[1] <= novel.book_length[0]
     for seed in range(10):
         a = sample_task_config(task, np.random.default_rng(seed), "train")
         b = sample_task_config(task, np.random.default_rng(seed), "novel")
         if task_info(task).source == "button":
             assert a.source.cap_shape in train.button_cap_shapes
             assert b.source.cap_shape in novel.button_cap_shapes
+        elif task_info(task).source == "book":  # novel books are bigger, other colours
+            assert b.source.length > a.source.length and b.source.thickness > a.source.thickness
         else:
             assert a.source.shape in train.shapes_for(task, "source")
             assert b.source.shape in novel.shapes_for(task, "source")
@@ -234,3 +239,25 @@ def test_drop_flags_at_the_release_height():
     assert _drop(h + 1e-4).release_height == pytest.approx(h + 1e-4)  # the last held step
     assert not _drop(h + 0.02, inside=False).dropped
     assert not _drop(h + 0.02, speed=success.OBJECT_REST_SPEED + 1e-3).dropped
+
+
+def test_close_book_flags_at_the_closed_line():
+    closed, rest = success.CLOSED_ANGLE, success.COVER_REST_SPEED
+    flags = success.update_close_book(success.CloseBookFlags(), np.deg2rad(95), 0.0)
+    assert not flags.turned and flags.angle == pytest.approx(95)
+    flags = success.update_close_book(flags, np.deg2rad(89), 3.0)
+    assert flags.turned and not flags.closed
+    assert not success.update_close_book(flags, closed - 1e-3, rest + 0.1).closed  # falling
+    assert not success.update_close_book(flags, closed + 1e-3, 0.0).closed
+    flags = success.update_close_book(flags, closed - 1e-3, 0.0)
+    assert flags.closed and flags.is_success
+    assert flags.measures() == {"angle_deg": pytest.approx(np.rad2deg(closed - 1e-3))}
+
+
+def test_book_cover_starts_open_against_its_stop():
+    sim = TaskSim(sample_task_config("close_book", np.random.default_rng(2)))
+    angle = float(sim.data.qpos[sim.scene.source_qpos_adr])
+    assert angle == pytest.approx(props.BOOK_OPEN_ANGLE, abs=0.01)
+    for _ in range(10):  # left alone, it stays open
+        sim.step(sim.agent_pos()[[*range(14), 14, 15]].astype(float))
+    assert not sim.success_info()["turned"]

@@ -198,6 +198,7 @@ SPEC_CLASSES = {
     "place_object": props.PlaceObjectSpec,
     "marker": props.MarkerSpec,
     "button": props.ButtonSpec,
+    "book": props.BookSpec,
 }
 
 
@@ -308,8 +309,9 @@ def _sample_table_config(
     """Draw a configuration of a task that starts with the source on the table.
 
     The draws, in order: the source object (of the task's shapes,
-    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button for press), the target (an object to
-    stack on, or a goal mark), the person, then placements until one fits. The source's
+    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button, a book), the
+    target (an object to stack on, a box, a goal mark), the person, then placements until
+    one fits. The source's
     centre lies in :data:`TABLE_REGION`, outside the :data:`SIDE_BAND` about the midline,
     and the acting arm is the one on its side. Stack and drop: the target (an object, a
     box) on the same side, its footprint clear of the source's by
@@ -321,6 +323,8 @@ def _sample_table_config(
     info = task_info(task)
     if info.source == "button":
         source = objects.sample_button(rng)
+    elif info.source == "book":
+        source = objects.sample_book(rng)
     else:
         source = objects.sample_place_object(rng, objects.shapes_for(task, "source"))
     target = None
@@ -350,9 +354,11 @@ def _sample_table_config(
             target_xy = region.sample(rng)
             if (target_xy[1] > 0) != (arm == "left") or abs(target_xy[1]) < SIDE_BAND:
                 continue
-            gap = np.linalg.norm(source_xy - target_xy) - props.footprint_radius(
-                source
-            ) - props.footprint_radius(target)
+            gap = (
+                np.linalg.norm(source_xy - target_xy)
+                - props.footprint_radius(source)
+                - props.footprint_radius(target)
+            )
             if gap < workspace.OBJECT_CLEARANCE:
                 continue
         if target_xy is not None and not region.contains(target_xy):

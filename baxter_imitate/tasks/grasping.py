@@ -252,11 +252,18 @@ def human_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm]:
     return data, arm
 
 
+def _set_articulation(scene: Scene, data: mujoco.MjData) -> None:
+    """Put the source's joint where the task starts it: a book's cover open."""
+    if task_info(scene.config.task).source == "book":
+        data.qpos[scene.source_qpos_adr] = props.BOOK_OPEN_ANGLE
+
+
 def robot_table_start_state(scene: Scene) -> mujoco.MjData:
     """The start of a task with the source on the table: Baxter neutral, grippers open."""
     model, baxter = scene.model, scene.robot
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    _set_articulation(scene, data)
     baxter.set_gripper_opening(data, 1.0, 1.0)
     baxter.set_ctrl(data, robot.HOME_QPOS, np.ones(2))
     mujoco.mj_forward(model, data)
@@ -273,6 +280,7 @@ def human_table_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm
     model = scene.model
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    _set_articulation(scene, data)
     scene.robot.set_gripper_opening(data, 1.0, 1.0)
     scene.robot.set_ctrl(data, robot.HOME_QPOS, np.ones(2))
     human.set_human_qpos(model, data, human.REST_POSE, prefix=HUMAN_PREFIX)

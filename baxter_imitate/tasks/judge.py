@@ -47,7 +47,7 @@ class SuccessJudge:
             self.rim_z = self.target_pos[2] + props.cup_rim_height(config.target)
         elif self.task == "place":
             self.rim_z = self.target_pos[2] + config.target.height
-        elif self.task != "press":
+        elif self.task not in ("press", "close_book"):
             self.start_center = self.source_center(data)
         self.reset()
 
@@ -75,6 +75,12 @@ class SuccessJudge:
         if self.task == "press":
             depth = -float(data.qpos[scene.source_qpos_adr])
             self.flags = success.update_press(self.flags, depth)
+            return
+        if self.task == "close_book":
+            dof = scene.model.body_dofadr[scene.source_body]
+            self.flags = success.update_close_book(
+                self.flags, float(data.qpos[scene.source_qpos_adr]), float(data.qvel[dof])
+            )
             return
         center = self.source_center(data)
         underside = float(center[2]) - props.place_object_height(config.source) / 2
@@ -191,4 +197,5 @@ _FLAGS = {
     "stack": success.StackFlags,
     "press": success.PressFlags,
     "drop": success.DropFlags,
+    "close_book": success.CloseBookFlags,
 }

@@ -11,14 +11,15 @@ Two ways to start (:attr:`TaskInfo.start`):
 * ``"held"``: the acting hand holds the source just above its place (pour, place), as in
   the paper's pouring and placing demos, which begin with the object in hand.
 * ``"table"``: the source rests on the table and the arm starts at Baxter's neutral pose
-  with the gripper open (pick, stack, push, pull, drop, press): the robot must reach for it.
+  with the gripper open (pick, stack, push, pull, drop, press, close_book): the robot
+  must reach for it.
 """
 
 from __future__ import annotations
 
 import dataclasses
 
-SOURCE_KINDS = ("cup", "place_object", "button")
+SOURCE_KINDS = ("cup", "place_object", "button", "book")
 TARGET_KINDS = ("cup", "box", "place_object", "marker", None)
 STARTS = ("held", "table")
 
@@ -30,8 +31,8 @@ class TaskInfo:
     Attributes:
         name: the task's name (``env`` ids use :attr:`env_name`).
         env_name: the Gymnasium id's task part, ``BaxterImitate/<env_name>-v1``.
-        source: the prop the acting hand moves: ``"cup"``, ``"place_object"`` or
-            ``"button"`` (its cap).
+        source: the prop the acting hand moves: ``"cup"``, ``"place_object"``,
+            ``"button"`` (its cap) or ``"book"`` (its front cover).
         target: the prop or mark it is moved to (``None``: none, e.g. pick).
         beads: whether the source cup holds beads.
         start: ``"held"`` or ``"table"`` (see the module docstring).
@@ -107,6 +108,12 @@ _INFOS = (
     TaskInfo(
         "press", "Press", "button", None, False, "table", "pressed", ("pressed",), ("depth_m",),
         "the button's cap pressed 8 mm down (of its 12 mm travel)",
+        fist=True,
+    ),
+    TaskInfo(
+        "close_book", "CloseBook", "book", None, False, "table", "closed", ("turned", "closed"),
+        ("angle_deg",),
+        "the book's open cover turned over and at rest within 10 deg of closed",
         fist=True,
     ),
 )  # fmt: skip

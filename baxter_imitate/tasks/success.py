@@ -1,81 +1,21 @@
-"""The paper's success criteria (5 cm reach / pour / drop), as pure functions of state.
+"""The tasks' success criteria, as pure functions of state: one flags class per task.
 
 All thresholds live here, and the README and the env docstrings quote them from here.
+Each task has a frozen flags class whose docstring defines its flags, and an ``update_*``
+function that advances it by one observed state (the judge, :mod:`~baxter_imitate.tasks.
+judge`, reads the state). Flags *latch*: once true they stay true for the episode.
 
-Pour (the held cup is the *source*, the cup on the table the *target*):
+Pour and place are the paper's criteria, its 5 cm wording kept ("does the pouring action
+within 5 cm of the cup"); the tasks added from MIME's list (pick, stack, drop, push,
+pull, press, close_book) use the same 5 cm radius wherever a position is judged.
 
-* ``reached``: latched once the source cup's mouth centre has been within
-  :data:`REACH_RADIUS` (5 cm), measured horizontally, of the target cup's axis while above
-  the target's rim.
-* ``poured``: latched once the source cup has been tilted past :data:`POUR_ANGLE`
-  (90 degrees from upright) *at a moment when* its mouth is within 5 cm of the target's axis
-  above the rim (the paper: "does the pouring action within 5 cm of the cup").
-* ``is_success = poured``.
-* ``beads_in_target``: the fraction of beads resting (slower than :data:`BEAD_REST_SPEED`)
-  inside the target cup's inner volume: a measure the paper could not take.
-
-Place (the held *source* object, the target *box*):
-
-* ``reached``: latched once the held object's centre has been within 5 cm, horizontally, of
-  the box's centre while above the box's rim.
-* ``dropped``: latched once the object, released (touching neither finger of the acting
-  gripper), has come to rest (slower than :data:`OBJECT_REST_SPEED`) inside the box with
-  its centre within :data:`DROP_RADIUS` (5 cm), horizontally, of the box centre.
-* ``is_success = dropped``.
-
-Two continuous measures go with the flags, so that a near miss is told from a wild one
-(the flags only say which side of 5 cm an episode fell):
-
-* ``closest_m``, both tasks: the least horizontal distance, in metres, from the source's
-  point (the cup's mouth; the object's centre) to the target (the target cup's axis; the
-  box's centre) at any step the point was above the target's rim; ``None`` if it never was.
-  ``reached`` is exactly ``closest_m <= 0.05``.
-* ``tilt_offset_m``, pour: that horizontal distance at the first step the cup's tilt
-  reached :data:`POUR_ANGLE`, wherever the mouth was; ``None`` if it never tilted that far.
-* ``release_offset_m``, place: the object centre's horizontal distance from the box's
-  centre at the first step it was out of the hand after having been held; ``None`` if it
-  never was.
-
-Pick (the *source* object rests on the table; the arm starts at its neutral pose):
-
-* ``grasped``: latched once the object has been in the hand (touching the acting gripper's
-  fingers, or in the person's grip) with its underside off the table.
-* ``lifted``: latched once, in the hand, its underside has been :data:`LIFT_HEIGHT` (10 cm)
-  above the table top. ``is_success = lifted``. ``lift_m``: the highest the underside
-  has been above the table top while in the hand (``None`` until grasped).
-
-Stack (the source onto the *target* object, both on the table):
-
-* ``reached``: latched once the source's centre has been within 5 cm, horizontally, of
-  the target's centre while the source's underside was above the target's top.
-* ``stacked``: latched once the source, released, has come to rest with its underside
-  within :data:`STACK_TOLERANCE` of the target's top face and its centre within 5 cm of
-  the target's, horizontally, while the target stands (tilted less than
-  :data:`UPRIGHT_TILT`). ``is_success = stacked``. ``closest_m`` and ``release_offset_m``
-  as for place, to the target's centre.
-
-Drop (the source from the table into the target *box*, let go from above):
-
-* ``reached``: as for place.
-* ``dropped``: latched once the object, let go with its underside at least
-  :data:`DROP_HEIGHT` (5 cm) above the box's rim (at the last step in the hand), has
-  come to rest inside the box.
-  ``is_success = dropped``. ``closest_m`` as for place; ``release_height_m``: its
-  underside's height above the rim at the last step it was in the hand.
-
-Press (a push button's cap, on a spring, in a base on the table):
-
-* ``pressed``: latched once the cap has been :data:`PRESS_DEPTH` (8 mm of its 12 mm
-  travel) below its rest. ``is_success = pressed``. ``depth_m``: the deepest it has been.
-
-Push and pull (the source over the table onto a goal *mark*):
-
-* ``moved``: latched once the object's centre has moved :data:`MOVED_DISTANCE` from its
-  start, horizontally.
-* ``at_goal``: latched once the object, released and at rest on the table (its underside
-  within :data:`ON_TABLE_TOLERANCE` of the table top), has its centre within 5 cm,
-  horizontally, of the mark's centre. ``is_success = at_goal``. ``closest_m``: the least
-  horizontal distance from the object's centre to the mark's at any step.
+Every task also has continuous measures (:data:`MEASURES`, ``<field>_m`` in metres or
+``<field>_deg`` in degrees, ``None`` until measured), so that a near miss is told from a
+wild one: the flags only say which side of a threshold an episode fell. ``closest_m`` is
+the least horizontal distance from the source's point (a cup's mouth, an object's centre)
+to the target's (a cup's axis, a box's or object's centre, a mark) over the episode; for
+pour and place only at steps the point was above the target's rim, so that ``reached`` is
+exactly ``closest_m <= 0.05``.
 """
 
 from __future__ import annotations
@@ -97,6 +37,8 @@ MOVED_DISTANCE = 0.02  # m: an object this far from its start has been moved
 ON_TABLE_TOLERANCE = 0.01  # m: an object's underside this near the table top rests on it
 GOAL_RADIUS = 0.05  # m, horizontal: the object's centre to the goal mark's centre
 DROP_HEIGHT = 0.05  # m: a dropped object's underside above the box's rim when let go
+CLOSED_ANGLE = np.deg2rad(10.0)  # a book's cover this near its pages is closed
+COVER_REST_SPEED = 0.5  # rad/s: a slower cover has come to rest
 PRESS_DEPTH = 0.008  # m: a button's cap pushed this far down (of 12 mm) has been pressed
 
 
@@ -138,21 +80,38 @@ MEASURES = {
     "pull": ("closest_m",),
     "press": ("depth_m",),
     "drop": ("closest_m", "release_height_m"),
+    "close_book": ("angle_deg",),
 }
 
 
 def _measures(flags, task: str) -> dict:
-    """A flags object's measures for ``info``, in metres (``None``: never measured)."""
+    """A flags object's measures for ``info`` (``None``: never measured).
+
+    ``<field>_<unit>`` is the flags' ``field``, in metres (``_m``) or degrees (``_deg``).
+    """
     out = {}
     for name in MEASURES[task]:
-        value = getattr(flags, name.removesuffix("_m"))
+        value = getattr(flags, name.rsplit("_", 1)[0])
         out[name] = None if value is None or math.isinf(value) else float(value)
     return out
 
 
 @dataclasses.dataclass(frozen=True)
 class PourFlags:
-    """Latched pouring progress, and the continuous measures (see the module docstring)."""
+    """Latched pouring progress, and the continuous measures.
+
+    The held cup is the *source*, the cup on the table the *target*.
+
+    * ``reached``: the source's mouth centre has been within :data:`REACH_RADIUS` (5 cm),
+      horizontally, of the target's axis while above the target's rim.
+    * ``poured``: the source has been tilted past :data:`POUR_ANGLE` (90 degrees from
+      upright) at a moment when its mouth was within 5 cm of the target's axis above the
+      rim. ``is_success = poured``.
+    * ``beads_in_target`` (from the judge): the fraction of beads resting (slower than
+      :data:`BEAD_REST_SPEED`) inside the target cup: a measure the paper could not take.
+    * ``tilt_offset_m``: the mouth's horizontal distance from the target's axis at the
+      first step the tilt reached :data:`POUR_ANGLE`, wherever the mouth was.
+    """
 
     reached: bool = False
     poured: bool = False
@@ -171,7 +130,17 @@ class PourFlags:
 
 @dataclasses.dataclass(frozen=True)
 class PlaceFlags:
-    """Latched placing progress, and the continuous measures (see the module docstring)."""
+    """Latched placing progress, and the continuous measures.
+
+    * ``reached``: the held object's centre has been within 5 cm, horizontally, of the
+      box's centre while above the box's rim.
+    * ``dropped``: the object, released (touching neither finger of the acting gripper),
+      has come to rest (slower than :data:`OBJECT_REST_SPEED`) inside the box with its
+      centre within :data:`DROP_RADIUS` (5 cm), horizontally, of the box's centre.
+      ``is_success = dropped``.
+    * ``release_offset_m``: the object centre's horizontal distance from the box's centre
+      at the first step it was out of the hand after having been held.
+    """
 
     reached: bool = False
     dropped: bool = False
@@ -191,7 +160,16 @@ class PlaceFlags:
 
 @dataclasses.dataclass(frozen=True)
 class PickFlags:
-    """Latched picking progress, and the lift measure (see the module docstring)."""
+    """Latched picking progress, and the lift measure.
+
+    The object rests on the table; the arm starts at its neutral pose.
+
+    * ``grasped``: the object has been in the hand (touching the acting gripper's fingers,
+      or in the person's grip) with its underside off the table.
+    * ``lifted``: in the hand, its underside has been :data:`LIFT_HEIGHT` (10 cm) above the
+      table top. ``is_success = lifted``.
+    * ``lift_m``: the highest its underside has been above the table top in the hand.
+    """
 
     grasped: bool = False
     lifted: bool = False
@@ -209,7 +187,18 @@ class PickFlags:
 
 @dataclasses.dataclass(frozen=True)
 class StackFlags:
-    """Latched stacking progress, and the continuous measures (see the module docstring)."""
+    """Latched stacking progress, and the continuous measures.
+
+    The source onto the *target* object, both on the table.
+
+    * ``reached``: the source's centre has been within 5 cm, horizontally, of the target's
+      centre while the source's underside was above the target's top.
+    * ``stacked``: the source, released, has come to rest with its underside within
+      :data:`STACK_TOLERANCE` of the target's top face and its centre within 5 cm of the
+      target's, horizontally, while the target stands (tilted less than
+      :data:`UPRIGHT_TILT`). ``is_success = stacked``.
+    * ``release_offset_m``: as for place, to the target's centre.
+    """
 
     reached: bool = False
     stacked: bool = False
@@ -229,7 +218,15 @@ class StackFlags:
 
 @dataclasses.dataclass(frozen=True)
 class MoveFlags:
-    """Latched push or pull progress, and the closest approach (see the module docstring)."""
+    """Latched push or pull progress, and the closest approach.
+
+    The source over the table onto a goal *mark* (push: away from the robot; pull: toward).
+
+    * ``moved``: the object's centre has moved :data:`MOVED_DISTANCE` from its start.
+    * ``at_goal``: the object, released and at rest on the table (its underside within
+      :data:`ON_TABLE_TOLERANCE` of the table top), has its centre within
+      :data:`GOAL_RADIUS` (5 cm), horizontally, of the mark's. ``is_success = at_goal``.
+    """
 
     task: str = "push"
     moved: bool = False
@@ -310,7 +307,12 @@ def update_place(
 
 @dataclasses.dataclass(frozen=True)
 class PressFlags:
-    """Latched button pressing, and the deepest press (see the module docstring)."""
+    """Latched button pressing, and the deepest press.
+
+    * ``pressed``: the cap has been :data:`PRESS_DEPTH` (8 mm of its 12 mm travel) below
+      its rest. ``is_success = pressed``.
+    * ``depth_m``: the deepest it has been.
+    """
 
     pressed: bool = False
     depth: float = 0.0  # metres below the cap's rest
@@ -327,7 +329,16 @@ class PressFlags:
 
 @dataclasses.dataclass(frozen=True)
 class DropFlags:
-    """Latched dropping progress, and the continuous measures (see the module docstring)."""
+    """Latched dropping progress, and the continuous measures.
+
+    The source from the table into the target *box*, let go from above.
+
+    * ``reached``: as for place.
+    * ``dropped``: the object, let go with its underside at least :data:`DROP_HEIGHT` (5 cm)
+      above the box's rim (at the last step it was in the hand), has come to rest inside
+      the box. ``is_success = dropped``.
+    * ``release_height_m``: its underside's height above the rim at that last step.
+    """
 
     reached: bool = False
     dropped: bool = False
@@ -356,8 +367,10 @@ def update_drop(
     box_center_xy,
     box_rim_z: float,
 ) -> DropFlags:
-    """Advance the dropping flags by one observed state (arguments as :func:`update_place`,
-    plus the object's underside height)."""
+    """Advance the dropping flags by one observed state.
+
+    The arguments are :func:`update_place`'s, plus the height of the object's underside.
+    """
     distance = horizontal_distance(object_pos, box_center_xy)
     height = float(underside_z) - box_rim_z
     let_go = released and flags.held and flags.release_height is None
@@ -373,6 +386,42 @@ def update_drop(
         held=bool(flags.held or not released),
         release_height=release_height,
         last_held_height=flags.last_held_height if released else height,
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class CloseBookFlags:
+    """Latched book closing, and the least opening.
+
+    A book on the table, its front cover standing open at 110 degrees.
+
+    * ``turned``: the cover has been past upright (under 90 degrees open).
+    * ``closed``: the cover has come to rest (slower than :data:`COVER_REST_SPEED`)
+      within :data:`CLOSED_ANGLE` (10 degrees) of closed. ``is_success = closed``.
+    * ``angle_deg``: the least the cover has been open, in degrees.
+    """
+
+    turned: bool = False
+    closed: bool = False
+    angle: float | None = None  # degrees: the least the cover has been open
+
+    @property
+    def is_success(self) -> bool:
+        """The cover rests closed."""
+        return self.closed
+
+    def measures(self) -> dict:
+        """``angle_deg``."""
+        return _measures(self, "close_book")
+
+
+def update_close_book(flags: CloseBookFlags, angle: float, speed: float) -> CloseBookFlags:
+    """Advance the book-closing flags by the cover's opening and angular speed (rad, rad/s)."""
+    degrees = float(np.rad2deg(angle))
+    return CloseBookFlags(
+        turned=bool(flags.turned or angle < np.pi / 2),
+        closed=bool(flags.closed or (angle <= CLOSED_ANGLE and abs(speed) < COVER_REST_SPEED)),
+        angle=degrees if flags.angle is None else min(flags.angle, degrees),
     )
 
 

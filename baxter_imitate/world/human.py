@@ -29,9 +29,6 @@ Composing the person into a scene (MuJoCo 4.0.1)::
     apply_appearance(scene, HumanAppearance(height=1.68), prefix="human/")
     model = scene.compile()
 
-(``scene.attach(human, prefix="human/", frame=frame)`` also works but brings the file's
-whole worldbody, its light included.)
-
 Posture. The arm IK (:func:`solve_arm_ik`, :func:`solve_arm_axis_ik`, :class:`HumanArm`)
 makes the arm do the reaching: the trunk is five times stiffer than the arm in the
 weighted solve and the null space pulls it back upright, so the person leans only for

@@ -1,4 +1,4 @@
-"""Procedural props for the pouring and placing tasks, built with :class:`mujoco.MjSpec`.
+"""Procedural props for every task, built with :class:`mujoco.MjSpec`.
 
 Five kinds of prop, each described by a frozen, validated, JSON round-trippable spec:
 
@@ -12,6 +12,7 @@ Five kinds of prop, each described by a frozen, validated, JSON round-trippable 
 * :class:`MarkerSpec`: a flat disc on the table, visual only, that marks where an object
   is to be pushed or pulled (its radius is the 5 cm success radius).
 * :class:`ButtonSpec`: a push button: a cap on a spring-loaded slide joint in a fixed base.
+* :class:`BookSpec`: a book lying on the table, its front cover hinged at the spine.
 
 Frames. Every prop's body frame has its origin at the centre of the prop's underside and
 +z along its axis, pointing up out of the opening when the prop stands upright, so a prop
@@ -24,12 +25,10 @@ always faces +y and one -y (and, for 4 and 16 sides, +x and -x). Tapered cups ha
 radius of ``TAPER_RATIO * radius`` at the bottom. Walls are ``wall`` thick and the floor
 is ``wall`` thick, so the inner floor is at ``z = wall`` and the rim at ``z = height``.
 
-Collision classes (see :mod:`baxter_imitate.world.collision`). Props use single geoms that are
-both visual and collision, in ``VISUAL_GROUP`` (rendered by default), which keeps the
-geom count, and so the renderer's and the collider's cost, low: cup, box and handle geoms
-are ``CONTAINER`` (they catch beads), objects to place are ``SOLID``, beads are ``BEAD``
-(they touch containers, the table and the floor, never each other). Sites are in group 5
-and transparent so they never show up in camera images.
+Collision classes (:mod:`baxter_imitate.world.collision`). Props use single geoms, both
+visual and collision, in ``VISUAL_GROUP``, which keeps the renderer's and the collider's
+cost low: cups and boxes are ``CONTAINER`` (they catch beads), objects ``SOLID``, beads
+``BEAD`` (never each other). Sites are in group 5 and transparent (never in images).
 
 Grasp convention. The gripper's jaws close along the prop's y axis; it approaches along +x
 of the prop frame (coming from -x), the cup axis perpendicular to the approach direction.
@@ -379,6 +378,95 @@ class ButtonSpec(_Spec):
         _check_str(c, "base_color_name", self.base_color_name)
 
 
+BOOK_OPEN_ANGLE = np.deg2rad(110.0)  # the cover starts this far open, against its stop
+BOOK_COVER_THICKNESS = 0.006  # m
+BOOK_HINGE_DAMPING = 0.02  # N m s/rad: a falling cover closes without bouncing open
+
+
+@dataclass(frozen=True)
+class BookSpec(_Spec):
+    """A book lying flat, its spine along its own y axis at its -x edge (toward the robot).
+
+    The front cover turns about the spine on the hinge ``<name>_hinge`` (0 closed, up to
+    :data:`BOOK_OPEN_ANGLE` open, leaning back toward the spine's side, where it starts).
+
+    Args:
+        length: along x, spine to the cover's free edge, 0.12-0.18 m.
+        width: along y (the spine's length), 0.15-0.24 m.
+        thickness: the closed book's pages and back cover, 0.015-0.04 m.
+        rgba: the covers' colour.
+        pages_rgba: the pages' colour.
+        color_name, pages_color_name: the palette names, for metadata only.
+
+    """
+
+    length: float
+    width: float
+    thickness: float
+    rgba: tuple[float, float, float, float]
+    pages_rgba: tuple[float, float, float, float]
+    color_name: str = ""
+    pages_color_name: str = ""
+
+    _tuple_fields: ClassVar[tuple[str, ...]] = ("rgba", "pages_rgba")
+
+    def __post_init__(self) -> None:
+        c = "BookSpec"
+        _set(self, "length", _check_number(c, "length", self.length, 0.12, 0.18, " m"))
+        _set(self, "width", _check_number(c, "width", self.width, 0.15, 0.24, " m"))
+        _set(self, "thickness", _check_number(c, "thickness", self.thickness, 0.015, 0.04, " m"))
+        _set(self, "rgba", _check_rgba(c, self.rgba))
+        _set(self, "pages_rgba", _check_rgba(c, self.pages_rgba))
+        _check_str(c, "color_name", self.color_name)
+        _check_str(c, "pages_color_name", self.pages_color_name)
+
+
+def book_hinge(book: BookSpec) -> np.ndarray:
+    """The spine's hinge axis point in the book's frame (its -x edge, on the pages' top)."""
+    return np.array([-book.length / 2, 0.0, book.thickness])
+
+
+def add_book(parent, book: BookSpec, name: str, pos, quat=(1.0, 0.0, 0.0, 0.0)):
+    """Add a book: the fixed pages ``<name>_base`` and its front cover, the body ``name``.
+
+    The cover's frame is on the hinge (:func:`book_hinge`); it turns about -y, so that a
+    positive angle lifts its free edge; it starts at :data:`BOOK_OPEN_ANGLE`. Pages and
+    cover collide with Baxter's fingers, not with each other.
+    """
+    base = _new_body(parent, f"{name}_base", pos, quat, free=False)
+    half_l, half_w, t = book.length / 2, book.width / 2, book.thickness
+    base.add_geom(
+        name=f"{name}_pages",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[half_l, half_w, t / 2],
+        pos=[0, 0, t / 2],
+        mass=0.4,
+        **_geom_kwargs(_BUTTON_PART, book.pages_rgba),
+    )
+    hinge = book_hinge(book)
+    cover = base.add_body(name=name, pos=list(map(float, hinge)))
+    cover.add_joint(
+        name=f"{name}_hinge",
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=[0, -1, 0],
+        range=[0.0, float(BOOK_OPEN_ANGLE)],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        damping=BOOK_HINGE_DAMPING,
+        ref=0.0,
+    )
+    c = BOOK_COVER_THICKNESS
+    cover.add_geom(
+        name=f"{name}_cover",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[half_l, half_w, c / 2],
+        pos=[half_l, 0, c / 2],
+        mass=0.08,
+        **_geom_kwargs(_BUTTON_PART, book.rgba),
+    )
+    _add_site(cover, f"{name}_edge", (book.length, 0, c / 2))
+    return cover
+
+
 def button_top_height(button: ButtonSpec) -> float:
     """Height of the cap's top above the base's underside at rest [m]."""
     return button.base_height + BUTTON_CAP_HEIGHT
@@ -534,6 +622,8 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
         return spec.radius
     if isinstance(spec, ButtonSpec):
         return math.sqrt(0.5) * spec.base_size
+    if isinstance(spec, BookSpec):
+        return math.hypot(spec.length / 2, spec.width / 2)
     if isinstance(spec, PlaceObjectSpec):
         s = spec.size
         return (
@@ -1061,6 +1151,11 @@ class ObjectSet:
     button_cap_size: Range
     button_base_size: Range
     button_base_height: Range
+    book_colors: Mapping[str, Rgba]
+    book_pages_colors: Mapping[str, Rgba]
+    book_length: Range
+    book_width: Range
+    book_thickness: Range
     task_shapes: Mapping[str, Mapping[str, tuple[str, ...]]] = dataclasses.field(
         default_factory=dict
     )
@@ -1093,6 +1188,8 @@ class ObjectSet:
             self.marker_colors,
             self.button_colors,
             self.button_base_colors,
+            self.book_colors,
+            self.book_pages_colors,
         ):
             out.update(palette)
         return out
@@ -1160,7 +1257,6 @@ class ObjectSet:
             count=count, radius=self._uniform(rng, self.bead_radius), rgba=rgba, color_name=color
         )
 
-
     def sample_button(self, rng: np.random.Generator) -> ButtonSpec:
         """Draw a push button: cap shape and colour, base colour, sizes."""
         shape = self.button_cap_shapes[int(rng.integers(len(self.button_cap_shapes)))]
@@ -1175,6 +1271,20 @@ class ObjectSet:
             base_rgba=base_rgba,
             color_name=color,
             base_color_name=base_color,
+        )
+
+    def sample_book(self, rng: np.random.Generator) -> BookSpec:
+        """Draw a book: cover and page colours, length, width, thickness."""
+        color, rgba = self._color(rng, self.book_colors)
+        pages, pages_rgba = self._color(rng, self.book_pages_colors)
+        return BookSpec(
+            length=self._uniform(rng, self.book_length),
+            width=self._uniform(rng, self.book_width),
+            thickness=self._uniform(rng, self.book_thickness),
+            rgba=rgba,
+            pages_rgba=pages_rgba,
+            color_name=color,
+            pages_color_name=pages,
         )
 
     def sample_marker(self, rng: np.random.Generator) -> MarkerSpec:
@@ -1216,7 +1326,7 @@ def load_object_set(name: str) -> ObjectSet:
         raise ValueError(f"unknown object set {name!r}; valid sets are {', '.join(sorted(sets))}")
     s = sets[name]
     cups, boxes, objs, beads = s["cups"], s["boxes"], s["place_objects"], s["beads"]
-    markers, buttons = s["markers"], s["buttons"]
+    markers, buttons, books = s["markers"], s["buttons"], s["books"]
     for shape in buttons["cap_shapes"]:
         _check_choice("catalog buttons", "cap_shapes", shape, BUTTON_CAP_SHAPES)
     task_shapes = {
@@ -1256,5 +1366,10 @@ def load_object_set(name: str) -> ObjectSet:
         button_cap_size=_pair(buttons["cap_size"]),
         button_base_size=_pair(buttons["base_size"]),
         button_base_height=_pair(buttons["base_height"]),
+        book_colors=_palette(books),
+        book_pages_colors=_palette({"colors": books["pages_colors"]}),
+        book_length=_pair(books["length"]),
+        book_width=_pair(books["width"]),
+        book_thickness=_pair(books["thickness"]),
         task_shapes=task_shapes,
     )

@@ -196,6 +196,8 @@ def _add_props(world, config: TaskConfig, source_pos) -> None:
         props.add_cup(world, config.source, SOURCE, pos=source_pos, free=True)
     elif info.source == "button":
         props.add_button(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
+    elif info.source == "book":
+        props.add_book(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
     else:
         props.add_place_object(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
     target_quat = quat_from_yaw(config.target_yaw)

@@ -274,7 +274,22 @@ def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
     data.mocap_pos[scene.driver_mocap] = obj_pos
     data.mocap_quat[scene.driver_mocap] = obj_quat
     data.eq_active[scene.source_weld] = 1
-    if task_info(scene.config.task).source == "button":
+    kind = task_info(scene.config.task).source
+    if kind == "book":
+        base = kinematics.mat_from_quat(
+            data.xquat[scene.model.body_parentid[body]]
+        )  # the book's frame: x toward the free edge
+
+        def turn(h):
+            local = base.T @ (np.asarray(h[0], float) - obj_pos)
+            angle = float(np.clip(math.atan2(local[2], local[0]), 0.0, props.BOOK_OPEN_ANGLE))
+            cover = base @ kinematics.mat_from_quat(
+                kinematics.quat_from_axis_angle([0.0, -1.0, 0.0], angle)
+            )
+            return obj_pos, kinematics.quat_from_mat(cover)
+
+        return turn
+    if kind == "button":
         rest = obj_pos + kinematics.mat_from_quat(obj_quat) @ np.array(
             [0.0, 0.0, -data.qpos[scene.source_qpos_adr]]
         )

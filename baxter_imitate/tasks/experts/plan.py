@@ -174,6 +174,8 @@ DROP_RELEASE_HEIGHT = 0.08  # m: a dropped object's underside above the rim when
 STACK_RELEASE_CLEARANCE = 0.005  # m: the stacked object's underside above the target top
 MOVE_HOVER = 0.01  # m: a pulled object is carried this far above the table
 PUSH_CONTACT_GAP = 0.03  # m: the pushing fingers start this far behind the object
+BOOK_PUSH_AT = 0.6  # the cover is pushed at this fraction of its length from the spine
+BOOK_PUSH_TO = np.deg2rad(60.0)  # the sweep ends with the cover this far open
 PRESS_OVERTRAVEL = 0.004  # m: the press aims this far past the cap's stop
 PUSH_HEIGHT = 0.022  # m: the pushing grip site above the object's underside
 PUSH_OVERSHOOT = 0.005  # m: the push ends this much past the mark (the object lags)
@@ -247,8 +249,12 @@ def table_start(
 
     config, body = scene.config, scene.source_body
     rot = data.xmat[body].reshape(3, 3)
-    if task_info(config.task).source == "button":
+    kind = task_info(config.task).source
+    if kind == "button":
         grasp_pos = data.xpos[body] + rot @ np.array([0.0, 0.0, props.BUTTON_CAP_HEIGHT])
+    elif kind == "book":  # the hinge, and the book's (not the turned cover's) orientation
+        grasp_pos = data.xpos[body].copy()
+        rot = data.xmat[scene.model.body_parentid[body]].reshape(3, 3)
     else:
         grasp_pos = data.xpos[body] + rot @ table_grasp_offset(config.source)
     target_pos = target_top = None
@@ -261,7 +267,7 @@ def table_start(
         hand_pos=np.asarray(hand_pos, float),
         hand_quat=np.asarray(hand_quat, float),
         grasp_pos=grasp_pos,
-        object_quat=data.xquat[body].copy(),
+        object_quat=kinematics.quat_from_mat(rot),
         target_pos=target_pos,
         target_top=target_top,
         back_extent=support(scene.model, data, body, -push),
@@ -277,12 +283,14 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     the object by :data:`PICK_LIFT` and holds it there; **stack** picks it, carries it over
     the target, lowers it to :data:`STACK_RELEASE_CLEARANCE` above the target's top,
     releases and lifts away; **drop** picks it, carries it :data:`DROP_RELEASE_HEIGHT`
-    above the box's rim over its centre and lets go; **pull** picks it, drags it :data:`MOVE_HOVER` above the
-    table until its centre is over the mark, puts it down, releases and lifts away;
-    **push** comes down :data:`PUSH_CONTACT_GAP` behind the object at its centre's height,
+    above the box's rim over its centre and lets go; **pull** picks it, drags it
+    :data:`MOVE_HOVER` above the table until its centre is over the mark, puts it down,
+    releases and lifts away; **push** comes down :data:`PUSH_CONTACT_GAP` behind the
+    object, :data:`PUSH_HEIGHT` above its underside,
     pushes its back face along x until the centre is over the mark, and lifts away. The
     grip is ``"closed"`` while the hand moves the object. **press** comes down onto the cap
-    and pushes it through its travel and :data:`PRESS_OVERTRAVEL` beyond, holds, lifts.
+    and pushes it through its travel and :data:`PRESS_OVERTRAVEL` beyond, holds, lifts;
+    **close_book** sweeps the open cover over (:func:`_close_book`).
     """
     q0 = np.asarray(start.object_quat, float)
     grasp = np.asarray(start.grasp_pos, float)
@@ -292,6 +300,8 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
         return reach + _push(config, start, grasp)
     if config.task == "press":
         return reach + _press(start, grasp)
+    if config.task == "close_book":
+        return reach + _close_book(config, start, grasp)
     t = REACH_TIME
     frames = [
         _kf(t, grasp + up, q0, "open"),
@@ -341,11 +351,16 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
         t += 4.2
         release = goal
     retreat = release + np.array([0.0, 0.0, RETREAT_LIFT])
-    return reach + frames + path + [
-        _kf(t + 0.5, release, q0, "open"),
-        _kf(t + 2.0, retreat, q0, "open"),
-        _kf(t + 2.5, retreat, q0, "open"),
-    ]
+    return (
+        reach
+        + frames
+        + path
+        + [
+            _kf(t + 0.5, release, q0, "open"),
+            _kf(t + 2.0, retreat, q0, "open"),
+            _kf(t + 2.5, retreat, q0, "open"),
+        ]
+    )
 
 
 def _underside(config: TaskConfig, grasp) -> float:
@@ -395,6 +410,38 @@ def _press(start: TableStart, top) -> list[Keyframe]:
         _kf(t + 3.5, touch, q, "open"),
         _kf(t + 4.5, up, q, "open"),
         _kf(t + 5.0, up, q, "open"),
+    ]
+
+
+def book_point(start: TableStart, x: float, z: float) -> np.ndarray:
+    """A point given in the book's hinge frame (x toward the free edge, z up) in the world."""
+    rot = kinematics.mat_from_quat(start.object_quat)
+    return np.asarray(start.grasp_pos, float) + rot @ np.array([x, 0.0, z])
+
+
+def _close_book(config: TaskConfig, start: TableStart, hinge) -> list[Keyframe]:
+    """The close after the reach: a straight sweep that tips the open cover over, then up.
+
+    The hand comes down beside the open cover on its outer side, at the height of
+    :data:`BOOK_PUSH_AT` of the cover's length from the spine, and moves along the book's x
+    at that height until the cover is :data:`BOOK_PUSH_TO` open: past upright, gravity
+    closes it. The grip is ``"closed"`` along the sweep.
+    """
+    q = np.asarray(start.object_quat, float)
+    height = BOOK_PUSH_AT * config.source.length * math.sin(props.BOOK_OPEN_ANGLE)
+    contact = height / math.tan(props.BOOK_OPEN_ANGLE)  # x of the open cover at that height
+    gap = PUSH_CONTACT_GAP + PUSH_FINGER_DEPTH + props.BOOK_COVER_THICKNESS
+    behind = book_point(start, contact - gap, height)
+    end = book_point(start, height / math.tan(BOOK_PUSH_TO), height)
+    up = np.array([0.0, 0.0, APPROACH_RAISE])
+    t = REACH_TIME
+    return [
+        _kf(t, behind + up, q, "open"),
+        _kf(t + 1.0, behind, q, "open"),
+        _kf(t + 1.5, book_point(start, contact - PUSH_FINGER_DEPTH, height), q, "open"),
+        _kf(t + 3.5, end, q),
+        _kf(t + 4.0, end + up, q, "open"),
+        _kf(t + 5.5, end + up, q, "open"),
     ]
 
 
