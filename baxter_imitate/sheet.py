@@ -78,3 +78,31 @@ def scene_sheet(
             for camera in CAMERAS:
                 views.append(label(renderer.render(data, camera), f"{actor} acting: {camera}"))
     return tile(views, columns=2)
+
+
+def gallery_sheet(
+    tasks: Sequence[str] | None = None, seed: int = 0, size: int = 112, per_row: int = 5
+) -> np.ndarray:
+    """Every task at a glance: Baxter's first-person view at the start, the person mid-task.
+
+    Two labelled views per task (the robot's ``head`` camera at the episode's start; the
+    person's video, as the robot sees it, at its middle frame), ``per_row`` tasks a row.
+    """
+    from baxter_imitate.tasks.config import sample_task_config
+    from baxter_imitate.tasks.experts.human import seeded_human_demo
+    from baxter_imitate.tasks.grasping import initial_state
+    from baxter_imitate.tasks.registry import TASKS, task_info
+    from baxter_imitate.world.rendering import Renderer
+    from baxter_imitate.world.scene import compose_scene
+
+    views = []
+    for task in TASKS if tasks is None else tasks:
+        config = sample_task_config(task, np.random.default_rng(seed))
+        scene = compose_scene(config)
+        with Renderer(scene.model, size, size, quality="pretty") as renderer:
+            head = renderer.render(initial_state(scene), "head")
+            demo = seeded_human_demo(config, seed, image_size=size, renderer=renderer)
+        name = task_info(task).env_name
+        views.append(label(head, f"{name}: robot"))
+        views.append(label(demo.video[len(demo.video) // 2], f"{name}: person"))
+    return tile(views, columns=2 * per_row)

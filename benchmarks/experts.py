@@ -11,7 +11,7 @@ the target (``clear cm``, kinematic, after the start row), then one line per fai
 episode saying what failed and one per episode where the simulated robot touched the
 table or the target. Nothing is rendered.
 
-    python benchmarks/experts.py                              # 100 seeds, both tasks and sets
+    python benchmarks/experts.py                              # 100 seeds, every task and set
     python benchmarks/experts.py --tasks pour --object-sets novel --episodes 20
     python benchmarks/experts.py --json experts.json --jobs 2
 """
@@ -31,8 +31,9 @@ import numpy as np
 from baxter_imitate.doctor import versions
 from baxter_imitate.evaluation.runner import FLAGS, wilson_interval
 from baxter_imitate.tasks import success
-from baxter_imitate.tasks.config import TASKS, sample_task_config
+from baxter_imitate.tasks.config import sample_task_config
 from baxter_imitate.tasks.experts.robot import ScriptedRobotExpert, planned_clearance
+from baxter_imitate.tasks.registry import TASKS
 from baxter_imitate.tasks.sim import TaskSim
 from baxter_imitate.world import props
 from baxter_imitate.world.dynamics import DYNAMICS, LATEST_VERSION
@@ -94,7 +95,7 @@ def run_episode(task: str, object_set: str, seed: int, version: int = LATEST_VER
         "object_set": object_set,
         "seed": seed,
         "arm": config.arm,
-        "source": config.source.shape,
+        "source": source_name(config.source),
         "steps": len(trajectory),
         "plan_s": plan_s,
         "robot_touch_steps": touch_steps,
@@ -106,6 +107,8 @@ def run_episode(task: str, object_set: str, seed: int, version: int = LATEST_VER
         out["beads_in_target"] = float(info["beads_in_target"])
         out["max_tilt_deg"] = math.degrees(max_tilt)
         out["mouth_dist_when_tilted"] = None if math.isinf(near_tilted) else near_tilted
+    elif task != "place":
+        out.update(info_measures(info, task))
     else:
         body = scene.source_body
         centre = data.xpos[body] + data.xmat[body].reshape(3, 3) @ props.place_object_grasp_offset(
@@ -119,6 +122,16 @@ def run_episode(task: str, object_set: str, seed: int, version: int = LATEST_VER
             props.point_inside_box(centre, target_pos, data.xquat[scene.target_body], config.target)
         )
     return out
+
+
+def source_name(spec) -> str:
+    """A short name of the source prop for the logs: its shape, or its kind."""
+    return str(getattr(spec, "shape", getattr(spec, "cap_shape", type(spec).__name__)))
+
+
+def info_measures(info: dict, task: str) -> dict:
+    """The task's continuous measures from an ``info`` dict (``success.MEASURES``)."""
+    return {name: info.get(name) for name in success.MEASURES[task]}
 
 
 def _run(args: tuple[str, str, int, int]) -> dict:
@@ -139,6 +152,12 @@ def describe_failure(ep: dict) -> str:
             f"{head}; max tilt {ep['max_tilt_deg']:.0f} deg, mouth-to-axis when tilted "
             f"{dist_txt}, beads in target {ep['beads_in_target']:.2f}"
         )
+    if ep["task"] != "place":
+        measures = ", ".join(
+            f"{k} {'-' if ep[k] is None else format(ep[k], '.3f')}"
+            for k in success.MEASURES[ep["task"]]
+        )
+        return f"{head}; {measures}"
     return (
         f"{head}; object centre {ep['object_dist'] * 100:.1f} cm from the box centre, "
         f"speed {ep['object_speed']:.3f} m/s, released {ep['released']}, "
@@ -206,17 +225,17 @@ def main(argv=None) -> int:
 
     summaries = [summarise(episodes, t, o) for t in args.tasks for o in args.object_sets]
     print(
-        f"\n{'task':<6} {'set':<6} {'reached':>8} {'poured/dropped':>15} {'is_success':>11} "
+        f"\n{'task':<10} {'set':<6} {'first flag':>18} {'is_success':>11} "
         f"{'95% Wilson':>14} {'beads':>6} {'steps':>6} {'clear cm':>8}"
     )
     for s in summaries:
-        second = s["poured"] if s["task"] == "pour" else s["dropped"]
+        first = FLAGS[s["task"]][0]  # reached, grasped, moved ...: the progress flag
         n = s["episodes"]
         lo, hi = s["is_success"]["wilson95"]
         beads = f"{s['mean_beads_in_target']:.3f}" if s["task"] == "pour" else "-"
         print(
-            f"{s['task']:<6} {s['object_set']:<6} {s['reached']['count']:>4}/{n:<3} "
-            f"{second['count']:>11}/{n:<3} {s['is_success']['count']:>7}/{n:<3} "
+            f"{s['task']:<10} {s['object_set']:<6} {first:>9} {s[first]['count']:>4}/{n:<3} "
+            f"{s['is_success']['count']:>7}/{n:<3} "
             f"[{lo:.3f}, {hi:.3f}] {beads:>6} {s['mean_steps']:>6.1f} "
             f"{100 * s['min_planned_clearance']:>8.2f}"
         )

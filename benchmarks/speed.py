@@ -10,6 +10,9 @@
    ``mujoco.Renderer`` frame a step, shadows and multisampling off, a 128x128
    framebuffer): the floor an env step can approach.
 
+3. Every other task's v1 env, timed the same way, as a ratio of Pour-v1's steps/s in the
+   same run (target: at least :data:`NEW_TASK_RATIO`).
+
 The process is pinned to ``--cores`` cores (default 1), as the
 targets are stated per core. Absolute numbers only mean something with the machine line
 printed first; compare ratios across machines.
@@ -34,9 +37,13 @@ import time  # noqa: E402
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+from baxter_imitate.envs import LATEST_IDS  # noqa: E402
 
 from baxter_imitate.doctor import versions  # noqa: E402
+from baxter_imitate.tasks.registry import TASKS  # noqa: E402
 from baxter_imitate.world.rendering import Renderer, select_backend  # noqa: E402
+
+NEW_TASK_RATIO = 0.5  # issue 24: each new env steps at least half as fast as Pour-v1
 
 BARE_XML = """
 <mujoco>
@@ -185,6 +192,13 @@ def main() -> None:
     parser.add_argument("--resets", type=int, default=5, help="resets timed per task")
     parser.add_argument("--cores", type=int, default=1, help="CPU cores to run on")
     parser.add_argument("--json", help="also write the figures to this JSON file")
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        choices=TASKS,
+        default=list(TASKS),
+        help="the tasks whose v1 env is timed beside Pour-v1 (default all)",
+    )
     args = parser.parse_args()
     pin_cores(args.cores)
 
@@ -234,6 +248,7 @@ def main() -> None:
         f"{'v1/v0':>7}{'reset s':>9}{'cache fill':>11}{'cache hit':>10}"
     )
     with tempfile.TemporaryDirectory() as cache_dir:
+        pour_v1 = None
         for task in ("pour", "place"):
             rates = {}
             for version in (0, 1):
@@ -248,6 +263,7 @@ def main() -> None:
                     f"{r['reset_cache_hit_s']:>10.3f}"
                 )
             new = rates[1]
+            pour_v1 = pour_v1 or new["env_steps_per_s"]
             verdict = "meets" if new["env_steps_per_s"] >= targets[task] else "MISSES"
             speedup = new["env_steps_per_s"] / rates[0]["env_steps_per_s"]
             reset_ratio = new["reset_s"] / rates[0]["reset_s"]
@@ -255,6 +271,23 @@ def main() -> None:
                 f"  {task} v1: {verdict} {targets[task]:.0f} steps/s; {speedup:.2f}x v0's steps/s "
                 f"(target 1.5x); cold reset {reset_ratio:.2f} of v0's, cached reset "
                 f"{new['reset_cache_hit_s'] / rates[0]['reset_s']:.3f} of v0's (target 0.5)"
+            )
+        print(
+            f"\n{'every other task, v1':<26}{'steps/s':>9}{'bare':>8}{'env/bare':>9}"
+            f"{'/Pour-v1':>9}{'reset s':>9}"
+        )
+        for task in TASKS:
+            if task in ("pour", "place") or task not in args.tasks:
+                continue
+            env_id = LATEST_IDS[task]
+            r = env_rates(env_id, args.seconds, args.resets, cache_dir)
+            results["figures"][f"{task}_v1_env"] = r
+            ratio = r["env_steps_per_s"] / pour_v1
+            verdict = "meets" if ratio >= NEW_TASK_RATIO else "MISSES"
+            print(
+                f"{env_id:<26}{r['env_steps_per_s']:>9.1f}{r['bare_steps_per_s']:>8.1f}"
+                f"{r['env_steps_per_s'] / r['bare_steps_per_s']:>9.2f}{ratio:>9.2f}"
+                f"{r['reset_s']:>9.2f}  {verdict} {NEW_TASK_RATIO}x Pour-v1"
             )
     if args.json:
         with open(args.json, "w") as f:

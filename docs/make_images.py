@@ -3,6 +3,8 @@
 * ``docs/images/front.png``: one frame of a rollout video of the shipped pouring hierarchy
   (the person's video | the robot's head view | the imagined sub-goal, the paper's Figure 4),
   what ``baxter-imitate demo --policy hierarchy --checkpoint shipped:...`` writes as an MP4.
+* ``docs/images/tasks.png``: the README's gallery (:func:`baxter_imitate.sheet.gallery_sheet`):
+  every task's first-person start view and the person mid-task.
 * ``docs/images/envs/<task>.png``: a task's contact sheet (``baxter-imitate sheet``): both
   cameras, the robot acting and the person acting. The environment pages show it when it
   exists; a task without one gets a line saying how to make it.
@@ -58,6 +60,15 @@ def task_picture(task: str, out: Path, seed: int = 0, size: int = 160) -> Path:
     return out
 
 
+def gallery(folder: Path) -> Path:
+    """The README's picture of every task (:func:`baxter_imitate.sheet.gallery_sheet`)."""
+    from baxter_imitate import sheet
+
+    out = folder / "tasks.png"
+    sheet.write_png(out, sheet.gallery_sheet())
+    return out
+
+
 def main(argv=None) -> int:
     """Write the pictures asked for and print their paths."""
     from baxter_imitate.envs import LATEST_IDS
@@ -65,7 +76,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tasks", nargs="+", default=None, help="only these tasks' sheets")
     args = parser.parse_args(argv)
-    written = [] if args.tasks else [front_picture(IMAGES / "front.png")]
+    written = [] if args.tasks else [front_picture(IMAGES / "front.png"), gallery(IMAGES)]
     for task in args.tasks or sorted(LATEST_IDS):
         written.append(task_picture(task, IMAGES / "envs" / f"{task}.png"))
     for path in written:

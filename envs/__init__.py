@@ -19,6 +19,7 @@ from baxter_imitate.envs.pour_v1 import PourEnvV1
 from baxter_imitate.envs.press_v1 import PressEnvV1
 from baxter_imitate.envs.pull_v1 import PullEnvV1
 from baxter_imitate.envs.push_v1 import PushEnvV1
+from baxter_imitate.envs.rotate_v1 import RotateEnvV1
 from baxter_imitate.envs.stack_v1 import StackEnvV1
 
 from baxter_imitate.tasks.registry import TASKS, latest_env_id
@@ -33,6 +34,7 @@ ENVS = {
     "BaxterImitate/Stack-v1": "baxter_imitate.envs.stack_v1:StackEnvV1",
     "BaxterImitate/Push-v1": "baxter_imitate.envs.push_v1:PushEnvV1",
     "BaxterImitate/Pull-v1": "baxter_imitate.envs.pull_v1:PullEnvV1",
+    "BaxterImitate/Rotate-v1": "baxter_imitate.envs.rotate_v1:RotateEnvV1",
     "BaxterImitate/Drop-v1": "baxter_imitate.envs.drop_v1:DropEnvV1",
     "BaxterImitate/Press-v1": "baxter_imitate.envs.press_v1:PressEnvV1",
     "BaxterImitate/CloseBook-v1": "baxter_imitate.envs.close_book_v1:CloseBookEnvV1",
@@ -55,6 +57,7 @@ __all__ = [
     "PressEnvV1",
     "PullEnvV1",
     "PushEnvV1",
+    "RotateEnvV1",
     "StackEnvV1",
     "register_envs",
 ]

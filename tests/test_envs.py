@@ -40,7 +40,7 @@ def test_every_env_is_registered_with_a_step_limit():
         assert spec.max_episode_steps == 200
     assert set(ENV_IDS) == set(ENVS)
     old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
-    new = ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Drop", "Press", "CloseBook")
+    new = ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Rotate", "Drop", "Press", "CloseBook")
     assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in new}
 
 
@@ -213,6 +213,10 @@ def test_docstring_sections_and_thresholds(env_id):
     assert thresholds == {0.05}
     if "Pick" in env_id:
         assert cm == set() and f"{round(success.LIFT_HEIGHT * 100)} cm above" in cls.__doc__
+    elif "Rotate" in env_id:
+        assert cm == {5} and f"{round(np.rad2deg(success.TURN_ANGLE))} degrees or more" in (
+            " ".join(cls.__doc__.split())
+        )
     elif "CloseBook" in env_id:
         assert cm == set() and f"within {round(np.rad2deg(success.CLOSED_ANGLE))} degrees" in (
             " ".join(cls.__doc__.split())

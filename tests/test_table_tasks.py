@@ -1,5 +1,5 @@
-"""The tasks that start with the source on the table: pick, stack, push, pull, drop, press and
-close_book.
+"""The tasks that start with the source on the table: pick, stack, push, pull, rotate, drop,
+press and close_book.
 
 Every one: its configuration round trip, a reset that reproduces the episode, the robot
 expert and the person succeeding, the success flags on hand-built states just inside and
@@ -40,7 +40,16 @@ def _run_expert(config: TaskConfig) -> tuple[dict, TaskSim]:
 
 def test_registry_is_consistent():
     assert TASKS[:2] == ("pour", "place")  # the protocol's task keys 0 and 1 stay
-    assert set(TABLE_TASKS) == {"pick", "stack", "push", "pull", "drop", "press", "close_book"}
+    assert set(TABLE_TASKS) == {
+        "pick",
+        "stack",
+        "push",
+        "pull",
+        "rotate",
+        "drop",
+        "press",
+        "close_book",
+    }
     for name, info in TASK_INFO.items():
         assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
         assert set(success.MEASURES[name]) == set(info.measures)
@@ -261,3 +270,21 @@ def test_book_cover_starts_open_against_its_stop():
     for _ in range(10):  # left alone, it stays open
         sim.step(sim.agent_pos()[[*range(14), 14, 15]].astype(float))
     assert not sim.success_info()["turned"]
+
+
+def _rotate(turn_deg: float, shift=0.0, tilt=0.0, lift=0.0, released=True):
+    return success.update_rotate(success.RotateFlags(), np.deg2rad(turn_deg), tilt, shift,
+                                 TABLE_Z + lift, 0.0, released, TABLE_Z)  # fmt: skip
+
+
+def test_rotate_flags_at_each_threshold():
+    line = np.rad2deg(success.TURN_ANGLE)
+    assert _rotate(line + 0.1).turned and not _rotate(line - 0.1).turned
+    assert _rotate(-(line + 0.1)).turned  # either way round
+    assert not _rotate(60, shift=success.GOAL_RADIUS + 1e-3).turned
+    assert not _rotate(60, tilt=success.UPRIGHT_TILT + 1e-3).turned
+    assert not _rotate(60, lift=success.ON_TABLE_TOLERANCE + 1e-3).turned
+    assert not _rotate(60, released=False).turned
+    assert _rotate(60).measures() == {"turn_deg": pytest.approx(60)}
+    rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    assert success.yaw_change(np.eye(3), rot) == pytest.approx(np.pi / 2)

@@ -41,9 +41,11 @@ from baxter_imitate import arguments, parallel
 from baxter_imitate.evaluation.action_help import ActionHelp, with_help
 from baxter_imitate.evaluation.protocol import PROTOCOL_VERSION, episode_seeds
 from baxter_imitate.parallel import Backend
+from baxter_imitate.tasks.registry import TASKS, task_info
 from baxter_imitate.tasks.success import MEASURES
 
-FLAGS = {"pour": ("reached", "poured", "is_success"), "place": ("reached", "dropped", "is_success")}
+# every task's latched flags, ``is_success`` last
+FLAGS = {task: (*task_info(task).flags, "is_success") for task in TASKS}
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:

@@ -49,6 +49,7 @@ class SuccessJudge:
             self.rim_z = self.target_pos[2] + config.target.height
         elif self.task not in ("press", "close_book"):
             self.start_center = self.source_center(data)
+            self.start_rot = data.xmat[scene.source_body].reshape(3, 3).copy()
         self.reset()
 
     def reset(self) -> None:
@@ -88,6 +89,18 @@ class SuccessJudge:
         table_z = workspace.TABLE_TOP_Z
         if self.task == "pick":
             self.flags = success.update_pick(self.flags, underside, not released, table_z)
+        elif self.task == "rotate":
+            rot = data.xmat[scene.source_body].reshape(3, 3)
+            self.flags = success.update_rotate(
+                self.flags,
+                success.yaw_change(self.start_rot, rot),
+                success.tilt_angle(rot[:, 2]),
+                success.horizontal_distance(center, self.start_center),
+                underside,
+                self._source_speed(data),
+                released,
+                table_z,
+            )
         elif self.task == "drop":
             box = config.target
             self.flags = success.update_drop(
@@ -198,4 +211,5 @@ _FLAGS = {
     "press": success.PressFlags,
     "drop": success.DropFlags,
     "close_book": success.CloseBookFlags,
+    "rotate": success.RotateFlags,
 }

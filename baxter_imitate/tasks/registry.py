@@ -11,7 +11,8 @@ Two ways to start (:attr:`TaskInfo.start`):
 * ``"held"``: the acting hand holds the source just above its place (pour, place), as in
   the paper's pouring and placing demos, which begin with the object in hand.
 * ``"table"``: the source rests on the table and the arm starts at Baxter's neutral pose
-  with the gripper open (pick, stack, push, pull, drop, press, close_book): the robot
+  with the gripper open (pick, stack, push, pull, rotate, drop, press,
+  close_book): the robot
   must reach for it.
 """
 
@@ -99,6 +100,11 @@ _INFOS = (
         "pull", "Pull", "place_object", "marker", False, "table", "at_goal",
         ("moved", "at_goal"), ("closest_m",),
         "the object dragged toward the robot, released at rest within 5 cm of the mark",
+    ),
+    TaskInfo(
+        "rotate", "Rotate", "place_object", None, False, "table", "turned", ("grasped", "turned"),
+        ("turn_deg",),
+        "the object turned 45 deg or more about the vertical, set down where it stood",
     ),
     TaskInfo(
         "drop", "Drop", "place_object", "box", False, "table", "dropped", ("reached", "dropped"),

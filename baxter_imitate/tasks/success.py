@@ -37,6 +37,7 @@ MOVED_DISTANCE = 0.02  # m: an object this far from its start has been moved
 ON_TABLE_TOLERANCE = 0.01  # m: an object's underside this near the table top rests on it
 GOAL_RADIUS = 0.05  # m, horizontal: the object's centre to the goal mark's centre
 DROP_HEIGHT = 0.05  # m: a dropped object's underside above the box's rim when let go
+TURN_ANGLE = np.deg2rad(45.0)  # a rotated object is turned this far about the vertical
 CLOSED_ANGLE = np.deg2rad(10.0)  # a book's cover this near its pages is closed
 COVER_REST_SPEED = 0.5  # rad/s: a slower cover has come to rest
 PRESS_DEPTH = 0.008  # m: a button's cap pushed this far down (of 12 mm) has been pressed
@@ -81,6 +82,7 @@ MEASURES = {
     "press": ("depth_m",),
     "drop": ("closest_m", "release_height_m"),
     "close_book": ("angle_deg",),
+    "rotate": ("turn_deg",),
 }
 
 
@@ -422,6 +424,80 @@ def update_close_book(flags: CloseBookFlags, angle: float, speed: float) -> Clos
         turned=bool(flags.turned or angle < np.pi / 2),
         closed=bool(flags.closed or (angle <= CLOSED_ANGLE and abs(speed) < COVER_REST_SPEED)),
         angle=degrees if flags.angle is None else min(flags.angle, degrees),
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class RotateFlags:
+    """Latched rotating progress, and the largest turn.
+
+    The object rests on the table; it is to be picked up, turned about the vertical and
+    set down where it stood.
+
+    * ``grasped``: as for pick.
+    * ``turned``: the object, released and at rest on the table (its underside within
+      :data:`ON_TABLE_TOLERANCE` of the table top), upright (tilted less than
+      :data:`UPRIGHT_TILT`) and its centre within :data:`GOAL_RADIUS` (5 cm) of where it
+      started, has been turned :data:`TURN_ANGLE` (45 degrees) or more about the vertical
+      from its start. ``is_success = turned``.
+    * ``turn_deg``: the largest turn about the vertical it has had, in degrees.
+    """
+
+    grasped: bool = False
+    turned: bool = False
+    turn: float = 0.0  # degrees
+
+    @property
+    def is_success(self) -> bool:
+        """The object was set down turned by 45 degrees or more."""
+        return self.turned
+
+    def measures(self) -> dict:
+        """``turn_deg``."""
+        return _measures(self, "rotate")
+
+
+def yaw_change(start_rot, rot) -> float:
+    """The turn about the vertical (radians, signed) from orientation ``start_rot`` to ``rot``."""
+    rel = np.asarray(start_rot, float).T @ np.asarray(rot, float)
+    return float(np.arctan2(rel[1, 0], rel[0, 0]))
+
+
+def update_rotate(
+    flags: RotateFlags,
+    turn: float,
+    tilt: float,
+    shift: float,
+    underside_z: float,
+    object_speed: float,
+    released: bool,
+    table_z: float,
+) -> RotateFlags:
+    """Advance the rotating flags by one observed state.
+
+    Args:
+        flags: the flags so far.
+        turn: the object's turn about the vertical from its start (radians, signed).
+        tilt: its tilt from upright (radians).
+        shift: its centre's horizontal distance from where it started (m).
+        underside_z: world height of its underside.
+        object_speed: its linear speed (m/s).
+        released: whether it is out of the acting hand.
+        table_z: world height of the table top.
+
+    """
+    height = float(underside_z) - table_z
+    down = (
+        released
+        and object_speed < OBJECT_REST_SPEED
+        and abs(height) <= ON_TABLE_TOLERANCE
+        and tilt < UPRIGHT_TILT
+        and shift <= GOAL_RADIUS
+    )
+    return RotateFlags(
+        grasped=bool(flags.grasped or (not released and height > ON_TABLE_TOLERANCE)),
+        turned=bool(flags.turned or (down and abs(turn) >= TURN_ANGLE)),
+        turn=max(flags.turn, float(np.rad2deg(abs(turn)))),
     )
 
 

@@ -196,6 +196,12 @@ class _HandPath:
         pos, quat, grip = task_plans.sample(self.plan, time)
         return pos, kinematics.mat_from_quat(quat)[:, 2], grip
 
+    def turn(self, time: float) -> float:
+        """The plan's turn of the object about the vertical at ``time``, from the grasp on."""
+        _, quat, _ = task_plans.sample(self.plan, time)
+        start = kinematics.mat_from_quat(self.plan[1].quat)  # the object as it is grasped
+        return success.yaw_change(start, kinematics.mat_from_quat(quat))
+
 
 def _tilt_keyframe(plan) -> int:
     """Index of the plan's most tilted keyframe (the pour)."""
@@ -443,9 +449,15 @@ def record_human_demo(
     else:
         renderer.set_model(model)
 
+    turning = {"hand_quat": None}  # rotate: the hand's orientation when it took the object
+
     def pose_person(time: float) -> tuple[np.ndarray, np.ndarray, str]:
         pos, axis, grip = path.target(time)
-        result = arm.solve_axis(data, pos, axis)
+        if turning["hand_quat"] is None:
+            result = arm.solve_axis(data, pos, axis)
+        else:  # the turn about the vertical is a turn of the whole hand, roll included
+            turn = kinematics.quat_from_yaw(path.turn(time))
+            result = arm.solve(data, pos, kinematics.quat_mul(turn, turning["hand_quat"]))
         stats["misses"] += not result.success
         stats["lean"] = max(stats["lean"], float(result.qpos[person.lean_index]))
         return (*person.pose(result.qpos), grip)
@@ -477,6 +489,8 @@ def record_human_demo(
                 held = False
             elif from_table and not held and nxt[2] == "closed":
                 grab = _grab(scene, data, hand, path.hand_drop)
+                if config.task == "rotate":
+                    turning["hand_quat"] = np.asarray(hand[1], float)
                 held = True
             if held:  # the driver carries the object along the hand's path, every step
                 carried = grab if from_table else (

@@ -170,6 +170,8 @@ REACH_TIME = 2.5  # s: from the actor's start pose to above the object
 APPROACH_RAISE = 0.10  # m: the hand comes down onto the object from this high above
 GRASP_CLOSE_TIME = 0.7  # s: the hand waits at the grasp while the fingers close
 PICK_LIFT = 0.15  # m: a picked object is raised this far (the success line is 10 cm)
+ROTATE_ANGLE = np.deg2rad(60.0)  # the plan's turn (the success line is 45 degrees)
+ROTATE_LIFT = 0.03  # m: the object is lifted this far to turn it
 DROP_RELEASE_HEIGHT = 0.08  # m: a dropped object's underside above the rim when let go
 STACK_RELEASE_CLEARANCE = 0.005  # m: the stacked object's underside above the target top
 MOVE_HOVER = 0.01  # m: a pulled object is carried this far above the table
@@ -282,7 +284,9 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     object in :data:`REACH_TIME`, then: **pick** comes down to the grasp, closes, lifts
     the object by :data:`PICK_LIFT` and holds it there; **stack** picks it, carries it over
     the target, lowers it to :data:`STACK_RELEASE_CLEARANCE` above the target's top,
-    releases and lifts away; **drop** picks it, carries it :data:`DROP_RELEASE_HEIGHT`
+    releases and lifts away; **rotate** picks it, lifts it :data:`ROTATE_LIFT`, turns it by
+    :data:`ROTATE_ANGLE` about the vertical (counter-clockwise for the right arm), sets it
+    down and lets go; **drop** picks it, carries it :data:`DROP_RELEASE_HEIGHT`
     above the box's rim over its centre and lets go; **pull** picks it, drags it
     :data:`MOVE_HOVER` above the table until its centre is over the mark, puts it down,
     releases and lifts away; **push** comes down :data:`PUSH_CONTACT_GAP` behind the
@@ -327,6 +331,18 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
             _kf(t + 4.5, release, q0),
         ]
         t += 4.5
+    elif config.task == "rotate":
+        sign = 1.0 if config.arm == "right" else -1.0
+        turned = kinematics.quat_mul(kinematics.quat_from_yaw(sign * ROTATE_ANGLE), q0)
+        lifted = grasp + np.array([0.0, 0.0, ROTATE_LIFT])
+        path = [
+            _kf(t + 0.8, lifted, q0),
+            _kf(t + 3.3, lifted, turned),
+            _kf(t + 4.1, grasp + np.array([0.0, 0.0, 0.002]), turned),
+            _kf(t + 4.4, grasp + np.array([0.0, 0.0, 0.002]), turned),
+        ]
+        t += 4.4
+        release, q0 = np.asarray(path[-1].pos), turned
     elif config.task == "drop":
         offset = grasp[2] - _underside(config, grasp)
         rim_z = float(start.target_pos[2]) + config.target.height
