@@ -40,7 +40,7 @@ import h5py
 import numpy as np
 import torch
 import torch.nn.functional as F  # noqa: N812
-from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize
+from baxter_imitate.policies.hierarchy import _resize, default_human_rate
 from torch import nn
 from torch.func import functional_call
 
@@ -593,14 +593,12 @@ class DAMLPolicy(Policy):
     def __init__(
         self, model: DAML, task: str = "pour", human_rate: float | None = None, device="cpu"
     ) -> None:
-        if task not in HUMAN_RATE and human_rate is None:
-            raise ValueError(
-                f"unknown task {task!r}: give human_rate, or one of {sorted(HUMAN_RATE)}"
-            )
+        if human_rate is None:
+            human_rate = default_human_rate(task, model)
         self.device = torch.device(device)
         self.model = model.eval().to(self.device)
         self.image_size = model.config.image_size
-        self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
+        self.human_rate = float(human_rate)
         self.target_horizon = model.config.k / self.human_rate
         self.params: dict | None = None
 

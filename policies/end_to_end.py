@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 import torch
-from baxter_imitate.policies.hierarchy import HUMAN_RATE, _resize
+from baxter_imitate.policies.hierarchy import _resize, default_human_rate
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
 
 from baxter_imitate.data.loaders import EndToEndDataset, to_array
@@ -214,11 +214,11 @@ class EndToEndPolicy(Policy):
     def __init__(
         self, model: EndToEnd, task: str = "pour", human_rate: float | None = None, device="cpu"
     ) -> None:
-        if task not in HUMAN_RATE and human_rate is None:
-            raise ValueError(f"task must be one of {sorted(HUMAN_RATE)}, got {task!r}")
+        if human_rate is None:
+            human_rate = default_human_rate(task, model)
         self.device = torch.device(device)
         self.model = model.eval().to(self.device)
-        self.human_rate = float(HUMAN_RATE[task] if human_rate is None else human_rate)
+        self.human_rate = float(human_rate)
         if not self.human_rate > 0:
             raise ValueError(f"human_rate must be > 0, got {human_rate}")
         self.image_size = model.config.image_size

@@ -52,6 +52,29 @@ GRIPPER_LEAD = 40
 PHASE_HUMAN_RATE = {"pour": 2.4, "place": 200 / 115}
 
 
+def default_human_rate(task: str, model, table: dict = HUMAN_RATE) -> float:
+    """Dataset steps per env step for a task: the measured ``table`` value, or the data's.
+
+    Pour and place keep the values in ``table`` (:data:`HUMAN_RATE`,
+    :data:`PHASE_HUMAN_RATE`), so their published figures reproduce; any other task
+    follows the video at the pairing rate its training data recorded
+    (:func:`~baxter_imitate.data.dataset.pairing_rate`, in the checkpoint's dataset).
+
+    Raises:
+        ValueError: for a task in neither, naming what to pass.
+
+    """
+    if task in table:
+        return float(table[task])
+    rate = (getattr(model, "dataset", None) or {}).get("human_rate")
+    if rate is None:
+        raise ValueError(
+            f"no pairing rate for task {task!r}: the model's checkpoint records none (trained "
+            f"before 0.5.0?) and the measured ones are for {sorted(table)}; pass human_rate"
+        )
+    return float(rate)
+
+
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
     if frames.shape[-3:-1] == (size, size):
         return frames
@@ -201,8 +224,10 @@ class HierarchicalPolicy(Policy):
         goal_generator = self.goal_generator
         config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
         by_phase = getattr(config, "human_align", "index") == "phase"
-        default_rate = (PHASE_HUMAN_RATE if by_phase else HUMAN_RATE)[task]
-        self.human_rate = float(default_rate if human_rate is None else human_rate)
+        if human_rate is None:
+            table = PHASE_HUMAN_RATE if by_phase else HUMAN_RATE
+            human_rate = default_human_rate(task, inverse_model, table)
+        self.human_rate = float(human_rate)
         self.replan_every = int(replan_every)
         self.image_size = inverse_model.config.image_size
         checked = [("goal generator", g) for g in self.goal_generators]

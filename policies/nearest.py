@@ -37,7 +37,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from baxter_imitate.policies.hierarchy import HUMAN_RATE
+from baxter_imitate.policies.hierarchy import default_human_rate
 
 from baxter_imitate.data import dataset as ds
 from baxter_imitate.data.dataset import DatasetError
@@ -87,6 +87,8 @@ class Index:
         image_size: the file's image side.
         embeddings: ``(N, D)`` float32, one row per demo.
         actions: ``(N, 200, 16)`` float32, each demo's ``robot/actions``.
+        dataset: ``{"task", "human_rate"}``: the file's task and pairing rate
+            (:func:`~baxter_imitate.data.dataset.pairing_rate`), as a checkpoint records them.
 
     """
 
@@ -96,6 +98,7 @@ class Index:
     image_size: int
     embeddings: np.ndarray
     actions: np.ndarray
+    dataset: dict = dataclasses.field(default_factory=dict)
 
     def nearest(self, video: np.ndarray, size: int, steps: int) -> tuple[int, float]:
         """The closest demo to ``video`` and its distance."""
@@ -140,6 +143,7 @@ def _build_index(path: str, _bytes: int, _mtime: int, split: str, size: int, ste
             image_size=int(f.attrs["image_size"]),
             embeddings=np.stack(embeddings),
             actions=np.stack(actions).astype(np.float32),
+            dataset={"task": str(f.attrs["task"]), "human_rate": ds.pairing_rate(f, split)},
         )
 
 
@@ -152,7 +156,8 @@ class NearestNeighbourPolicy(Policy):
         task: the env's task; a file of another task is refused (``None``: the file's).
         image_size: the env's image side; a file of another size is refused (``None``: not
             checked here; :meth:`reset` refuses a video of another size).
-        human_rate: dataset steps per env step (default: :data:`HUMAN_RATE` of the task).
+        human_rate: dataset steps per env step (default:
+            :func:`~baxter_imitate.policies.hierarchy.default_human_rate` of the task).
         size: side of each embedded frame.
         steps: frames in a video's embedding.
 
@@ -192,7 +197,7 @@ class NearestNeighbourPolicy(Policy):
                 f"{image_size} px: run the env with --image-size {self.index.image_size} or "
                 f"give a dataset file of {image_size} px"
             )
-        rate = HUMAN_RATE[self.index.task] if human_rate is None else human_rate
+        rate = default_human_rate(self.index.task, self.index) if human_rate is None else human_rate
         if not float(rate) > 0:
             raise ValueError(f"human_rate must be > 0, got {human_rate}")
         self.human_rate = float(rate)

@@ -909,6 +909,23 @@ def demo_names(group: h5py.Group) -> list[str]:
     return names
 
 
+def pairing_rate(f: h5py.File, split: str = "train") -> float:
+    """Dataset steps per control step of the robot expert, averaged over a split's demos.
+
+    A demo's 200 steps subsample the expert's ``T`` control steps (``2T + 1`` raw frames
+    at :data:`ROBOT_RECORD_HZ`), so a policy that follows a video at this rate keeps the
+    expert's pace: it is how far along the video one env step goes. The learned policies
+    take it from the data their models were trained on (:mod:`baxter_imitate.learning.
+    trainer` records it), so a new task needs no constant of its own.
+    """
+    from baxter_imitate.world.dynamics import CONTROL_HZ
+
+    group = split_group(f, split)
+    per_step = ROBOT_RECORD_HZ // CONTROL_HZ
+    steps = [(group[n]["robot/raw_agent_pos"].shape[0] - 1) / per_step for n in demo_names(group)]
+    return float(np.mean([N_STEPS / s for s in steps]))
+
+
 def demo_group(f: h5py.File, split: str, index: int) -> h5py.Group:
     """Demo ``index`` of a split, checked complete; a :class:`DatasetError` if out of range."""
     names = demo_names(split_group(f, split))

@@ -101,7 +101,10 @@ def help_for(name: str, task: str) -> ActionHelp:
     if name != "task":
         raise ValueError(f"action help must be one of {', '.join(HELP_CHOICES)}, got {name!r}")
     if task not in TASK_HELP:
-        raise ValueError(f"no action help is defined for task {task!r}: one of {sorted(TASK_HELP)}")
+        raise ValueError(
+            f"no action help is tuned for task {task!r} (only for {sorted(TASK_HELP)}): use "
+            "--action-help none, or set --hold-wrist and --command-lead yourself"
+        )
     return TASK_HELP[task]
 
 

@@ -73,6 +73,7 @@ class Checkpoint:
             )
         model = model_class.from_config_dict(self.config)
         model.load_state_dict(self.model)
+        model.dataset = dict(self.dataset)  # what it was trained on (task, pairing rate ...)
         return model.eval()
 
 

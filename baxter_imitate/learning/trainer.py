@@ -127,6 +127,7 @@ def _dataset_info(path: Path) -> dict:
             "seed": int(a["seed"]),
             "format_version": int(a["format_version"]),
             "env_id": str(a.get("env_id", "")),
+            "human_rate": ds.pairing_rate(f),
         }
 
 
@@ -164,6 +165,7 @@ def _datasets_info(paths: list[Path]) -> dict:
         "task": "+".join(i["task"] for i in infos),
         "image_size": infos[0]["image_size"],
         "files": infos,
+        "human_rate": float(np.mean([i["human_rate"] for i in infos])),
     }
 
 
