@@ -9,6 +9,7 @@ under random control.
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import gymnasium as gym
@@ -26,6 +27,7 @@ from baxter_imitate.tasks.experts.robot import plan_robot_trajectory
 from baxter_imitate.tasks.registry import TASK_INFO, TASKS, task_info
 from baxter_imitate.tasks.sim import EPISODE_STEPS, TaskSim
 from baxter_imitate.world import props
+from baxter_imitate.world.scene import compose_scene
 
 TABLE_TASKS = [t for t in TASKS if task_info(t).start == "table"]
 
@@ -71,6 +73,26 @@ def test_config_round_trip_and_workspace(task, object_set):
         if task in ("push", "pull"):
             dx = config.target_xy[0] - config.source_xy[0]
             assert (dx > 0) == (task == "push") and 0.12 <= abs(dx) <= 0.14
+
+
+# sha256 of the compiled Pour and Place scenes of seed 5 (sizes, poses, colours, masses,
+# joints) as baxter-imitate 0.4.0 built them, before the task registry: new tasks must not
+# change the paper's two
+SCENE_SHA256 = {
+    "pour": "74dfebd41e91982395819723d07b7cf2ea00e90c5dd736bc47bdf0d293e49e6b",
+    "place": "85226c64bda930e551ee4cab5cd08e0df1f5cd587a20c28d2861b08fd553f0d5",
+}
+
+
+@pytest.mark.parametrize("task", ["pour", "place"])
+def test_pour_and_place_scenes_are_built_as_before(task):
+    model = compose_scene(sample_task_config(task, np.random.default_rng(5))).model
+    digest = hashlib.sha256()
+    for name in ("geom_size", "geom_pos", "geom_quat", "geom_rgba", "geom_contype",
+                 "geom_conaffinity", "body_pos", "body_quat", "body_mass", "jnt_type",
+                 "jnt_range", "qpos0"):  # fmt: skip
+        digest.update(np.ascontiguousarray(getattr(model, name)).tobytes())
+    assert digest.hexdigest() == SCENE_SHA256[task]
 
 
 def test_pour_and_place_configs_keep_their_json():
