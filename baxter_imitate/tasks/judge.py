@@ -36,7 +36,7 @@ class SuccessJudge:
         config = scene.config
         self.scene = scene
         self.task = config.task
-        self.info_keys = task_info(config.task)
+        self.facts = task_info(config.task)  # the registry entry: flags, measures ...
         self.released = released
         has_target = scene.target_body >= 0
         self.target_pos = data.xpos[scene.target_body].copy() if has_target else None
@@ -189,7 +189,7 @@ class SuccessJudge:
         """
         flags = self.flags
         if self.task not in ("pour", "place"):
-            info = {name: bool(getattr(flags, name)) for name in self.info_keys.flags}
+            info = {name: bool(getattr(flags, name)) for name in self.facts.flags}
             info["is_success"] = flags.is_success
             info.update(flags.measures())
             return info

@@ -2,7 +2,8 @@
 
 :class:`TaskSim` is what the Gymnasium environments, the scripted experts and the dataset
 generator share: it composes the scene of a :class:`~baxter_imitate.tasks.config.TaskConfig`,
-resets to the start state (the acting hand holding the source object), applies 16-value
+resets to the start state (the acting hand holding the source object, or Baxter at its
+neutral pose beside it for the tasks that start with it on the table), applies 16-value
 actions at :data:`CONTROL_HZ` and keeps the latched success flags of
 :mod:`baxter_imitate.tasks.success` up to date after every control step.
 
