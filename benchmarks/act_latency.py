@@ -21,6 +21,7 @@ import torch
 import baxter_imitate
 from baxter_imitate.doctor import versions
 from baxter_imitate.evaluation.registry import make_policy
+from baxter_imitate.tasks.registry import latest_env_id
 
 
 def main() -> None:
@@ -41,7 +42,7 @@ def main() -> None:
     options = dict(parse_key_value(o) for o in args.policy_arg)
     torch.set_num_threads(1)
     gym.register_envs(baxter_imitate)
-    env = gym.make(f"BaxterImitate/{args.task.capitalize()}-v1", image_size=args.image_size)
+    env = gym.make(latest_env_id(args.task), image_size=args.image_size)
     policy = make_policy(args.policy, env, args.checkpoint, options)
     obs, info = env.reset(seed=0)
     start = time.perf_counter()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 
 import numpy as np
+import pytest
 from benchmark_scripts import load_benchmark
 
 from baxter_imitate import sheet
@@ -33,3 +34,22 @@ def test_expert_benchmark_table_covers_every_kind_of_task(capsys):
 def test_gallery_shows_two_views_of_each_task():
     image = sheet.gallery_sheet(tasks=["pick", "close_book"], size=32, per_row=2)
     assert image.shape == (32, 4 * 32 + 3 * 2, 3) and image.dtype == np.uint8
+
+
+def test_an_evaluation_of_a_new_task_records_its_own_flags(tmp_path):
+    import json
+
+    import jsonschema
+
+    from baxter_imitate.evaluation.runner import EvalSettings, evaluate
+    from baxter_imitate.evaluation.schema import EVAL_INFO_SCHEMA
+
+    settings = EvalSettings(policy="expert", task="close_book", episodes=1, image_size=16)
+    evaluate(settings, tmp_path, workers=1, progress=False, log=None)
+    info = json.loads((tmp_path / "eval_info.json").read_text())
+    jsonschema.validate(info, EVAL_INFO_SCHEMA)
+    assert info["episodes"][0]["flags"] == {"turned": True, "closed": True, "is_success": True}
+    assert info["aggregate"]["closed"]["count"] == 1
+    del info["episodes"][0]["flags"]["closed"]
+    with pytest.raises(jsonschema.ValidationError, match="'closed' is a required property"):
+        jsonschema.validate(info, EVAL_INFO_SCHEMA)

@@ -15,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 
 from baxter_imitate.policy import Policy
+from baxter_imitate.tasks.registry import TASKS, task_info
 
 
 @dataclasses.dataclass
@@ -38,8 +39,12 @@ class Rollout:
         return self.infos[-1]
 
 
+# every task's flags, in the registry's order, ``is_success`` last (the video's caption)
+ALL_FLAGS = (*dict.fromkeys(f for t in TASKS for f in task_info(t).flags), "is_success")
+
+
 def _flags_text(info: dict) -> str:
-    keys = [k for k in ("reached", "poured", "dropped", "is_success") if k in info]
+    keys = [k for k in ALL_FLAGS if k in info]
     text = "  ".join(f"{k}:{'Y' if info[k] else '-'}" for k in keys)
     if "beads_in_target" in info:
         text += f"  beads:{info['beads_in_target']:.0%}"

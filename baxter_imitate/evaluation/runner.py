@@ -48,6 +48,13 @@ from baxter_imitate.tasks.success import MEASURES
 FLAGS = {task: (*task_info(task).flags, "is_success") for task in TASKS}
 
 
+def measure_text(name: str, value: float) -> str:
+    """A measure for a summary line: ``closest 1.2 cm`` (``*_m``), ``turn 60.0 deg`` (``*_deg``)."""
+    field, unit = name.rsplit("_", 1)
+    shown = f"{value * 100:.1f} cm" if unit == "m" else f"{value:.1f} deg"
+    return f"{field.replace('_', ' ')} {shown}"
+
+
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """The Wilson score interval of a binomial proportion (95 % for ``z = 1.96``)."""
     if n == 0:
@@ -107,7 +114,7 @@ class EvalSettings:
         from baxter_imitate.world.dynamics import LATEST_VERSION
 
         version = LATEST_VERSION if self.env_version is None else self.env_version
-        return f"BaxterImitate/{self.task.capitalize()}-v{version}"
+        return f"BaxterImitate/{task_info(self.task).env_name}-v{version}"
 
     def to_dict(self) -> dict:
         """JSON-ready, with the env id resolved."""
@@ -171,9 +178,7 @@ def _episode(out: str, index: int, seed: int, video: str | None) -> dict:
     if video is not None:
         write_mp4(video, rollout.frames, fps=10)
     final = rollout.final
-    flags = {
-        k: bool(final[k]) for k in ("reached", "poured", "dropped", "is_success") if k in final
-    }
+    flags = {k: bool(final[k]) for k in FLAGS[env.unwrapped.task] if k in final}
     measures = {k: final.get(k) for k in MEASURES[env.unwrapped.task]}
     return {
         "index": index,
@@ -366,7 +371,7 @@ def evaluate(
             else ""
         )
         + "".join(
-            f", median {name[:-2].replace('_', ' ')} {m['median'] * 100:.1f} cm"
+            f", median {measure_text(name, m['median'])}"
             for name, m in agg["measures"].items()
             if m["median"] is not None
         )

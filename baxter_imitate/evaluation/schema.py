@@ -14,6 +14,7 @@ import json
 
 from baxter_imitate.evaluation.action_help import HOLD_WRIST_MODES
 from baxter_imitate.evaluation.protocol import PERSON_KEY, SPLITS
+from baxter_imitate.tasks.registry import TASKS, task_info
 
 _NUMBER = {"type": "number"}
 _RATE = {
@@ -33,17 +34,32 @@ _RATE = {
     "required": ["count", "rate", "wilson95"],
     "additionalProperties": False,
 }
-_FLAG_DOCS = {
+_FLAG_DOCS = {  # every task's latched flags (baxter_imitate.tasks.success's flags classes)
     "reached": "the held object came within 5 cm over the target (latched)",
     "poured": "pour: the cup tilted past 90 degrees over the target cup (latched)",
-    "dropped": "place: the released object came to rest inside the box (latched)",
-    "is_success": "the task's success flag: poured (pour), dropped (place)",
+    "dropped": "place, drop: the released object came to rest inside the box (latched)",
+    "grasped": "pick, rotate: the object was in the hand off the table (latched)",
+    "lifted": "pick: the object's underside was 10 cm above the table in the hand (latched)",
+    "stacked": "stack: the released object rested on the standing target's top (latched)",
+    "moved": "push, pull: the object moved 2 cm (latched)",
+    "at_goal": "push, pull: the released object rested within 5 cm of the mark (latched)",
+    "turned": "rotate: set down turned 45 degrees or more; close_book: the cover went past "
+    "upright (latched)",
+    "pressed": "press: the button's cap went 8 mm down (latched)",
+    "closed": "close_book: the cover rested within 10 degrees of closed (latched)",
+    "is_success": "the task's success flag (baxter_imitate.tasks.registry: poured, dropped, "
+    "lifted, stacked, at_goal, turned, pressed or closed)",
 }
 _MEASURE_DOCS = {  # baxter_imitate.tasks.success's continuous measures
     "closest_m": "the least horizontal distance to the target while above its rim",
     "tilt_offset_m": "pour: the mouth's distance from the target's axis when it first tilted "
     "past 90 degrees",
     "release_offset_m": "place: the object's distance from the box centre when it was let go",
+    "lift_m": "pick: the highest the object's underside was above the table in the hand",
+    "release_height_m": "drop: the underside's height above the rim at the last step in hand",
+    "turn_deg": "rotate: the largest turn about the vertical, degrees",
+    "depth_m": "press: the deepest the cap went below its rest",
+    "angle_deg": "close_book: the least the cover was open, degrees (a hair below 0 closed)",
 }
 
 EVAL_INFO_SCHEMA = {
@@ -59,7 +75,7 @@ EVAL_INFO_SCHEMA = {
             "same folder must ask for the same)",
             "properties": {
                 "policy": {"type": "string", "description": "the --policy name"},
-                "task": {"enum": ["pour", "place"]},
+                "task": {"enum": list(TASKS)},
                 "object_set": {"enum": ["train", "novel"]},
                 "episodes": {
                     "type": "integer",
@@ -164,7 +180,7 @@ EVAL_INFO_SCHEMA = {
                     "additionalProperties": {
                         "type": "object",
                         "properties": {
-                            "median": {"type": ["number", "null"], "minimum": 0},
+                            "median": {"type": ["number", "null"]},  # angles may be < 0
                             "measured": {"type": "integer", "minimum": 0},
                         },
                         "required": ["median", "measured"],
@@ -174,7 +190,6 @@ EVAL_INFO_SCHEMA = {
             },
             "required": [
                 "episodes",
-                "reached",
                 "is_success",
                 "mean_beads_in_target",
                 "mean_steps",
@@ -203,7 +218,7 @@ EVAL_INFO_SCHEMA = {
                         "type": "object",
                         "description": "the success flags at the episode's end",
                         "properties": {flag: {"type": "boolean"} for flag in _FLAG_DOCS},
-                        "required": ["reached", "is_success"],
+                        "required": ["is_success"],
                         "additionalProperties": False,
                     },
                     "beads_in_target": {"type": ["number", "null"], "minimum": 0, "maximum": 1},
@@ -213,7 +228,8 @@ EVAL_INFO_SCHEMA = {
                         "episode's end, metres (null: not measured; absent in records written "
                         "before the measures existed)",
                         "properties": {
-                            name: {"type": ["number", "null"], "minimum": 0, "description": doc}
+                            name: {"type": ["number", "null"], "description": doc}
+                            | ({} if name.endswith("_deg") else {"minimum": 0})
                             for name, doc in _MEASURE_DOCS.items()
                         },
                         "additionalProperties": False,
@@ -256,18 +272,23 @@ EVAL_INFO_SCHEMA = {
         "wall_s_this_run",
     ],
     "additionalProperties": False,
-    # the task's own flag: pour results carry "poured", place results "dropped"
+    # the task's own flags: pour results carry "reached" and "poured", pick "grasped" and
+    # "lifted" ... (baxter_imitate.tasks.registry)
     "allOf": [
         {
             "if": {"properties": {"settings": {"properties": {"task": {"const": task}}}}},
             "then": {
                 "properties": {
-                    "aggregate": {"required": [flag]},
-                    "episodes": {"items": {"properties": {"flags": {"required": [flag]}}}},
+                    "aggregate": {"required": list(task_info(task).flags)},
+                    "episodes": {
+                        "items": {
+                            "properties": {"flags": {"required": list(task_info(task).flags)}}
+                        }
+                    },
                 }
             },
         }
-        for task, flag in (("pour", "poured"), ("place", "dropped"))
+        for task in TASKS
     ],
 }
 
