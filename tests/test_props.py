@@ -138,9 +138,9 @@ def test_every_catalog_shape_is_sampled():
 
 
 def test_all_shapes_are_in_some_set():
-    assert set(props.CUP_SHAPES) | set(props.PLACE_OBJECT_SHAPES) == SETS["train"].shapes | (
-        SETS["novel"].shapes
-    )
+    buttons = {f"button_{shape}" for shape in props.BUTTON_CAP_SHAPES}
+    every = set(props.CUP_SHAPES) | set(props.PLACE_OBJECT_SHAPES) | buttons
+    assert every == SETS["train"].shapes | SETS["novel"].shapes
 
 
 # ---------------------------------------------------------------------------- specs
