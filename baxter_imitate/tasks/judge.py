@@ -155,12 +155,11 @@ class SuccessJudge:
                 self.rim_z,
             )
             return
-        dof = scene.model.body_dofadr[scene.source_body]
-        center = data.xpos[scene.source_body] + rot @ props.place_object_grasp_offset(config.source)
+        center = self.source_center(data)
         self.flags = success.update_place(
             self.flags,
             center,
-            float(np.linalg.norm(data.qvel[dof : dof + 3])),
+            self._source_speed(data),
             self.released(data),
             props.point_inside_box(center, self.target_pos, self.target_quat, config.target),
             self.target_pos[:2],
