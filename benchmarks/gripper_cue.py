@@ -10,11 +10,12 @@ each step of every test demo (novel objects), and per demo and gripper:
   releases that happen), and false releases in a demo that never lets go (pouring);
 * the per-step accuracy of the thresholded commands.
 
-A cue gets a second row: the schedule with at most one change per gripper fitted to its
-probabilities over each whole video (:func:`~baxter_imitate.policies.gripper_cue.fit_schedule`,
-what the policy sends by default). A cue trained with ``label="person"`` is timed against
-the person's release (the first frame past the plan's release time), one trained on
-``"robot"`` against the robot's commands.
+A cue gets a second row: the schedule with at most its training demos' switches per gripper
+fitted to its probabilities over each whole video
+(:func:`~baxter_imitate.policies.gripper_cue.fit_schedule`, what the policy sends by
+default). A cue trained with ``label="person"`` is timed against the person's release (the
+robot's command at the moment the frame shows), one trained on ``"robot"`` against the
+robot's commands.
 
 It is the open-loop half of the question; ``benchmarks/closed_loop.py`` scores the policy.
 
@@ -30,6 +31,7 @@ import json
 import numpy as np
 import torch
 from baxter_imitate.policies.gripper_cue import GripperCue, fit_schedule, release_step
+from baxter_imitate.policies.hierarchy import gripper_switches
 from baxter_imitate.policies.inverse_model import InverseModel
 from torch.utils.data import DataLoader
 
@@ -121,8 +123,9 @@ def checkpoint_rows(data: str, split: str, path: str, threshold: float = 0.5) ->
     probs, truth = _by_demo(dataset, predict)
     rows = [{"checkpoint": str(path), "reads": source, **timing(probs, truth, threshold)}]
     if ckpt.kind == GripperCue.kind:  # what the policy sends by default (gripper_fit)
-        fitted = {d: fit_schedule(p) for d, p in probs.items()}
-        reads = source + ", one change fitted per video"
+        switches = gripper_switches(model)
+        fitted = {d: fit_schedule(p, switches) for d, p in probs.items()}
+        reads = source + f", at most {switches} switch(es) fitted per video"
         rows.append({"checkpoint": str(path), "reads": reads, **timing(fitted, truth)})
     return rows
 

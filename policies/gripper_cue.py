@@ -1,21 +1,23 @@
-"""The gripper cue (our departure): when to open the gripper, read from the human video.
+"""The gripper cue (our departure): when to open or close the gripper, read from the human video.
 
 The paper's inverse model reads the gripper command from the imagined goal image. For
 placing, the goal images carry the release too faintly at 64 px (a few pixels of a small
 object falling into a box), and the inverse model mostly keeps the gripper as it is. The
 person in the video shows when to let go: their hand comes down over the box, rests, lets go
-and rises. This model reads that from the human frames ``h_{t + o}`` for each offset ``o`` in
-``offsets`` (default ``t - 10 .. t + 20`` in steps of 10, about 0.6 s apart) and outputs the
-probability that each gripper is open at step ``t``;
+and rises (and, in the tasks that start on the table, when to close: their hand comes
+down onto the object and stops). This model reads that from the human frames
+``h_{t + o}`` for each offset ``o`` in ``offsets`` (default ``t - 10 .. t + 20`` in steps
+of 10, about 0.6 s apart) and outputs the probability that each gripper is open at step
+``t``;
 :class:`~baxter_imitate.policies.hierarchy.HierarchicalPolicy`, given a cue, sends a
-schedule fitted to it over the whole video (at most one change per gripper:
-:func:`fit_schedule`) in place of the inverse model's commands.
+schedule fitted to it over the whole video (at most as many switches per gripper as the
+training demos made: :func:`fit_schedule`) in place of the inverse model's commands.
 
 Design, each chosen by a measurement on placing (the manual's Results page):
 
-* **The label is the person's hand** (``label="person"``): open from the first frame past
-  the plan's release time (:func:`~baxter_imitate.tasks.experts.plan.release_time`, via
-  ``human/time_warp``). The robot's commands (``"robot"``) release at one dataset step in
+* **The label is the person's hand** (``label="person"``): the robot's commands at the
+  moment of the plan each frame shows (:func:`~baxter_imitate.data.dataset.robot_steps_shown`,
+  via ``human/time_warp``). The robot's commands (``"robot"``) release at one dataset step in
   every demo whatever the person does, which the person's frames cannot show.
 * **Early fusion** (``fusion="early"``): the frames are stacked on the channel axis, so the
   first convolution sees the motion between them; late fusion (the inverse model's way)
@@ -256,39 +258,55 @@ class GripperCue(AdamModel):
             self.train(was_training)
 
 
-def fit_schedule(probabilities) -> np.ndarray:
-    """The 0/1 command schedule, at most one change per gripper, closest to the probabilities.
+def fit_schedule(probabilities, changes: int = 1) -> np.ndarray:
+    """The 0/1 command schedule, at most ``changes`` changes per gripper, closest to the cue.
 
-    A demo's gripper changes at most once (placing lets go once; pouring never does), so
-    rather than thresholding every step, which opens on every blip of the cue, the
-    schedule of each gripper is the best fit, in summed absolute difference, among: always
-    closed, always open, or one change (either way) at any step.
+    A demo's gripper changes a few times at most (placing lets go once, picking closes
+    once, stacking closes and lets go; pouring never changes), so rather than thresholding
+    every step, which switches on every blip of the cue, the schedule of each gripper is
+    the best fit, in summed absolute difference, among the 0/1 sequences with at most
+    ``changes`` switches (a dynamic programme over steps and switches used). On a tie the
+    fewer switches, then the later switch, win.
 
     Args:
         probabilities: ``(T, G)`` probabilities of "open" (the cue's over a whole video).
+        changes: the most switches per gripper (the hierarchy passes the most its training
+            data's demos made: the checkpoint's ``gripper_changes``).
 
     Returns:
         ``(T, G)`` float32 commands, 0 or 1.
+
+    Raises:
+        ValueError: for probabilities not ``(T, G)`` or a negative ``changes``.
 
     """
     p = np.asarray(probabilities, dtype=np.float64)
     if p.ndim != 2 or len(p) < 1:
         raise ValueError(f"probabilities must be (T, G), got shape {p.shape}")
+    if isinstance(changes, bool) or int(changes) != changes or changes < 0:
+        raise ValueError(f"changes must be a whole number >= 0, got {changes!r}")
+    n, k_max = len(p), int(changes)
     out = np.empty(p.shape, np.float32)
-    n = len(p)
     for g in range(p.shape[1]):
-        q = p[:, g]
-        # cost of commanding 1 on steps [0, r) and 0 after (and the other way round), for
-        # every r in 0..T: r = 0 or T are the constant schedules
-        ones_before = np.concatenate([[0.0], np.cumsum(1 - q)])  # cost of 1s on [0, r)
-        zeros_before = np.concatenate([[0.0], np.cumsum(q)])  # cost of 0s on [0, r)
-        close_then_open = zeros_before + (ones_before[-1] - ones_before)
-        open_then_close = ones_before + (zeros_before[-1] - zeros_before)
-        r_open, r_close = int(np.argmin(close_then_open)), int(np.argmin(open_then_close))
-        if close_then_open[r_open] <= open_then_close[r_close]:
-            out[:, g] = np.arange(n) >= r_open
-        else:
-            out[:, g] = np.arange(n) < r_close
+        cost = np.stack([p[:, g], 1.0 - p[:, g]], axis=1)  # (T, value): commanding 0 or 1
+        # best[k, v]: the least cost of steps 0..t ending at value v after k switches
+        best = np.full((k_max + 1, 2), np.inf)
+        best[0] = cost[0]
+        switched = np.zeros((n, k_max + 1, 2), bool)  # step t's value came by a switch
+        for t in range(1, n):
+            stay = best.copy()
+            switch = np.full_like(best, np.inf)
+            switch[1:] = best[:-1, ::-1]
+            # staying wins ties: a switch moves as late as the cost allows
+            switched[t] = switch < stay
+            best = np.minimum(stay, switch) + cost[t]
+        total = best.min(axis=1)
+        k = int(np.flatnonzero(total <= total.min())[0])  # the fewest switches of the best
+        v = int(np.argmin(best[k]))
+        for t in range(n - 1, -1, -1):
+            out[t, g] = v
+            if switched[t, k, v]:
+                k, v = k - 1, 1 - v
     return out
 
 

@@ -21,7 +21,8 @@ controller a fixed 100 steps per goal):
 
 The modes are read from the checkpoints: a ``gripper_cue`` checkpoint replaces the inverse
 model's gripper commands by a schedule fitted over the whole human video at ``reset``
-(at most one change per gripper, sent :data:`GRIPPER_LEAD` dataset steps ahead); several
+(at most as many switches per gripper as its training demos made, sent as far ahead as
+the person lagged the robot in them: :func:`default_gripper_lead`); several
 goal generators make an ensemble that commands the mean of the inverse model's targets for
 their goals (they must agree on the image size and the schedule); ``perfect_goals`` uses a
 dataset demo's true frames (the paper's "perfect information" row). Images of another size
@@ -44,8 +45,9 @@ from baxter_imitate.policy import Policy
 HUMAN_RATE = {"pour": 200 / 145, "place": 200 / 115}
 # Dataset steps ahead of the policy's human frame at which a gripper cue's schedule is sent:
 # the person lets go later in the paired video than the robot; the best of the leads
-# measured on placing (0, 20, 30, 40, 50: docs/results.md, "Where it stands")
-GRIPPER_LEAD = 40
+# measured on placing (0, 20, 30, 40, 50: docs/results.md, "Where it stands"). Other tasks
+# take the lag their cue's training data shows (default_gripper_lead).
+GRIPPER_LEAD = {"place": 40}
 # Dataset steps per env step for a generator trained with human_align="phase" (the person
 # pauses at both ends and is slower than the robot): the best of the rates measured with
 # one, 2.4 poured 33 of 50 against 30 at 2.0 (docs/results.md, "Human frames paired by phase")
@@ -73,6 +75,39 @@ def default_human_rate(task: str, model, table: dict = HUMAN_RATE) -> float:
             f"before 0.5.0?) and the measured ones are for {sorted(table)}; pass human_rate"
         )
     return float(rate)
+
+
+def default_gripper_lead(task: str, cue, table: dict = GRIPPER_LEAD) -> int:
+    """Dataset steps ahead a gripper cue's schedule is sent: ``table``'s, or the data's lag.
+
+    Placing keeps its measured :data:`GRIPPER_LEAD`, so its published figures reproduce;
+    any other task sends the schedule as far ahead as the person's switches lag the
+    robot's in the cue's training data (:func:`~baxter_imitate.data.dataset.gripper_lag`,
+    in the checkpoint's dataset), and 0 where its demos never switch.
+
+    Raises:
+        ValueError: for a cue whose checkpoint records no lag (trained before 0.5.1).
+
+    """
+    if task in table:
+        return int(table[task])
+    info = getattr(cue, "dataset", None) or {}
+    if "gripper_lag" not in info:
+        raise ValueError(
+            f"no gripper lead for task {task!r}: the gripper cue's checkpoint records no "
+            f"gripper_lag (trained before 0.5.1?) and the measured ones are for "
+            f"{sorted(table)}; pass gripper_lead"
+        )
+    return int(round(info["gripper_lag"] or 0.0))
+
+
+def gripper_switches(cue) -> int:
+    """The most switches per gripper a cue's schedule may make: its training data's.
+
+    :func:`~baxter_imitate.data.dataset.gripper_changes`, in the checkpoint's dataset; 1 for
+    a cue trained before it was recorded (placing's: one release).
+    """
+    return int((getattr(cue, "dataset", None) or {}).get("gripper_changes", 1))
 
 
 def _resize(frames: np.ndarray, size: int) -> np.ndarray:
@@ -155,9 +190,10 @@ class HierarchicalPolicy(Policy):
             whose gripper commands, read from the human video, replace the inverse model's
             (see the module docstring); ``None``: the inverse model's (the paper's).
         gripper_lead: dataset steps ahead of the policy's human frame at which the cue's
-            commands are read (see the module docstring); unused without a cue.
-        gripper_fit: fit one release to the cue over the whole video at ``reset`` (see the
-            module docstring) rather than threshold it at every step.
+            commands are read (default: :func:`default_gripper_lead`); unused without a cue.
+        gripper_fit: fit a schedule to the cue over the whole video at ``reset``, with at
+            most the switches per gripper of the cue's training demos
+            (:func:`gripper_switches`), rather than threshold it at every step.
         gripper_threshold: send each gripper command as 0 (close) or 1 (open), open when
             the inverse model's (or the cue's) probability of "open" is above it, as the dataset's
             commands are (the env's gripper servo takes a value in between as a partial
@@ -192,7 +228,7 @@ class HierarchicalPolicy(Policy):
         replan_every: int = 1,
         chain_goals: bool = False,
         gripper_cue=None,
-        gripper_lead: int = GRIPPER_LEAD,
+        gripper_lead: int | None = None,
         gripper_fit: bool = True,
         gripper_threshold: float | None = 0.5,
         inverse_crops: int = 1,
@@ -248,6 +284,8 @@ class HierarchicalPolicy(Policy):
                 "this goal generator was trained with from_start: it imagines every goal from "
                 "the first view, on the chained schedule already; leave chain_goals off"
             )
+        if gripper_lead is None:
+            gripper_lead = 0 if gripper_cue is None else default_gripper_lead(task, gripper_cue)
         self.gripper_lead = int(gripper_lead)
         self.gripper_fit = bool(gripper_fit)
         self.gripper_cue = None if gripper_cue is None else gripper_cue.eval().to(self.device)
@@ -307,7 +345,8 @@ class HierarchicalPolicy(Policy):
         if self.gripper_cue is not None and self.gripper_fit:
             from baxter_imitate.policies.gripper_cue import fit_schedule
 
-            self.gripper_schedule = fit_schedule(self._cue_probabilities(np.arange(len(video))))
+            probabilities = self._cue_probabilities(np.arange(len(video)))
+            self.gripper_schedule = fit_schedule(probabilities, gripper_switches(self.gripper_cue))
 
     @torch.no_grad()
     def _cue_probabilities(self, steps: np.ndarray) -> np.ndarray:

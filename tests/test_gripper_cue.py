@@ -5,6 +5,7 @@ Tiny networks (width 4, 32 px) on the synthetic fixture files of ``tests/synthet
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 
@@ -34,7 +35,6 @@ from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.rollout import run_episode
 from baxter_imitate.learning.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from baxter_imitate.learning.trainer import TrainOptions, train
-from baxter_imitate.tasks.experts.plan import release_time
 
 gym.register_envs(baxter_imitate)
 SIZE = 32
@@ -68,18 +68,18 @@ def test_dataset_reads_the_offset_human_frames_and_the_steps_gripper_commands(pl
         human = f["data/train/demo_1/human/images"][()]
         actions = f["data/train/demo_1/robot/actions"][()]
         warp = f["data/train/demo_1/human/time_warp"][()]
-    # the person lets go at the first frame past the place plan's release time (6.5 s)
-    release = int(np.argmax(warp > release_time("place")))
-    assert person.person_release == [release, release] and 0 < release < 199
-    for t in (0, release - 1, release, 198):
+        time = f["data/train/demo_1/robot/time"][()]
+    for t in (0, 60, 119, 120, 198):
         item = data[199 + t]
         frames = [human[min(199, max(0, t + o))] for o in (-2, 0, 5)]
         assert torch.equal(item["human"], torch.from_numpy(to_array(np.stack(frames))))
         assert torch.equal(item["target"], torch.from_numpy(actions[t, 14:16]))
         assert int(item["t"]) == t and int(item["demo"]) == 1
-        # the person's label: the robot's first commands until the release, then both open
-        want = actions[0, 14:16] if t < release else np.ones(2, np.float32)
-        assert torch.equal(person[199 + t]["target"], torch.from_numpy(want))
+        # the person's label: the robot's commands at the moment of the plan frame t shows,
+        # the first robot step at or past its plan time (the last once the robot is done)
+        later = np.flatnonzero(time >= warp[t] - 1e-9)
+        step = later[0] if len(later) else 199
+        assert torch.equal(person[199 + t]["target"], torch.from_numpy(actions[step, 14:16]))
         assert torch.equal(person[199 + t]["human"], item["human"])
     with pytest.raises(ValueError, match="label must be one of"):
         GripperCueDataset(place, "train", label="hand")
@@ -194,6 +194,28 @@ def test_fit_schedule_keeps_one_change_per_gripper():
         fit_schedule(np.zeros(5))
 
 
+def test_fit_schedule_takes_as_many_switches_as_it_is_allowed():
+    # a stack: the gripper closes at 10 and opens again at 30 (with blips in between)
+    p = np.where((np.arange(40) >= 10) & (np.arange(40) < 30), 0.1, 0.9)[:, None]
+    p[18:20] = 0.7
+    both = (np.arange(40) < 10) | (np.arange(40) >= 30)
+    assert np.array_equal(fit_schedule(p, changes=2)[:, 0], both.astype(np.float32))
+    assert np.count_nonzero(np.diff(fit_schedule(p, changes=1)[:, 0])) == 1
+    assert np.array_equal(fit_schedule(p, changes=0), np.ones((40, 1), np.float32))
+    # the best of every schedule with at most two switches, by brute force
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        q = rng.uniform(size=(8, 1))
+        best = min(
+            np.abs(np.array(s)[:, None] - q).sum()
+            for s in itertools.product([0, 1], repeat=8)
+            if np.count_nonzero(np.diff(s)) <= 2
+        )
+        assert np.abs(fit_schedule(q, changes=2) - q).sum() == pytest.approx(best)
+    with pytest.raises(ValueError, match="changes must be a whole number"):
+        fit_schedule(p, changes=-1)
+
+
 def test_release_step():
     assert release_step([0.9, 0.2, 0.3, 0.7, 0.1]) == 3
     assert release_step([0.9, 0.9]) is None  # open throughout: no release
@@ -265,7 +287,7 @@ def test_the_hierarchy_sends_the_cues_commands_from_the_human_frames(tmp_path):
 
     def recording_act(observation):
         action = act(observation)
-        t = min(199, policy.human_index + GRIPPER_LEAD)  # the default lead
+        t = min(199, policy.human_index + GRIPPER_LEAD["place"])  # the default lead
         frames = policy.human[np.clip([t, t + 4], 0, len(policy.human) - 1)]
         probabilities.append(cue.predict(torch.from_numpy(to_array(frames)))[0].numpy())
         sent.append(action[14:])

@@ -159,19 +159,3 @@ def test_renderer_of_another_size_is_refused(renderer):
         )
     with pytest.raises(ValueError):
         human_expert.record_human_demo(_config("place", 0), np.random.default_rng(0), n_frames=1)
-
-
-@pytest.mark.parametrize("task", ["pour", "place"])
-def test_release_time_is_where_the_plan_lets_go(task):
-    # the gripper cue's "person" label reads the person's release from this time
-    plan = task_plans.task_plan(
-        _config(task, 0), np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]), np.zeros(3)
-    )
-    grips = [task_plans.sample(plan, t)[2] for t in np.linspace(0, task_plans.duration(plan), 400)]
-    release = task_plans.release_time(task)
-    if task == "pour":
-        assert release is None and set(grips) == {"closed"}
-        return
-    assert task_plans.sample(plan, release)[2] == "closed"
-    assert task_plans.sample(plan, release + 1e-3)[2] == "open"
-    assert grips.index("open") == int(np.argmax(np.linspace(0, plan[-1].time, 400) > release))

@@ -926,6 +926,68 @@ def pairing_rate(f: h5py.File, split: str = "train") -> float:
     return float(np.mean([N_STEPS / s for s in steps]))
 
 
+def robot_steps_shown(time_warp: np.ndarray, robot_time: np.ndarray) -> np.ndarray:
+    """For each human frame, the robot step at the moment of the task plan the frame shows.
+
+    The converse of :func:`~baxter_imitate.data.loaders.phase_aligned_frames`: human frame
+    ``i`` shows plan time ``time_warp[i]``; the result's entry ``i`` is the first robot step
+    whose time (``robot/time``) is at or past it (the last step where the person's plan
+    outlasts the robot's recording).
+
+    Args:
+        time_warp: ``(T,)`` non-decreasing plan times of the human frames.
+        robot_time: ``(T,)`` increasing times of the robot frames.
+
+    Returns:
+        ``(T,)`` int64 robot step indices.
+
+    """
+    time = np.asarray(robot_time, dtype=np.float64)
+    steps = np.searchsorted(time, np.asarray(time_warp, dtype=np.float64) - 1e-9, side="left")
+    return np.clip(steps, 0, len(time) - 1).astype(np.int64)
+
+
+def gripper_lag(f: h5py.File, split: str = "train") -> float | None:
+    """How many dataset steps later the person's video shows a gripper switch than the robot's.
+
+    For every switch of a split's demos (the robot's commands of ``robot/actions``, and the
+    same commands at the moments the human frames show, :func:`robot_steps_shown`), the
+    person's switch frame less the robot's switch step, averaged (``None``: no demo
+    switches). A policy that follows the video at the pairing rate and reads a gripper
+    cue from its human frames sends the cue's schedule this far ahead, so its gripper
+    switches when the robot's did.
+    """
+    group = split_group(f, split)
+    lags: list[int] = []
+    for name in demo_names(group):
+        demo = group[name]
+        robot = demo["robot/actions"][:, 14:16] > 0.5
+        shown = robot_steps_shown(demo["human/time_warp"][()], demo["robot/time"][()])
+        person = robot[shown]
+        for g in range(robot.shape[1]):
+            at_robot = np.flatnonzero(np.diff(robot[:, g]))
+            at_person = np.flatnonzero(np.diff(person[:, g]))
+            lags += [int(p - r) for p, r in zip(at_person, at_robot, strict=False)]
+    return float(np.mean(lags)) if lags else None
+
+
+def gripper_changes(f: h5py.File, split: str = "train") -> int:
+    """The most times either gripper's command switches in one of a split's demos.
+
+    The commands (``robot/actions[:, 14:16]``, 1 open, 0 closed) are read as open above
+    0.5, so a close ramped over several steps is one switch. Pouring's demos never switch,
+    placing's let go once, picking's close once, stacking's close and let go: a gripper
+    cue's schedule (:func:`~baxter_imitate.policies.gripper_cue.fit_schedule`) takes at
+    most this many switches, so a new task needs no constant of its own.
+    """
+    group = split_group(f, split)
+    most = 0
+    for name in demo_names(group):
+        opened = group[name]["robot/actions"][:, 14:16] > 0.5
+        most = max(most, int(np.count_nonzero(np.diff(opened, axis=0), axis=0).max()))
+    return most
+
+
 def demo_group(f: h5py.File, split: str, index: int) -> h5py.Group:
     """Demo ``index`` of a split, checked complete; a :class:`DatasetError` if out of range."""
     names = demo_names(split_group(f, split))

@@ -586,10 +586,11 @@ class GripperCueDataset(_CroppedDataset):
     (0 closed, 1 open), ``demo``, ``t``.
 
     The person and the robot of a demo are paired step by step but not aligned in time (the
-    person's pace varies), so the two labels differ around the release: ``"person"`` is
-    the person's hand in frame ``t`` (the robot's first commands, then both open from the
-    first frame whose ``human/time_warp`` is past the task's
-    :func:`~baxter_imitate.tasks.experts.plan.release_time`: what the video shows);
+    person's pace varies), so the two labels differ around each grasp and release:
+    ``"person"`` is the person's hand in frame ``t``, the robot's gripper commands at the
+    moment of the plan the frame shows
+    (:func:`~baxter_imitate.data.dataset.robot_steps_shown`, from ``human/time_warp`` and
+    ``robot/time``: what the video shows, for any task, closing or opening);
     ``"robot"`` is the robot's commands of ``a_t`` (placing demos all release at one step,
     whatever the person does).
 
@@ -617,8 +618,6 @@ class GripperCueDataset(_CroppedDataset):
         label: str = "person",
         color_augment: bool = True,
     ) -> None:
-        from baxter_imitate.tasks.experts.plan import release_time
-
         self.offsets = tuple(int(o) for o in offsets)
         if not self.offsets:
             raise ValueError("offsets must name at least one human frame")
@@ -628,22 +627,17 @@ class GripperCueDataset(_CroppedDataset):
         self.color_augment = bool(color_augment)
         self.horizon = 1
         super().__init__(path, split, crop, augment, with_gripper=True)
-        self.person_release: list[int | None] = []  # per demo: the person's first open frame
-        release = release_time(self.task)
+        self.person_steps: list[np.ndarray] = []  # per demo: human frame -> robot step
         with ds.open_dataset(self.path) as f:
             group = ds.split_group(f, split)
             for name in self.demo_names:
-                warp = group[name]["human/time_warp"][()]
-                past = np.flatnonzero(warp > release) if release is not None else []
-                self.person_release.append(int(past[0]) if len(past) else None)
+                demo = group[name]
+                warp, time = demo["human/time_warp"][()], demo["robot/time"][()]
+                self.person_steps.append(ds.robot_steps_shown(warp, time))
 
     def _target(self, d: _Demo, demo: int, t: int) -> np.ndarray:
-        if self.label == "robot":
-            return np.array(d.actions[t, 14:16])
-        release = self.person_release[demo]
-        if release is not None and t >= release:
-            return np.ones(2, d.actions.dtype)
-        return np.array(d.actions[0, 14:16])
+        step = t if self.label == "robot" else int(self.person_steps[demo][t])
+        return np.array(d.actions[step, 14:16])
 
     def _recolor(self, images: np.ndarray) -> np.ndarray:
         """A random channel permutation and per-channel gain, the same for every image."""

@@ -128,6 +128,8 @@ def _dataset_info(path: Path) -> dict:
             "format_version": int(a["format_version"]),
             "env_id": str(a.get("env_id", "")),
             "human_rate": ds.pairing_rate(f),
+            "gripper_changes": ds.gripper_changes(f),
+            "gripper_lag": ds.gripper_lag(f),
         }
 
 
@@ -166,7 +168,14 @@ def _datasets_info(paths: list[Path]) -> dict:
         "image_size": infos[0]["image_size"],
         "files": infos,
         "human_rate": float(np.mean([i["human_rate"] for i in infos])),
+        "gripper_changes": max(i["gripper_changes"] for i in infos),
+        "gripper_lag": _mean_known([i["gripper_lag"] for i in infos]),
     }
+
+
+def _mean_known(values: list) -> float | None:
+    known = [v for v in values if v is not None]
+    return float(np.mean(known)) if known else None
 
 
 def _to_device(batch: dict, device: torch.device) -> dict:

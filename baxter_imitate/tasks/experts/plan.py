@@ -461,15 +461,6 @@ def _close_book(config: TaskConfig, start: TableStart, hinge) -> list[Keyframe]:
     ]
 
 
-def release_time(task: str) -> float | None:
-    """The plan time (s) after which the task's hand has let go (``None``: it never does).
-
-    The same for every configuration of the task, and for both actors; the person's video
-    shows it at the first frame whose ``human/time_warp`` is past it.
-    """
-    return PLACE_RELEASE_TIME if task == "place" else None
-
-
 def task_plan(config: TaskConfig, start_pos, start_quat, target_pos) -> list[Keyframe]:
     """The plan of the configuration's task (see :func:`pour_plan`, :func:`place_plan`)."""
     make = pour_plan if config.task == "pour" else place_plan
