@@ -78,7 +78,8 @@ from baxter_imitate.evaluation.runner import (  # noqa: E402
 from baxter_imitate.learning import recipes as rc  # noqa: E402
 from baxter_imitate.parallel import exit_with_parent  # noqa: E402
 
-TASKS = ("pour", "place")
+PAPER_TASKS = ("pour", "place")  # the paper's tables: the default --tasks
+TASKS = tuple(rc.DATA)  # every task with data files (a new task: the hierarchy's recipe only)
 TABLE_TITLES = {
     1: "Table 1: imagined goals on the pour test split (novel objects)",
     2: "Table 2: joint RMSE on the test split (novel objects)",
@@ -395,7 +396,8 @@ def select_on_val(
 ) -> dict:
     """Score each kept epoch on the val episodes; the best is the seed's model.
 
-    Ranked by successes, then reaches, then the later epoch. No test episode is run. A
+    Ranked by successes, then the task's first flag (reached; pick's grasped), then the later
+    epoch. No test episode is run. A
     recipe without a policy (Table 1's ablations) is not run in closed loop: its ``best.pt``
     (the lowest loss on the dataset's val split) is its model.
     """
@@ -419,7 +421,7 @@ def select_on_val(
         label = f"{recipe.method}-seed{seed}-{Path(candidate).stem}"
         result = evaluation(out, label, settings, workers, log)
         agg = result["aggregate"]
-        key = (agg["is_success"]["count"], agg["reached"]["count"], len(scored))
+        key = (agg["is_success"]["count"], agg[FLAGS[recipe.task][0]]["count"], len(scored))
         scored.append({"checkpoint": candidate, "key": key, "val": agg, "out": result["out"]})
     best = max(scored, key=lambda c: c["key"])
     return {
@@ -506,7 +508,8 @@ def table4_rows(runs: list[dict]) -> list[dict]:
         flag = FLAGS[scored][1]
         k = sum(r["counts"][flag] for r in records)
         n = sum(r["episodes"] for r in records)
-        reached = sum(r["counts"]["reached"] for r in records)
+        first = FLAGS[scored][0]  # reached (pick, rotate: grasped; press: pressed ...)
+        reached = sum(r["counts"][first] for r in records)
         beads = [r["beads_in_target"] for r in records if r["beads_in_target"] is not None]
         rows.append(
             {
@@ -517,7 +520,8 @@ def table4_rows(runs: list[dict]) -> list[dict]:
                 "person_set": person_set,
                 "seeds": [r["seed"] for r in records],
                 "rates": [r["rates"][flag] for r in records],
-                "reached_rates": [r["rates"]["reached"] for r in records],
+                "first_flag": first,
+                "reached_rates": [r["rates"][first] for r in records],
                 "mean": k / n if n else 0.0,
                 "reached_mean": reached / n if n else 0.0,
                 "pooled_wilson95": list(wilson_interval(k, n)),
@@ -570,11 +574,12 @@ def table4_markdown(rows: list[dict]) -> str:
             a, b = r["rliable"]["iqm_ci95"]
             iqm = f"{r['rliable']['iqm']:.0%} [{a:.0%}, {b:.0%}]"
         beads = "-" if r["beads_in_target"] is None else f"{r['beads_in_target']:.2f}"
+        first = "" if r["first_flag"] == "reached" else f"{r['first_flag']}: "
         paper = "-" if not r["paper"] else f"{r['paper'][0]:.0%} / {r['paper'][1]:.0%}"
         lines.append(
             f"| {r['task']} | {METHOD_LABELS[r['method']]} | {r['trained_on']} | "
             f"{r['person_set']} | {r['action_help']} | {seeds} | {r['mean']:.0%} "
-            f"[{lo:.2f}, {hi:.2f}] | {iqm} | {r['reached_mean']:.0%} | {beads} | {paper} |"
+            f"[{lo:.2f}, {hi:.2f}] | {iqm} | {first}{r['reached_mean']:.0%} | {beads} | {paper} |"
         )
     return "\n".join(lines)
 
@@ -669,7 +674,11 @@ def run_pipeline(
     _check_profile(out, profile)
     speed_floor = record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
-    learned = [rc.recipe(m, t) for m in methods if m in LEARNED for t in tasks]
+    learned = [rc.RECIPES[(m, t)] for m in methods if m in LEARNED for t in tasks
+               if (m, t) in rc.RECIPES]  # fmt: skip
+    for m, t in ((m, t) for m in methods if m in LEARNED for t in tasks):
+        if (m, t) not in rc.RECIPES:
+            say(f"{m} has no recipe on {t}: its rows are left out")
     learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
 
     # 1. data: every file a recipe reads (and the clean file nearest-neighbour replays)
@@ -827,12 +836,13 @@ def run_pipeline(
             write_outputs(partial=f"{round_number + 1} of {len(profile.seeds)} seeds done")
 
     tick = time.perf_counter()
-    # the novel demonstrator: the hierarchy and the baseline best on val, own task, task help
+    # the novel demonstrator: the hierarchy and the baseline best on val, own task, the help
+    # they were chosen with
     for task in tasks:
         val_rate = {
             m: [selected[(rc.recipe(m, task).name, s)]["candidates"] for s in profile.seeds]
             for m in methods
-            if m in LEARNED
+            if m in LEARNED and (m, task) in rc.RECIPES
         }
         baselines = [m for m in val_rate if m != "hierarchy"]
         best = max(
@@ -850,7 +860,7 @@ def run_pipeline(
                     chosen["checkpoints"],
                     profile,
                     "test",
-                    "task",
+                    r.select_help,
                     "novel",
                     r.policy_options,
                 )
@@ -944,7 +954,8 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             "successes on the protocol's val episodes; its epoch was chosen on val too.\n\n"
             f"On the {mine['episodes']} test episodes of the novel objects, with the action "
             f"help `{mine['action_help']}` (`--action-help task`): {flag} "
-            f"{mine['rates'][flag]:.0%}, reached {mine['rates']['reached']:.0%}; the recipe's "
+            f"{mine['rates'][flag]:.0%}, {FLAGS[task][0]} {mine['rates'][FLAGS[task][0]]:.0%}; "
+            "the recipe's "
             f"mean over seeds {provenance['recipe_mean_test_rate']['seeds']}: {mean:.0%}. "
             "`manifest.json` holds every figure, the data's sha256 and the versions.\n"
         )
@@ -1025,7 +1036,13 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--methods", nargs="+", default=None, help=f"a subset of: {', '.join(UNTRAINED + LEARNED)}"
     )
-    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        default=list(PAPER_TASKS),
+        choices=TASKS,
+        help="the paper's two (default), or a new task with a recipe (its hierarchy only)",
+    )
     parser.add_argument("--seeds", nargs="+", type=int, default=None, help="training seeds")
     parser.add_argument(
         "--workers", type=int, default=None, help="generation/eval processes (2; quick: 1)"

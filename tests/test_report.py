@@ -201,7 +201,7 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     learned = [r for r in runs if r["method"] in pt.LEARNED]
     # every learned method, both seeds, own task; pour-trained also scored on place
     for method in pt.LEARNED:
-        for task in pt.TASKS:
+        for task in pt.PAPER_TASKS:
             seeds = {r["seed"] for r in learned if (r["method"], r["trained_on"],
                      r["scored_on"], r["person_set"]) == (method, task, task, "train")}  # fmt: skip
             assert seeds == {0, 1}, (method, task)
@@ -219,7 +219,7 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
             info = json.loads((Path(c["out"]) / "eval_info.json").read_text())
             assert info["split"] == "val"
     # the novel demonstrator: the hierarchy and one baseline (the best on val) per task
-    for task in pt.TASKS:
+    for task in pt.PAPER_TASKS:
         novel = {r["method"] for r in learned
                  if (r["person_set"], r["scored_on"]) == ("novel", task)}  # fmt: skip
         assert "hierarchy" in novel and len(novel) == 2, task
@@ -231,7 +231,8 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     assert set(summary["stage_wall_s"]) == {"data", "train", "select", "test", "tables"}
     # Table 1's ablations: trained once, scored offline, never in closed loop
     ablations = {(t["recipe"], t["seed"]) for t in summary["trainings"]} - {
-        (f"{m}-{task}", s) for m in pt.LEARNED for task in pt.TASKS for s in (0, 1)}  # fmt: skip
+        (f"{m}-{task}", s) for m in pt.LEARNED for task in pt.PAPER_TASKS
+        for s in (0, 1)}  # fmt: skip
     assert ablations == {(f"{m}-pour", 0) for m in pt.TABLE1_ONLY}
     assert not {r["method"] for r in runs} & set(pt.TABLE1_ONLY)
     table1 = summary["tables"]["1"]
@@ -248,6 +249,28 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
         assert provenance["command"] == "python benchmarks/paper_tables.py"
         assert provenance["recipe_mean_test_rate"]["seeds"] == [0, 1]
         assert "mean over seeds" in (weights / f"hierarchy-{task}-cpu" / "README.md").read_text()
+
+
+def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):
+    """``paper_tables.py --tasks pick``: the hierarchy's recipe on a new task, no help."""
+    pt = paper_tables()
+    profile = dataclasses.replace(pt.QUICK, name="test", seeds=(0,))
+    methods = pt.select_methods(["expert", "hierarchy", "end-to-end"])
+    lines = []
+    summary = pt.run_pipeline(
+        profile, tmp_path / "out", methods, ["pick"], tmp_path / "data", log=lines.append
+    )
+    assert "end-to-end has no recipe on pick: its rows are left out" in lines
+    assert set(summary["data"]) == {"pick64", "pick64_noise6"}  # pouring's two files
+    (training,) = summary["trainings"]
+    assert training["recipe"] == "hierarchy-pick"
+    assert list(training["stages"]) == ["inverse-model", "gripper-cue", "goal-generator"]
+    ours = [r for r in summary["runs"] if r["method"] == "hierarchy"]
+    assert {(r["person_set"], r["action_help"], r["split"]) for r in ours} == {
+        ("train", "none", "test"), ("novel", "none", "test")}  # fmt: skip
+    row = next(r for r in summary["tables"]["4"]["rows"] if r["method"] == "hierarchy")
+    assert row["task"] == "pick" and row["first_flag"] == "grasped"
+    assert "| pick | hierarchy" in summary["tables"]["4"]["markdown"]
 
 
 def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):

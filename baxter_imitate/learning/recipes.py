@@ -3,8 +3,10 @@
 A comparison is fair only if every method gets the same data, the same training budget and
 the same help, and reproducible only if what was run is written down in one place. This
 module is that place: :data:`RECIPES` holds, as data, each learned method's recipe per task
-(the hierarchy, end-to-end, DAML), and ``benchmarks/paper_tables.py`` runs them (data,
-training for every seed, selection on the protocol's ``val`` episodes, report on ``test``).
+(the hierarchy, end-to-end, DAML on the paper's pour and place; the hierarchy alone on pick,
+the first of the new tasks, with pouring's recipe), and ``benchmarks/paper_tables.py`` runs
+them (data, training for every seed, selection on the protocol's ``val`` episodes, report on
+``test``).
 The shipped weights' manifests name the recipe and seed that produced them.
 
 What every recipe of a task shares:
@@ -146,6 +148,11 @@ DATA: dict[str, tuple[DataFile, ...]] = {
         DataFile("place64_noise6", "place", 1, (150, 15, 0), action_noise=6.0),
         DataFile("place64_noise6b", "place", 2, (230, 15, 0), action_noise=6.0),
     ),
+    # the first new task: the pour recipe's files, the same sizes and seeds
+    "pick": (
+        DataFile("pick64", "pick", 0, (230, 29, 30)),
+        DataFile("pick64_noise6", "pick", 1, (230, 29, 0), action_noise=6.0),
+    ),
 }
 
 # the inverse model both tasks' hierarchies read: the current joints in, a 10-step target
@@ -155,7 +162,9 @@ _INVERSE = (("k", 10), ("use_state", True), ("predict_delta", True))
 _GENERATOR = (("residual", True), ("loss", "l1"), ("inverse_weight", 5), ("from_start", True))
 
 
-def _hierarchy(task: str, inverse_steps: int | None, phase: bool, cue: bool) -> Recipe:
+def _hierarchy(
+    task: str, inverse_steps: int | None, phase: bool, cue: bool, help_name: str = "task"
+) -> Recipe:
     generator = _GENERATOR + ((("human_align", "phase"),) if phase else ())
     stages = [
         Stage("inverse-model", "inverse-model", _INVERSE, epochs=2, steps_per_epoch=inverse_steps),
@@ -171,7 +180,14 @@ def _hierarchy(task: str, inverse_steps: int | None, phase: bool, cue: bool) -> 
     if cue:  # read from the clean and the first off-path file (the release is the person's)
         data = tuple(f.name for f in DATA[task][:2])
         stages.insert(1, Stage("gripper-cue", "gripper-cue", data=data))
-    return Recipe("hierarchy", "hierarchy", task, tuple(stages), report_help=("task",))
+    return Recipe(
+        "hierarchy",
+        "hierarchy",
+        task,
+        tuple(stages),
+        report_help=(help_name,),
+        select_help=help_name,
+    )
 
 
 def _baseline(
@@ -191,7 +207,12 @@ ABLATIONS = (
 )  # fmt: skip
 
 RECIPES: dict[tuple[str, str], Recipe] = {(r.method, r.task): r for r in ABLATIONS}
-for _task in DATA:
+# a new task's hierarchy: pouring's recipe (all of its inverse model's data, goals paired by
+# phase), with the gripper cue its closing gripper needs and pouring's does not, and no
+# action help (none is tuned for it: a held wrist would keep the hand from turning down to
+# its top grasp)
+RECIPES[("hierarchy", "pick")] = _hierarchy("pick", None, True, True, help_name="none")
+for _task in ("pour", "place"):
     for _recipe in (
         _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
         # the inverse model's horizon and inputs, which the comparison offers every method
