@@ -102,6 +102,7 @@ def oracle_goals(
     from baxter_imitate.evaluation.action_help import NO_HELP, with_help
     from baxter_imitate.evaluation.runner import aggregate
     from baxter_imitate.learning.checkpoint import load_checkpoint
+    from baxter_imitate.tasks.registry import latest_env_id
 
     gym.register_envs(baxter_imitate)
     inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
@@ -109,7 +110,7 @@ def oracle_goals(
         task, size = str(f.attrs["task"]), int(f.attrs["image_size"])
         n = min(episodes, int(f["data/test"].attrs["num_demos"]))
         robot_videos = [f[f"data/test/demo_{i}/robot/images"][()] for i in range(n)]
-    env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=size, object_set="novel")
+    env = gym.make(latest_env_id(task), image_size=size, object_set="novel")
     cue = None
     if gripper_cue is not None:
         cue = load_checkpoint(gripper_cue, kind=GripperCue.kind).build(GripperCue)
