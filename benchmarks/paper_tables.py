@@ -37,6 +37,13 @@ episodes), and worker processes end with the run
     python benchmarks/paper_tables.py                      # hours: see the README
     python benchmarks/paper_tables.py --quick              # a few minutes
     python benchmarks/paper_tables.py --methods hierarchy --tasks pour --seeds 0
+    python benchmarks/paper_tables.py --tasks pick --methods expert hold_still hierarchy \
+        --seeds 0 --out results/pick                        # a new task: its hierarchy
+
+``--tasks`` takes the paper's two (the default) or a task of
+:data:`~baxter_imitate.learning.recipes.DATA` beyond them, where only the hierarchy has a
+recipe (pick: pouring's recipe with the gripper cue); the tables' second figure column is
+the task's first flag (pick's ``grasped``) where pour and place have ``reached``.
 """
 
 from __future__ import annotations
