@@ -125,9 +125,7 @@ def oracle_goals(
             obs, _, terminated, truncated, info = env.step(policy.act(obs))
             steps += 1
             done = terminated or truncated
-        flags = {
-            k: bool(info[k]) for k in ("reached", "poured", "dropped", "is_success") if k in info
-        }
+        flags = {k: bool(info[k]) for k in FLAGS[task]}
         records.append({"flags": flags, "steps": steps,
                         "beads_in_target": info.get("beads_in_target")})  # fmt: skip
     env.close()
