@@ -85,7 +85,7 @@ from baxter_imitate.evaluation.runner import (  # noqa: E402
 from baxter_imitate.learning import recipes as rc  # noqa: E402
 from baxter_imitate.parallel import exit_with_parent  # noqa: E402
 
-PAPER_TASKS = ("pour", "place")  # the paper's tables: the default --tasks
+PAPER_TASKS = rc.PAPER_TASKS  # the paper's tables: the default --tasks
 TASKS = tuple(rc.DATA)  # every task with data files (a new task: the hierarchy's recipe only)
 TABLE_TITLES = {
     1: "Table 1: imagined goals on the pour test split (novel objects)",
@@ -681,10 +681,11 @@ def run_pipeline(
     _check_profile(out, profile)
     speed_floor = record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
-    learned = [rc.RECIPES[(m, t)] for m in methods if m in LEARNED for t in tasks
-               if (m, t) in rc.RECIPES]  # fmt: skip
+    learned = []
     for m, t in ((m, t) for m in methods if m in LEARNED for t in tasks):
-        if (m, t) not in rc.RECIPES:
+        if (m, t) in rc.RECIPES:
+            learned.append(rc.RECIPES[(m, t)])
+        else:
             say(f"{m} has no recipe on {t}: its rows are left out")
     learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
 

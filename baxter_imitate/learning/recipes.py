@@ -44,6 +44,7 @@ THREADS = 1  # torch threads per training: two trainings share the 2 cores
 VAL_EPISODES = 50  # the protocol's val group: every selection is made on it
 TEST_EPISODES = 100  # the protocol's test group: only reported
 SEEDS = (0, 1, 2)  # training seeds of every learned method
+PAPER_TASKS = ("pour", "place")  # the paper's tasks: every method has a recipe on them
 
 
 @dataclasses.dataclass(frozen=True)
@@ -212,7 +213,7 @@ RECIPES: dict[tuple[str, str], Recipe] = {(r.method, r.task): r for r in ABLATIO
 # action help (none is tuned for it: a held wrist would keep the hand from turning down to
 # its top grasp)
 RECIPES[("hierarchy", "pick")] = _hierarchy("pick", None, True, True, help_name="none")
-for _task in ("pour", "place"):
+for _task in PAPER_TASKS:
     for _recipe in (
         _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
         # the inverse model's horizon and inputs, which the comparison offers every method
