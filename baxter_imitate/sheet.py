@@ -81,7 +81,7 @@ def scene_sheet(
 
 
 def gallery_sheet(
-    tasks: Sequence[str] | None = None, seed: int = 0, size: int = 112, per_row: int = 5
+    tasks: Sequence[str] | None = None, seed: int = 0, size: int = 112, per_row: int = 6
 ) -> np.ndarray:
     """Every task at a glance: Baxter's first-person view at the start, the person mid-task.
 

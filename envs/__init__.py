@@ -18,6 +18,7 @@ from baxter_imitate.envs.pour_v0 import PourEnv
 from baxter_imitate.envs.pour_v1 import PourEnvV1
 from baxter_imitate.envs.press_v1 import PressEnvV1
 from baxter_imitate.envs.pull_v1 import PullEnvV1
+from baxter_imitate.envs.push_two_hands_v1 import PushTwoHandsEnvV1
 from baxter_imitate.envs.push_v1 import PushEnvV1
 from baxter_imitate.envs.rotate_v1 import RotateEnvV1
 from baxter_imitate.envs.stack_v1 import StackEnvV1
@@ -38,6 +39,7 @@ ENVS = {
     "BaxterImitate/Drop-v1": "baxter_imitate.envs.drop_v1:DropEnvV1",
     "BaxterImitate/Press-v1": "baxter_imitate.envs.press_v1:PressEnvV1",
     "BaxterImitate/CloseBook-v1": "baxter_imitate.envs.close_book_v1:CloseBookEnvV1",
+    "BaxterImitate/PushTwoHands-v1": "baxter_imitate.envs.push_two_hands_v1:PushTwoHandsEnvV1",
 }
 # the newest version of every task's env, in the registry's task order
 LATEST_IDS = {task: latest_env_id(task) for task in TASKS}
@@ -57,6 +59,7 @@ __all__ = [
     "PressEnvV1",
     "PullEnvV1",
     "PushEnvV1",
+    "PushTwoHandsEnvV1",
     "RotateEnvV1",
     "StackEnvV1",
     "register_envs",

@@ -40,7 +40,19 @@ def test_every_env_is_registered_with_a_step_limit():
         assert spec.max_episode_steps == 200
     assert set(ENV_IDS) == set(ENVS)
     old = {f"BaxterImitate/{t}-v0" for t in ("Pour", "Place")}
-    new = ("Pour", "Place", "Pick", "Stack", "Push", "Pull", "Rotate", "Drop", "Press", "CloseBook")
+    new = (
+        "Pour",
+        "Place",
+        "Pick",
+        "Stack",
+        "Push",
+        "Pull",
+        "Rotate",
+        "Drop",
+        "Press",
+        "CloseBook",
+        "PushTwoHands",
+    )
     assert set(ENVS) == old | {f"BaxterImitate/{t}-v1" for t in new}
 
 

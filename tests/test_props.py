@@ -139,7 +139,8 @@ def test_every_catalog_shape_is_sampled():
 
 def test_all_shapes_are_in_some_set():
     buttons = {f"button_{shape}" for shape in props.BUTTON_CAP_SHAPES}
-    every = set(props.CUP_SHAPES) | set(props.PLACE_OBJECT_SHAPES) | buttons
+    crates = {f"crate_{shape}" for shape in props.CRATE_SHAPES}
+    every = set(props.CUP_SHAPES) | set(props.PLACE_OBJECT_SHAPES) | buttons | crates
     assert every == SETS["train"].shapes | SETS["novel"].shapes
 
 
@@ -149,8 +150,10 @@ def all_specs():
     specs = [cup(shape) for shape in props.CUP_SHAPES]
     specs += [props.PlaceObjectSpec(shape, 0.06, RED) for shape in props.PLACE_OBJECT_SHAPES]
     specs += [props.BoxSpec(0.2, 0.18, 0.07, RED, color_name="red"), BEADS]
+    specs += [props.CrateSpec(shape, 0.12, 0.4, 0.09, RED) for shape in props.CRATE_SHAPES]
     for s in SETS.values():
         specs += [s.sample_cup(rng), s.sample_box(rng), s.sample_place_object(rng)]
+        specs += [s.sample_crate(rng)]
         specs += [s.sample_beads(rng)]
     return specs
 
@@ -184,7 +187,22 @@ def test_specs_round_trip_json_exactly(spec):
         (props.BeadSpec, dict(count=0, radius=0.006, rgba=WHITE), "count"),
         (props.BeadSpec, dict(count=2.5, radius=0.006, rgba=WHITE), "count"),
         (props.BeadSpec, dict(count=20, radius=0.02, rgba=WHITE), "radius"),
-    ],
+        (
+            props.CrateSpec,
+            dict(shape="carton", length=0.12, width=0.2, height=0.1, rgba=RED),
+            "width",
+        ),
+        (
+            props.CrateSpec,
+            dict(shape="sack", length=0.12, width=0.4, height=0.1, rgba=RED),
+            "shape",
+        ),
+        (
+            props.CrateSpec,
+            dict(shape="tote", length=0.3, width=0.4, height=0.1, rgba=RED),
+            "length",
+        ),
+    ],  # fmt: skip
 )
 def test_invalid_specs_name_the_field(cls, kwargs, field):
     with pytest.raises(ValueError, match=rf"\.{field}="):
@@ -324,6 +342,7 @@ def footprint_cases():
     cases = [(f"cup-{s}", cup(s, radius=0.045)) for s in props.CUP_SHAPES]
     cases += [("box", props.BoxSpec(0.22, 0.18, 0.07, RED))]
     cases += [(f"obj-{s}", props.PlaceObjectSpec(s, 0.07, RED)) for s in props.PLACE_OBJECT_SHAPES]
+    cases += [(f"crate-{s}", props.CrateSpec(s, 0.12, 0.42, 0.1, RED)) for s in props.CRATE_SHAPES]
     return cases
 
 
@@ -337,6 +356,9 @@ def test_footprint_radius_covers_the_geoms(spec_):
         props.CupSpec: props.add_cup,
         props.BoxSpec: props.add_box,
         props.PlaceObjectSpec: props.add_place_object,
+        props.CrateSpec: lambda parent, crate, name, pos, free: props.add_crate(
+            parent, crate, name, pos
+        ),
     }[type(spec_)]
     add(spec.worldbody, spec_, "prop", (0, 0, 0), free=False)
     model = spec.compile()
@@ -392,6 +414,9 @@ def prop_cases():
     cases += [
         (f"obj-{s}", "obj", props.PlaceObjectSpec(s, 0.06, RED)) for s in props.PLACE_OBJECT_SHAPES
     ]
+    cases += [
+        (f"crate-{s}", "crate", props.CrateSpec(s, 0.12, 0.4, 0.1, RED)) for s in props.CRATE_SHAPES
+    ]
     return cases
 
 
@@ -405,6 +430,8 @@ def test_prop_compiles_and_steps_without_warnings(kind, spec_):
         props.add_cup(spec.worldbody, spec_, "prop", (0, 0, 0.001), quat)
     elif kind == "box":
         props.add_box(spec.worldbody, spec_, "prop", (0, 0, 0.001), quat, free=True)
+    elif kind == "crate":
+        props.add_crate(spec.worldbody, spec_, "prop", (0, 0, 0.001), quat)
     else:
         props.add_place_object(spec.worldbody, spec_, "prop", (0, 0, 0.001), quat)
     model = spec.compile()
@@ -513,3 +540,24 @@ def test_box_walls_stop_a_pushed_object():
     step(model, data, 1.0)
     assert_no_warnings(data)
     assert props.point_inside_box(data.site("obj_center").xpos, (0, 0, 0), (1, 0, 0, 0), box)
+
+
+@pytest.mark.parametrize("shape", props.CRATE_SHAPES)
+def test_crate_mass_size_and_centre(shape):
+    crate = props.CrateSpec(shape, 0.12, 0.4, 0.1, RED, mass=0.7)
+    spec = mujoco.MjSpec()
+    props.add_crate(spec.worldbody, crate, "crate", (0, 0, 0))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    assert model.body("crate").mass[0] == pytest.approx(0.7)
+    np.testing.assert_allclose(data.site("crate_center").xpos, props.object_center_offset(crate))
+    assert props.object_height(crate) == 0.1
+    geomid = np.zeros(1, dtype=np.int32)
+    centre = data.site("crate_center").xpos.copy()
+    # the back face is where the pushing hands meet it, half the length behind the centre,
+    # across the whole width
+    for lateral in (-0.18, 0.0, 0.18):
+        start = centre + np.array([-1.0, lateral, -0.03])
+        hit = mujoco.mj_ray(model, data, start, np.array([1.0, 0, 0]), None, 1, -1, geomid)
+        assert hit == pytest.approx(1.0 - crate.length / 2, abs=1e-9)

@@ -1,5 +1,5 @@
 """The tasks that start with the source on the table: pick, stack, push, pull, rotate, drop,
-press and close_book.
+press, close_book and push_two_hands.
 
 Every one: its configuration round trip, a reset that reproduces the episode, the robot
 expert and the person succeeding, the success flags on hand-built states just inside and
@@ -21,10 +21,11 @@ from baxter_imitate.envs import LATEST_IDS
 import baxter_imitate  # noqa: F401  (registers the envs)
 from baxter_imitate.evaluation.protocol import episode_seeds
 from baxter_imitate.tasks import success
-from baxter_imitate.tasks.config import TaskConfig, sample_task_config
+from baxter_imitate.tasks.config import CRATE_CENTER_Y, TaskConfig, sample_task_config
 from baxter_imitate.tasks.experts.human import seeded_human_demo
+from baxter_imitate.tasks.experts.plan import HAND_SPREAD
 from baxter_imitate.tasks.experts.robot import plan_robot_trajectory
-from baxter_imitate.tasks.registry import TASK_INFO, TASKS, task_info
+from baxter_imitate.tasks.registry import TASK_INFO, TASKS, acting_arms, task_info
 from baxter_imitate.tasks.sim import EPISODE_STEPS, TaskSim
 from baxter_imitate.world import props
 from baxter_imitate.world.scene import compose_scene
@@ -51,6 +52,7 @@ def test_registry_is_consistent():
         "drop",
         "press",
         "close_book",
+        "push_two_hands",
     }
     for name, info in TASK_INFO.items():
         assert LATEST_IDS[name] == f"BaxterImitate/{info.env_name}-v1"
@@ -67,12 +69,15 @@ def test_config_round_trip_and_workspace(task, object_set):
         assert TaskConfig.from_json(config.to_json()) == config
         assert "source_yaw" in config.to_dict()
         assert config.object_set == object_set
-        assert (config.source_xy[1] > 0) == (config.arm == "left")
+        if task_info(task).hands == 2:  # across the midline, both arms
+            assert config.arm == "both" and abs(config.source_xy[1]) <= CRATE_CENTER_Y
+        else:
+            assert (config.source_xy[1] > 0) == (config.arm == "left")
         if task_info(task).target is None:
             assert config.target is None and config.target_xy is None
-        if task in ("push", "pull"):
+        if task in ("push", "pull", "push_two_hands"):
             dx = config.target_xy[0] - config.source_xy[0]
-            assert (dx > 0) == (task == "push") and 0.12 <= abs(dx) <= 0.14
+            assert (dx > 0) == (task != "pull") and 0.12 <= abs(dx) <= 0.14
 
 
 # sha256 of the compiled Pour and Place scenes of seed 5 (sizes, poses, colours, masses,
@@ -118,6 +123,9 @@ def test_novel_set_is_disjoint_from_train(task):
     assert not set(train.button_cap_shapes) & set(novel.button_cap_shapes)
     assert not set(train.book_colors) & set(novel.book_colors)
     assert train.book_length[1] <= novel.book_length[0]
+    assert not set(train.crate_shapes) & set(novel.crate_shapes)
+    assert not set(train.crate_colors) & set(novel.crate_colors)
+    assert train.crate_width[1] <= novel.crate_width[0]
     for seed in range(10):
         a = sample_task_config(task, np.random.default_rng(seed), "train")
         b = sample_task_config(task, np.random.default_rng(seed), "novel")
@@ -126,6 +134,9 @@ def test_novel_set_is_disjoint_from_train(task):
             assert b.source.cap_shape in novel.button_cap_shapes
         elif task_info(task).source == "book":  # novel books are bigger, other colours
             assert b.source.length > a.source.length and b.source.thickness > a.source.thickness
+        elif task_info(task).source == "crate":  # novel crates are open totes, and wider
+            assert a.source.shape in train.crate_shapes and b.source.shape in novel.crate_shapes
+            assert b.source.width > a.source.width
         else:
             assert a.source.shape in train.shapes_for(task, "source")
             assert b.source.shape in novel.shapes_for(task, "source")
@@ -310,3 +321,37 @@ def test_rotate_flags_at_each_threshold():
     assert _rotate(60).measures() == {"turn_deg": pytest.approx(60)}
     rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     assert success.yaw_change(np.eye(3), rot) == pytest.approx(np.pi / 2)
+
+
+def test_two_handed_push_needs_both_arms():
+    config = sample_task_config("push_two_hands", np.random.default_rng(0))
+    assert acting_arms(config.task, config.arm) == ("left", "right")
+    with pytest.raises(ValueError, match='done with 2 hand.*arm must be "both"'):
+        TaskConfig(**{**config.__dict__, "arm": "left"})
+    push = sample_task_config("push", np.random.default_rng(0))
+    with pytest.raises(ValueError, match="done with 1 hand"):
+        TaskConfig(**{**push.__dict__, "arm": "both"})
+    sim = TaskSim(config)
+    trajectory = plan_robot_trajectory(sim)
+    start = sim.agent_pos()[:14]
+    # both arms move, each pushing the crate's back face on its own side of its centre
+    for arm in (0, 1):
+        moved = trajectory[:, 7 * arm : 7 * arm + 7] - start[7 * arm : 7 * arm + 7]
+        assert np.abs(moved).max() > 0.3
+    np.testing.assert_array_equal(trajectory[:, 14:], 0.0)  # fists: both grippers closed
+    contact = int(np.argmax(np.abs(trajectory[:, :7] - start[:7]).sum(1)))
+    sim.data.qpos[sim.scene.robot.qpos_adr] = trajectory[contact, :14]
+    mujoco.mj_kinematics(sim.model, sim.data)
+    left, right = (sim.data.site_xpos[i] for i in sim.scene.robot.grip_site_ids)
+    centre_y = config.source_xy[1]
+    spread = HAND_SPREAD * config.source.width
+    assert left[1] == pytest.approx(centre_y + spread, abs=0.01)
+    assert right[1] == pytest.approx(centre_y - spread, abs=0.01)
+
+
+def test_two_handed_person_uses_both_hands():
+    config = sample_task_config("push_two_hands", np.random.default_rng(2), "novel")
+    scene = compose_scene(config.with_actor("human"))
+    assert scene.human_sides == ("right", "left")  # the mirrors of Baxter's left and right
+    demo = seeded_human_demo(config, 5, image_size=16)
+    assert demo.success["is_success"], demo.success

@@ -41,8 +41,9 @@ _FLAG_DOCS = {  # every task's latched flags (baxter_imitate.tasks.success's fla
     "grasped": "pick, rotate: the object was in the hand off the table (latched)",
     "lifted": "pick: the object's underside was 10 cm above the table in the hand (latched)",
     "stacked": "stack: the released object rested on the standing target's top (latched)",
-    "moved": "push, pull: the object moved 2 cm (latched)",
-    "at_goal": "push, pull: the released object rested within 5 cm of the mark (latched)",
+    "moved": "push, pull, push_two_hands: the object moved 2 cm (latched)",
+    "at_goal": "push, pull, push_two_hands: the released object rested within 5 cm of the "
+    "mark (latched)",
     "turned": "rotate: set down turned 45 degrees or more; close_book: the cover went past "
     "upright (latched)",
     "pressed": "press: the button's cap went 8 mm down (latched)",

@@ -22,7 +22,7 @@ from baxter_imitate.tasks.registry import TASKS, task_info
 from baxter_imitate.world import props, workspace
 from baxter_imitate.world.human import HumanAppearance, check_person_set, sample_appearance
 
-ARMS = ("left", "right")
+ARMS = ("left", "right", "both")  # "both": the two-handed tasks
 ACTORS = ("robot", "human")
 CONFIG_FORMAT = 1
 
@@ -48,7 +48,8 @@ class TaskConfig:
             from the held cup into the target cup) or ``"place"`` (the held object into the
             target box).
         object_set: the object set the props were drawn from (``"train"`` or ``"novel"``).
-        arm: the robot arm that holds the source object and acts (``"left"``/``"right"``).
+        arm: the robot arm that holds the source object and acts (``"left"``/``"right"``),
+            or ``"both"`` for a two-handed task (``hands=2`` in the task registry).
         source: the object the hand moves, of the task's source kind: a
             :class:`~baxter_imitate.world.props.CupSpec` (pour) or a
             :class:`~baxter_imitate.world.props.PlaceObjectSpec` (the others).
@@ -89,6 +90,12 @@ class TaskConfig:
         _check_choice("actor", self.actor, ACTORS)
         check_person_set(self.person_set)
         info = task_info(self.task)
+        if (self.arm == "both") != (info.hands == 2):
+            want = '"both"' if info.hands == 2 else '"left" or "right"'
+            raise ValueError(
+                f"{self.task} is done with {info.hands} hand(s): arm must be {want}, "
+                f"got {self.arm!r}"
+            )
         object.__setattr__(self, "source_xy", _xy("source_xy", self.source_xy))
         object.__setattr__(self, "target_yaw", float(self.target_yaw))
         object.__setattr__(self, "source_yaw", float(self.source_yaw))
@@ -199,6 +206,7 @@ SPEC_CLASSES = {
     "marker": props.MarkerSpec,
     "button": props.ButtonSpec,
     "book": props.BookSpec,
+    "crate": props.CrateSpec,
 }
 
 
@@ -297,7 +305,11 @@ TABLE_YAW = 0.5  # rad: objects on the table stand at most this far from square 
 SIDE_BAND = 0.02  # m: objects' centres keep out of |y| < this, so the acting arm is clear
 # push and pull move the object along x (away from / toward the robot) by this much (m)
 MOVE_DISTANCE = (0.12, 0.14)
-MOVE_SOURCE_X = {"push": (0.58, 0.66), "pull": (0.72, 0.80)}
+MOVE_SOURCE_X = {"push": (0.58, 0.66), "pull": (0.72, 0.80), "push_two_hands": (0.58, 0.62)}
+# push_two_hands: the crate's centre within this of the midline (m), and its yaw within
+# CRATE_YAW (rad), so that both hands meet its back face
+CRATE_CENTER_Y = 0.04
+CRATE_YAW = 0.1
 # where objects stand in the tasks that start with them on the table: the near part of
 # OBJECT_REGION, which Baxter reaches with a gripper pointing down
 TABLE_REGION = workspace.Region(x_min=0.58, x_max=0.80, y_min=-0.34, y_max=0.34)
@@ -309,22 +321,26 @@ def _sample_table_config(
     """Draw a configuration of a task that starts with the source on the table.
 
     The draws, in order: the source object (of the task's shapes,
-    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button, a book), the
-    target (an object to stack on, a box, a goal mark), the person, then placements until
-    one fits. The source's
-    centre lies in :data:`TABLE_REGION`, outside the :data:`SIDE_BAND` about the midline,
+    :meth:`~baxter_imitate.world.props.ObjectSet.shapes_for`; a button, a book, a
+    crate), the target (an object to stack on, a box, a goal mark), the person, then
+    placements until one fits. The source's centre lies in :data:`TABLE_REGION`, outside
+    the :data:`SIDE_BAND` about the midline,
     and the acting arm is the one on its side. Stack and drop: the target (an object, a
     box) on the same side, its footprint clear of the source's by
     :data:`~baxter_imitate.world.workspace.OBJECT_CLEARANCE`. Push and pull: the source in
     the near (push) or far (pull) band of :data:`MOVE_SOURCE_X`, the mark
     :data:`MOVE_DISTANCE` further from (push) or nearer to (pull) the robot, straight
-    along x. Yaws are uniform within :data:`TABLE_YAW`.
+    along x. Yaws are uniform within :data:`TABLE_YAW`. Push with two hands: a crate
+    whose centre is within :data:`CRATE_CENTER_Y` of the midline, its yaw within
+    :data:`CRATE_YAW`, pushed like push (``arm="both"``).
     """
     info = task_info(task)
     if info.source == "button":
         source = objects.sample_button(rng)
     elif info.source == "book":
         source = objects.sample_book(rng)
+    elif info.source == "crate":
+        source = objects.sample_crate(rng)
     else:
         source = objects.sample_place_object(rng, objects.shapes_for(task, "source"))
     target = None
@@ -336,20 +352,28 @@ def _sample_table_config(
         target = objects.sample_marker(rng)
     human = sample_appearance(rng, person_set)
     region = TABLE_REGION
+    two_hands = info.hands == 2
+    max_yaw = CRATE_YAW if two_hands else TABLE_YAW
     for _ in range(max_tries):
-        source_yaw = float(rng.uniform(-TABLE_YAW, TABLE_YAW))
+        source_yaw = float(rng.uniform(-max_yaw, max_yaw))
         target_yaw = float(rng.uniform(-TABLE_YAW, TABLE_YAW)) if target is not None else 0.0
         if task in MOVE_SOURCE_X:
             x = rng.uniform(*MOVE_SOURCE_X[task])
-            y = rng.uniform(region.y_min, region.y_max)
-            shift = float(rng.uniform(*MOVE_DISTANCE)) * (1.0 if task == "push" else -1.0)
+            if two_hands:
+                y = rng.uniform(-CRATE_CENTER_Y, CRATE_CENTER_Y)
+            else:
+                y = rng.uniform(region.y_min, region.y_max)
+            shift = float(rng.uniform(*MOVE_DISTANCE)) * (-1.0 if task == "pull" else 1.0)
             source_xy, target_xy = np.array([x, y]), np.array([x + shift, y])
         else:
             source_xy = region.sample(rng)
             target_xy = None
-        if abs(source_xy[1]) < SIDE_BAND:
+        if two_hands:
+            arm = "both"
+        elif abs(source_xy[1]) < SIDE_BAND:
             continue
-        arm = "left" if source_xy[1] > 0 else "right"
+        else:
+            arm = "left" if source_xy[1] > 0 else "right"
         if info.target in ("place_object", "box"):
             target_xy = region.sample(rng)
             if (target_xy[1] > 0) != (arm == "left") or abs(target_xy[1]) < SIDE_BAND:

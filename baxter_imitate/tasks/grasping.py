@@ -51,12 +51,12 @@ def grasp_offset(spec) -> np.ndarray:
     return props.place_object_grasp_offset(spec)
 
 
-def table_grasp_offset(spec: props.PlaceObjectSpec) -> np.ndarray:
+def table_grasp_offset(spec: props.PlaceObjectSpec | props.CrateSpec) -> np.ndarray:
     """The grasp point of an object picked from the table, in its own frame.
 
     The centre of the object, raised to :data:`TOP_GRASP_MIN_HEIGHT` for flat ones.
     """
-    half = props.place_object_height(spec) / 2
+    half = props.object_height(spec) / 2
     return np.array([0.0, 0.0, max(half, TOP_GRASP_MIN_HEIGHT)])
 
 

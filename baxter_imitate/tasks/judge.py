@@ -54,16 +54,16 @@ class SuccessJudge:
 
     def reset(self) -> None:
         """Clear the flags (a new episode)."""
-        if self.task in ("push", "pull"):
+        if self.task in ("push", "pull", "push_two_hands"):
             self.flags = success.MoveFlags(task=self.task)
         else:
             self.flags = _FLAGS[self.task]()
 
     def source_center(self, data: mujoco.MjData) -> np.ndarray:
-        """World position of a place object's centre (the grasp point of its frame)."""
+        """World position of a place object's or a crate's centre."""
         scene = self.scene
         rot = data.xmat[scene.source_body].reshape(3, 3)
-        offset = props.place_object_grasp_offset(scene.config.source)
+        offset = props.object_center_offset(scene.config.source)
         return data.xpos[scene.source_body] + rot @ offset
 
     def _source_speed(self, data: mujoco.MjData) -> float:
@@ -84,7 +84,7 @@ class SuccessJudge:
             )
             return
         center = self.source_center(data)
-        underside = float(center[2]) - props.place_object_height(config.source) / 2
+        underside = float(center[2]) - props.object_height(config.source) / 2
         released = self.released(data)
         table_z = workspace.TABLE_TOP_Z
         if self.task == "pick":

@@ -11,16 +11,19 @@ Two ways to start (:attr:`TaskInfo.start`):
 * ``"held"``: the acting hand holds the source just above its place (pour, place), as in
   the paper's pouring and placing demos, which begin with the object in hand.
 * ``"table"``: the source rests on the table and the arm starts at Baxter's neutral pose
-  with the gripper open (pick, stack, push, pull, rotate, drop, press,
-  close_book): the robot
-  must reach for it.
+  with the gripper open (pick, stack, push, pull, rotate, drop, press, close_book,
+  push_two_hands): the robot must reach for it.
+
+Most tasks are done with one hand, the arm on the source's side; a task with
+``hands=2`` (push_two_hands) is done with both (its configurations' ``arm`` is
+``"both"``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 
-SOURCE_KINDS = ("cup", "place_object", "button", "book")
+SOURCE_KINDS = ("cup", "place_object", "button", "book", "crate")
 TARGET_KINDS = ("cup", "box", "place_object", "marker", None)
 STARTS = ("held", "table")
 
@@ -33,7 +36,8 @@ class TaskInfo:
         name: the task's name (``env`` ids use :attr:`env_name`).
         env_name: the Gymnasium id's task part, ``BaxterImitate/<env_name>-v1``.
         source: the prop the acting hand moves: ``"cup"``, ``"place_object"``,
-            ``"button"`` (its cap) or ``"book"`` (its front cover).
+            ``"button"`` (its cap), ``"book"`` (its front cover) or ``"crate"`` (a box
+            too wide for one hand).
         target: the prop or mark it is moved to (``None``: none, e.g. pick).
         beads: whether the source cup holds beads.
         start: ``"held"`` or ``"table"`` (see the module docstring).
@@ -43,6 +47,8 @@ class TaskInfo:
         summary: one line for tables: what success means.
         fist: Baxter keeps its gripper closed throughout and moves the object with the
             closed fingers (push), rather than grasping it.
+        hands: how many of Baxter's arms (and the person's hands) do the task: 1 (the
+            arm on the source's side) or 2 (both, side by side).
 
     """
 
@@ -57,8 +63,11 @@ class TaskInfo:
     measures: tuple[str, ...]
     summary: str
     fist: bool = False
+    hands: int = 1
 
     def __post_init__(self) -> None:
+        if self.hands not in (1, 2):
+            raise ValueError(f"{self.name}: hands must be 1 or 2, got {self.hands}")
         if self.source not in SOURCE_KINDS:
             raise ValueError(f"{self.name}: source must be one of {SOURCE_KINDS}")
         if self.target not in TARGET_KINDS:
@@ -122,6 +131,13 @@ _INFOS = (
         "the book's open cover turned over and at rest within 10 deg of closed",
         fist=True,
     ),
+    TaskInfo(
+        "push_two_hands", "PushTwoHands", "crate", "marker", False, "table", "at_goal",
+        ("moved", "at_goal"), ("closest_m",),
+        "a crate too wide for one hand pushed with both until its centre rests within "
+        "5 cm of the mark",
+        fist=True, hands=2,
+    ),
 )  # fmt: skip
 
 TASK_INFO = {info.name: info for info in _INFOS}
@@ -139,6 +155,15 @@ def task_info(task: str) -> TaskInfo:
         return TASK_INFO[task]
     except KeyError:
         raise ValueError(f"task must be one of {TASKS}, got {task!r}") from None
+
+
+def acting_arms(task: str, arm: str) -> tuple[str, ...]:
+    """The robot arms that do ``task`` in a configuration whose ``arm`` is ``arm``.
+
+    One arm for a one-handed task; both, left first, for a two-handed one (``arm`` is
+    ``"both"``).
+    """
+    return ("left", "right") if task_info(task).hands == 2 else (arm,)
 
 
 def latest_env_id(task: str) -> str:

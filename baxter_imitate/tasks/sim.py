@@ -29,6 +29,7 @@ import numpy as np
 from baxter_imitate.tasks.config import TaskConfig
 from baxter_imitate.tasks.grasping import initial_state
 from baxter_imitate.tasks.judge import SuccessJudge
+from baxter_imitate.tasks.registry import acting_arms
 from baxter_imitate.world import robot
 from baxter_imitate.world.dynamics import CONTROL_HZ, dynamics
 from baxter_imitate.world.scene import Scene, compose_scene
@@ -108,10 +109,11 @@ class TaskSim:
         self.reset()
 
     def _resolve_fingers(self) -> None:
-        model = self.model
-        arm = robot.ARMS.index(self.config.arm)
+        model, config = self.model, self.config
         finger_bodies = {
-            model.jnt_bodyid[model.dof_jntid[adr]] for adr in self.scene.robot.finger_dof_adr[arm]
+            model.jnt_bodyid[model.dof_jntid[adr]]
+            for arm in acting_arms(config.task, config.arm)
+            for adr in self.scene.robot.finger_dof_adr[robot.ARMS.index(arm)]
         }
         self._finger_geoms = np.array(
             [g for g in range(model.ngeom) if model.geom_bodyid[g] in finger_bodies]
@@ -194,7 +196,7 @@ class TaskSim:
 
     # ------------------------------------------------------------------ success
     def source_released(self, data: mujoco.MjData | None = None) -> bool:
-        """Whether the source touches neither finger of the acting gripper."""
+        """Whether the source touches no finger of the acting gripper (or grippers)."""
         data = self.data if data is None else data
         for i in range(data.ncon):
             g1, g2 = data.contact.geom1[i], data.contact.geom2[i]

@@ -83,6 +83,7 @@ MEASURES = {
     "drop": ("closest_m", "release_height_m"),
     "close_book": ("angle_deg",),
     "rotate": ("turn_deg",),
+    "push_two_hands": ("closest_m",),
 }
 
 
@@ -222,7 +223,8 @@ class StackFlags:
 class MoveFlags:
     """Latched push or pull progress, and the closest approach.
 
-    The source over the table onto a goal *mark* (push: away from the robot; pull: toward).
+    The source over the table onto a goal *mark* (push, and push_two_hands with both
+    hands: away from the robot; pull: toward).
 
     * ``moved``: the object's centre has moved :data:`MOVED_DISTANCE` from its start.
     * ``at_goal``: the object, released and at rest on the table (its underside within

@@ -1,6 +1,6 @@
 """Procedural props for every task, built with :class:`mujoco.MjSpec`.
 
-Five kinds of prop, each described by a frozen, validated, JSON round-trippable spec:
+The props, each described by a frozen, validated, JSON round-trippable spec:
 
 * :class:`CupSpec`: a hollow cup (one floor plus flat wall boxes) that holds beads;
   shapes ``straight``, ``tapered``, ``mug`` (straight with a handle), ``square``, ``hex``.
@@ -9,10 +9,10 @@ Five kinds of prop, each described by a frozen, validated, JSON round-trippable 
 * :class:`PlaceObjectSpec`: a small object a parallel gripper (jaw 0.04-0.11 m) can hold;
   shapes ``block``, ``can``, ``ball``, ``toy_star``, ``toy_l``, and the broad, flat
   ``slab`` and ``disc`` that the novel set stacks onto.
-* :class:`MarkerSpec`: a flat disc on the table, visual only, that marks where an object
-  is to be pushed or pulled (its radius is the 5 cm success radius).
-* :class:`ButtonSpec`: a push button: a cap on a spring-loaded slide joint in a fixed base.
-* :class:`BookSpec`: a book lying on the table, its front cover hinged at the spine.
+* The table-top tasks' others: :class:`MarkerSpec` (a flat, visual-only disc marking where
+  an object is pushed or pulled), :class:`ButtonSpec` (a cap on a spring-loaded slide in
+  a fixed base), :class:`BookSpec` (its front cover hinged at the spine) and
+  :class:`CrateSpec` (a box too wide for one hand: a closed ``carton`` or an open ``tote``).
 
 Frames. Every prop's body frame has its origin at the centre of the prop's underside and
 +z along its axis, pointing up out of the opening when the prop stands upright, so a prop
@@ -57,6 +57,7 @@ from baxter_imitate.world.paths import asset_path
 
 CUP_SHAPES = ("straight", "tapered", "mug", "square", "hex")
 PLACE_OBJECT_SHAPES = ("block", "can", "ball", "toy_star", "toy_l", "slab", "disc")
+CRATE_SHAPES = ("carton", "tote")
 
 # Cup construction.
 TAPER_RATIO = 0.75  # bottom outer radius / rim outer radius of a tapered cup
@@ -421,6 +422,82 @@ class BookSpec(_Spec):
         _check_str(c, "pages_color_name", self.pages_color_name)
 
 
+CRATE_WALL = 0.01  # m: a tote's walls and floor
+
+
+@dataclass(frozen=True)
+class CrateSpec(_Spec):
+    """A wide box on the table, moved with both hands (MIME's two-handed tasks).
+
+    Its frame's origin is the centre of its underside; it is ``length`` deep along x (toward
+    and away from the robot) and ``width`` wide along y, wider than one hand can push
+    straight.
+
+    Args:
+        shape: one of :data:`CRATE_SHAPES`: ``carton`` (a closed box) or ``tote`` (open-top:
+            a floor and four walls :data:`CRATE_WALL` thick).
+        length: along x, 0.08-0.16 m.
+        width: along y, 0.30-0.50 m.
+        height: 0.06-0.14 m.
+        rgba: colour, 4 numbers in [0, 1].
+        mass: 0.2-1.5 kg.
+        color_name: the palette name of ``rgba``, for metadata only.
+
+    """
+
+    shape: str
+    length: float
+    width: float
+    height: float
+    rgba: tuple[float, float, float, float]
+    mass: float = 0.5
+    color_name: str = ""
+
+    def __post_init__(self) -> None:
+        c = "CrateSpec"
+        _check_choice(c, "shape", self.shape, CRATE_SHAPES)
+        _set(self, "length", _check_number(c, "length", self.length, 0.08, 0.16, " m"))
+        _set(self, "width", _check_number(c, "width", self.width, 0.30, 0.50, " m"))
+        _set(self, "height", _check_number(c, "height", self.height, 0.06, 0.14, " m"))
+        _set(self, "rgba", _check_rgba(c, self.rgba))
+        _set(self, "mass", _check_number(c, "mass", self.mass, 0.2, 1.5, " kg"))
+        _check_str(c, "color_name", self.color_name)
+
+
+def add_crate(parent, crate: CrateSpec, name: str, pos, quat=(1.0, 0.0, 0.0, 0.0)):
+    """Add a free crate as a body of ``parent``.
+
+    Geoms ``<name>_geom<k>`` (``SOLID``: Baxter's fingers push it); sites ``<name>_center``
+    (its box's centre) and ``<name>_grasp`` (the same point, the tasks' object centre).
+    """
+    body = _new_body(parent, name, pos, quat, True)
+    hx, hy, h = crate.length / 2, crate.width / 2, crate.height
+    if crate.shape == "carton":
+        parts = [([hx, hy, h / 2], [0, 0, h / 2])]
+    else:
+        t = CRATE_WALL
+        parts = [
+            ([hx, hy, t / 2], [0, 0, t / 2]),
+            ([t / 2, hy, (h - t) / 2], [hx - t / 2, 0, (h + t) / 2]),
+            ([t / 2, hy, (h - t) / 2], [-hx + t / 2, 0, (h + t) / 2]),
+            ([hx - t, t / 2, (h - t) / 2], [0, hy - t / 2, (h + t) / 2]),
+            ([hx - t, t / 2, (h - t) / 2], [0, -hy + t / 2, (h + t) / 2]),
+        ]
+    total = sum(math.prod(size) for size, _ in parts)
+    for k, (size, gpos) in enumerate(parts):
+        body.add_geom(
+            name=f"{name}_geom{k}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=size,
+            pos=gpos,
+            mass=crate.mass * math.prod(size) / total,
+            **_geom_kwargs(collision.SOLID, crate.rgba),
+        )
+    _add_site(body, f"{name}_center", (0, 0, h / 2))
+    _add_site(body, f"{name}_grasp", (0, 0, h / 2))
+    return body
+
+
 def book_hinge(book: BookSpec) -> np.ndarray:
     """The spine's hinge axis point in the book's frame (its -x edge, on the pages' top)."""
     return np.array([-book.length / 2, 0.0, book.thickness])
@@ -596,6 +673,18 @@ def place_object_grasp_offset(obj: PlaceObjectSpec) -> np.ndarray:
     return np.array([0.0, 0.0, place_object_height(obj) / 2])
 
 
+def object_height(spec: PlaceObjectSpec | CrateSpec) -> float:
+    """Height of an object that rests on the table and is moved (a place object, a crate)."""
+    if isinstance(spec, CrateSpec):
+        return spec.height
+    return place_object_height(spec)
+
+
+def object_center_offset(spec: PlaceObjectSpec | CrateSpec) -> np.ndarray:
+    """The centre of such an object in its own frame (half its height above the underside)."""
+    return np.array([0.0, 0.0, object_height(spec) / 2])
+
+
 def place_object_grasp_width(obj: PlaceObjectSpec) -> float:
     """Extent of the object along its y axis at the grasp point (the jaw separation) [m]."""
     return obj.size
@@ -623,6 +712,8 @@ def footprint_radius(spec: CupSpec | BoxSpec | PlaceObjectSpec) -> float:
     if isinstance(spec, ButtonSpec):
         return math.sqrt(0.5) * spec.base_size
     if isinstance(spec, BookSpec):
+        return math.hypot(spec.length / 2, spec.width / 2)
+    if isinstance(spec, CrateSpec):
         return math.hypot(spec.length / 2, spec.width / 2)
     if isinstance(spec, PlaceObjectSpec):
         s = spec.size
@@ -1156,6 +1247,12 @@ class ObjectSet:
     book_length: Range
     book_width: Range
     book_thickness: Range
+    crate_shapes: tuple[str, ...]
+    crate_colors: Mapping[str, Rgba]
+    crate_length: Range
+    crate_width: Range
+    crate_height: Range
+    crate_mass: Range
     task_shapes: Mapping[str, Mapping[str, tuple[str, ...]]] = dataclasses.field(
         default_factory=dict
     )
@@ -1174,7 +1271,8 @@ class ObjectSet:
         """All shape names the set uses (cups, place objects and the tasks' own shapes)."""
         own = {shape for roles in self.task_shapes.values() for v in roles.values() for shape in v}
         caps = {f"button_{shape}" for shape in self.button_cap_shapes}
-        return set(self.cup_shapes) | set(self.place_object_shapes) | own | caps
+        crates = {f"crate_{shape}" for shape in self.crate_shapes}
+        return set(self.cup_shapes) | set(self.place_object_shapes) | own | caps | crates
 
     @property
     def colors(self) -> dict[str, Rgba]:
@@ -1190,6 +1288,7 @@ class ObjectSet:
             self.button_base_colors,
             self.book_colors,
             self.book_pages_colors,
+            self.crate_colors,
         ):
             out.update(palette)
         return out
@@ -1287,6 +1386,20 @@ class ObjectSet:
             pages_color_name=pages,
         )
 
+    def sample_crate(self, rng: np.random.Generator) -> CrateSpec:
+        """Draw a crate: shape, colour, length, width, height, mass."""
+        shape = self.crate_shapes[int(rng.integers(len(self.crate_shapes)))]
+        color, rgba = self._color(rng, self.crate_colors)
+        return CrateSpec(
+            shape=shape,
+            length=self._uniform(rng, self.crate_length),
+            width=self._uniform(rng, self.crate_width),
+            height=self._uniform(rng, self.crate_height),
+            mass=self._uniform(rng, self.crate_mass),
+            rgba=rgba,
+            color_name=color,
+        )
+
     def sample_marker(self, rng: np.random.Generator) -> MarkerSpec:
         """Draw a goal mark: colour, radius."""
         color, rgba = self._color(rng, self.marker_colors)
@@ -1326,7 +1439,9 @@ def load_object_set(name: str) -> ObjectSet:
         raise ValueError(f"unknown object set {name!r}; valid sets are {', '.join(sorted(sets))}")
     s = sets[name]
     cups, boxes, objs, beads = s["cups"], s["boxes"], s["place_objects"], s["beads"]
-    markers, buttons, books = s["markers"], s["buttons"], s["books"]
+    markers, buttons, books, crates = s["markers"], s["buttons"], s["books"], s["crates"]
+    for shape in crates["shapes"]:
+        _check_choice("catalog crates", "shapes", shape, CRATE_SHAPES)
     for shape in buttons["cap_shapes"]:
         _check_choice("catalog buttons", "cap_shapes", shape, BUTTON_CAP_SHAPES)
     task_shapes = {
@@ -1371,5 +1486,11 @@ def load_object_set(name: str) -> ObjectSet:
         book_length=_pair(books["length"]),
         book_width=_pair(books["width"]),
         book_thickness=_pair(books["thickness"]),
+        crate_shapes=tuple(crates["shapes"]),
+        crate_colors=_palette(crates),
+        crate_length=_pair(crates["length"]),
+        crate_width=_pair(crates["width"]),
+        crate_height=_pair(crates["height"]),
+        crate_mass=_pair(crates["mass"]),
         task_shapes=task_shapes,
     )

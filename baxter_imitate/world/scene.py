@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 
 from baxter_imitate.tasks.config import TaskConfig
-from baxter_imitate.tasks.registry import task_info
+from baxter_imitate.tasks.registry import acting_arms, task_info
 from baxter_imitate.world import collision, human, props, workspace
 from baxter_imitate.world.dynamics import Dynamics, dynamics
 from baxter_imitate.world.kinematics import look_at_quat, quat_from_yaw
@@ -77,9 +77,19 @@ class Scene:
     dynamics: Dynamics
 
     @property
+    def human_sides(self) -> tuple[str, ...]:
+        """The human's hands that do the task: the mirrors of the acting robot arms."""
+        return tuple(
+            human_hand_for_arm(arm) for arm in acting_arms(self.config.task, self.config.arm)
+        )
+
+    @property
     def human_side(self) -> str:
-        """The human's hand on the objects' side (the human faces the robot)."""
-        return human_hand_for_arm(self.config.arm)
+        """The human's hand on the objects' side (the human faces the robot).
+
+        Of two, the first of :attr:`human_sides` (the one whose arm IK moves the trunk).
+        """
+        return self.human_sides[0]
 
 
 def human_hand_for_arm(arm: str) -> str:
@@ -198,6 +208,8 @@ def _add_props(world, config: TaskConfig, source_pos) -> None:
         props.add_button(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
     elif info.source == "book":
         props.add_book(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
+    elif info.source == "crate":
+        props.add_crate(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
     else:
         props.add_place_object(world, config.source, SOURCE, pos=source_pos, quat=source_quat)
     target_quat = quat_from_yaw(config.target_yaw)

@@ -249,21 +249,47 @@ def _choose_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm, grasp_p
 # m: the edge of the person's thumb-up hand below the palm's centre (the hand site), the
 # part that presses a button
 HAND_DROP = 0.04
+# A two-handed task's second hand moves its arm alone, on the trunk that the first hand's
+# IK leaned and turned, which leaves it up to 2 cm short at the ends of the crate's push
+# (a pixel of the 64 px video): it tracks its path to within SECOND_HAND_TOLERANCE (m)
+# and SECOND_HAND_TURN (rad), and a miss stops at SECOND_HAND_ITERS iterations.
+SECOND_HAND_TOLERANCE = 0.01
+SECOND_HAND_TURN = 0.07
+SECOND_HAND_ITERS = 60
 
 
 def _table_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm) -> _HandPath:
     """The plan of a task that starts with the source on the table, from the person's rest.
 
     The plan's first keyframe is the object the resting hand would hold by the person's
-    grasp (:data:`~baxter_imitate.tasks.grasping.PROP_IN_HAND`).
+    grasp (:data:`~baxter_imitate.tasks.grasping.PROP_IN_HAND`). Of two hands, each
+    works on its own side of the object (:func:`~baxter_imitate.tasks.experts.plan.
+    hand_lateral`; the person's right hand is on the robot's left, +y).
     """
     model = scene.model
     mujoco.mj_kinematics(model, data)
     site = HUMAN_PREFIX + human.HAND_SITES[arm.side]
     hand_pos, hand_quat = kinematics.site_pose(model, data, site)
     _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3))
-    start = task_plans.table_start(scene, data, hand_pos, virtual_quat, hand_drop=HAND_DROP)
+    lateral = task_plans.hand_lateral(scene.config, 1.0 if arm.side == "right" else -1.0)
+    start = task_plans.table_start(
+        scene, data, hand_pos, virtual_quat, hand_drop=HAND_DROP, lateral=lateral
+    )
     return _HandPath(task_plans.table_plan(scene.config, start), HAND_DROP)
+
+
+def _second_hand(scene: Scene, data: mujoco.MjData) -> human.HumanArm | None:
+    """The person's other hand of a two-handed task (``None`` for one hand).
+
+    Its IK moves the arm alone: the trunk is the leading hand's (see
+    :func:`~baxter_imitate.world.human.solve_arm_ik`). Warm-started at the rest pose.
+    """
+    if len(scene.human_sides) == 1:
+        return None
+    arm = human.HumanArm(scene.model, scene.human_sides[1], HUMAN_PREFIX, include_waist=False)
+    rest = human.pose_dict(human.REST_POSE)
+    arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
+    return arm
 
 
 def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
@@ -271,6 +297,7 @@ def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
 
     Returns the function from a hand pose ``(pos, quat, ...)`` to the source's pose
     that the driver follows from then on: the grasp's rigid carry for an object; for a
+    crate, the translation of the two hands' midpoint (which is ``pos`` then); for a
     button's cap, its rest pose pushed down as far as the hand's lowest point
     (``hand_drop`` below the palm) goes below the cap's top, within its travel.
     """
@@ -306,6 +333,12 @@ def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
             return rest - np.array([0.0, 0.0, depth]), obj_quat
 
         return press
+    if kind == "crate":  # pushed by two hands: it follows their midpoint (``hand[0]``)
+
+        def slide(h):
+            return obj_pos + (np.asarray(h[0], float) - np.asarray(hand[0], float)), obj_quat
+
+        return slide
     rot = kinematics.mat_from_quat(hand[1])
     rel_pos = rot.T @ (obj_pos - np.asarray(hand[0], float))
     rel_quat = kinematics.quat_mul(kinematics.quat_conj(hand[1]), obj_quat)
@@ -324,10 +357,18 @@ class _Person:
 
     The acting arm (and the trunk) from its IK, the free arm hanging, swung forward with
     the trunk's lean as far as its hand stays clear of the table (the person does not
-    lean on the table), and the head turned to look at the held object's hand.
+    lean on the table), and the head turned to look at the held object's hand. In a
+    two-handed task the second arm is set from its own IK (:meth:`set_second`) and
+    nothing hangs.
     """
 
-    def __init__(self, scene: Scene, data: mujoco.MjData, arm: human.HumanArm):
+    def __init__(
+        self,
+        scene: Scene,
+        data: mujoco.MjData,
+        arm: human.HumanArm,
+        second: human.HumanArm | None = None,
+    ):
         model = self.model = scene.model
         self.data = data
         self.arm_qpos = model.jnt_qposadr[[model.joint(n).id for n in arm.joint_names]]
@@ -335,6 +376,10 @@ class _Person:
         self.dofs = human.human_dof_adr(model, HUMAN_PREFIX)
         self.qpos = human.human_qpos_adr(model, HUMAN_PREFIX)
         self.held = data.qpos[self.qpos].copy()
+        self.second_qpos = None
+        if second is not None:
+            self.second_qpos = model.jnt_qposadr[[model.joint(n).id for n in second.joint_names]]
+            self.second_site = model.site(HUMAN_PREFIX + human.HAND_SITES[second.side]).id
         free = "l" if arm.side == "right" else "r"
         shoulder = f"human_{free}_shoulder_y"
         self.free_qpos = model.joint(HUMAN_PREFIX + shoulder).qposadr[0]
@@ -356,21 +401,31 @@ class _Person:
         off = pos[:, 0] - self.free_reach > self.table_x
         return bool(np.all(low | off))
 
-    def pose(self, arm_qpos) -> tuple[np.ndarray, np.ndarray]:
-        """Set the pose for the acting arm's IK solution; return the hand site's pose."""
+    def pose(self, arm_qpos, second=None) -> tuple[np.ndarray, np.ndarray]:
+        """Set the pose for the acting arm's IK solution; return the hand site's pose.
+
+        ``second``: a two-handed task's function that solves the second arm once the
+        first (and the trunk) is set, returning its joint values.
+        """
         model, data = self.model, self.data
         data.qpos[self.arm_qpos] = arm_qpos
         data.qvel[self.dofs] = 0.0
-        lean = max(float(arm_qpos[self.lean_index]), 0.0)
-        for swing in FREE_ARM_SWINGS:
-            data.qpos[self.free_qpos] = self.free_rest + swing * lean
+        if second is not None:
             mujoco.mj_kinematics(model, data)
-            if self._free_hand_clear():
-                break
+            data.qpos[self.second_qpos] = second()
+            mujoco.mj_kinematics(model, data)
+        else:
+            lean = max(float(arm_qpos[self.lean_index]), 0.0)
+            for swing in FREE_ARM_SWINGS:
+                data.qpos[self.free_qpos] = self.free_rest + swing * lean
+                mujoco.mj_kinematics(model, data)
+                if self._free_hand_clear():
+                    break
         hand_pos = data.site_xpos[self.hand_site].copy()
         hand_quat = kinematics.quat_from_mat(data.site_xmat[self.hand_site])
+        look = hand_pos if second is None else 0.5 * (hand_pos + data.site_xpos[self.second_site])
         data.qpos[self.neck_qpos] = human.neck_angle_to_look_at(
-            model, data, hand_pos, prefix=HUMAN_PREFIX
+            model, data, look, prefix=HUMAN_PREFIX
         )
         mujoco.mj_kinematics(model, data)
         self.held = data.qpos[self.qpos].copy()
@@ -421,10 +476,14 @@ def record_human_demo(
     model = scene.model
     driver = scene.driver_mocap
     from_table = task_info(config.task).start == "table"
+    second, second_path = None, None
     if from_table:
         data, arm = grasping.human_table_start_state(scene)
         offset = None
         path = _table_path(scene, data, arm)
+        second = _second_hand(scene, data)
+        if second is not None:
+            second_path = _table_path(scene, data, second)
     else:
         data, arm = grasping.human_start_state(scene)
         offset = grasping.grasp_offset(scene.config.source)
@@ -440,7 +499,7 @@ def record_human_demo(
     keep = np.round(np.linspace(0, raw_length - 1, n_frames)).astype(int)
     source_times = warp.source_time(np.arange(raw_length) / CONTROL_HZ)
 
-    person = _Person(scene, data, arm)
+    person = _Person(scene, data, arm, second)
     stats = {"lean": 0.0, "misses": 0}
     judge = SuccessJudge(scene, data, lambda d: not d.eq_active[scene.source_weld])
     own = renderer is None
@@ -460,7 +519,19 @@ def record_human_demo(
             result = arm.solve(data, pos, kinematics.quat_mul(turn, turning["hand_quat"]))
         stats["misses"] += not result.success
         stats["lean"] = max(stats["lean"], float(result.qpos[person.lean_index]))
-        return (*person.pose(result.qpos), grip)
+        if second is None:
+            return (*person.pose(result.qpos), grip)
+
+        def solve_second():
+            other = second.solve_axis(
+                data, *second_path.target(time)[:2], tol_pos=SECOND_HAND_TOLERANCE,
+                tol_rot=SECOND_HAND_TURN, max_iters=SECOND_HAND_ITERS,
+            )  # fmt: skip
+            stats["misses"] += not other.success
+            return other.qpos
+
+        lead_pos, lead_quat = person.pose(result.qpos, solve_second)
+        return 0.5 * (lead_pos + data.site_xpos[person.second_site]), lead_quat, grip
 
     frames = np.empty((n_frames, image_size, image_size, 3), dtype=np.uint8)
     try:

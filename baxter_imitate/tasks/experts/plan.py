@@ -180,9 +180,28 @@ BOOK_PUSH_AT = 0.6  # the cover is pushed at this fraction of its length from th
 BOOK_PUSH_TO = np.deg2rad(60.0)  # the sweep ends with the cover this far open
 PRESS_OVERTRAVEL = 0.004  # m: the press aims this far past the cap's stop
 PUSH_HEIGHT = 0.022  # m: the pushing grip site above the object's underside
+# m: the same for a crate, pushed by two hands: higher, which the person reaches with less
+# of a stoop, at or below the centre of the lowest crate, and low enough that the top
+# edge of the highest (8 cm) stays below Baxter's gripper base, 5 cm over the grip site
+CRATE_PUSH_HEIGHT = 0.03
 PUSH_OVERSHOOT = 0.005  # m: the push ends this much past the mark (the object lags)
 # m: Baxter's finger pads reach this far ahead of the grip site along the push
 PUSH_FINGER_DEPTH = 0.011
+# the two hands of a two-handed push meet the crate's back face this fraction of its width
+# either side of its centre
+HAND_SPREAD = 0.3
+
+
+def hand_lateral(config: TaskConfig, y_sign: float) -> float:
+    """How far along world y from the source's centre a hand works (m).
+
+    0 for a one-handed task; for a two-handed one, :data:`HAND_SPREAD` of the crate's
+    width toward ``y_sign`` (+1: the hand on the +y side, Baxter's left arm or the
+    person's right hand).
+    """
+    if task_info(config.task).hands == 1:
+        return 0.0
+    return float(np.sign(y_sign)) * HAND_SPREAD * config.source.width
 
 
 @dataclasses.dataclass(frozen=True)
@@ -203,6 +222,8 @@ class TableStart:
         hand_drop: how far the actor's hand reaches below its hand point (Baxter's
             fingertips below the grip site, the edge of the person's hand below the palm),
             so that a press puts that lowest point on the button (m).
+        lateral: where along world y this hand works, from the object's centre
+            (:func:`hand_lateral`; 0 for one hand).
 
     """
 
@@ -214,6 +235,7 @@ class TableStart:
     target_top: float | None
     back_extent: float
     hand_drop: float = 0.0
+    lateral: float = 0.0
 
 
 def support(model: mujoco.MjModel, data: mujoco.MjData, body: int, direction) -> float:
@@ -241,11 +263,18 @@ def support(model: mujoco.MjModel, data: mujoco.MjData, body: int, direction) ->
 
 
 def table_start(
-    scene, data: mujoco.MjData, hand_pos, hand_quat, hand_drop: float = 0.0
+    scene,
+    data: mujoco.MjData,
+    hand_pos,
+    hand_quat,
+    hand_drop: float = 0.0,
+    lateral: float = 0.0,
 ) -> TableStart:
     """The :class:`TableStart` of a scene's state, for an actor's hand at ``hand_pos``.
 
-    The grasp point of a button is its cap's top.
+    The grasp point of a button is its cap's top. For a crate, ``back_extent`` is its
+    back face's distance behind its centre at the hand's ``lateral`` offset (the crate
+    may stand a little turned).
     """
     from baxter_imitate.tasks.grasping import table_grasp_offset
 
@@ -264,7 +293,12 @@ def table_start(
         target_pos = data.xpos[scene.target_body].copy()
         if config.task == "stack":
             target_top = float(target_pos[2]) + props.place_object_height(config.target)
-    push = np.array([1.0 if config.task == "push" else -1.0, 0.0, 0.0])
+    push = np.array([-1.0 if config.task == "pull" else 1.0, 0.0, 0.0])
+    if kind == "crate":  # the back face (local x = -length/2) where it crosses the hand's y
+        yaw = math.atan2(rot[1, 0], rot[0, 0])
+        back = config.source.length / 2 / math.cos(yaw) + lateral * math.tan(yaw)
+    else:
+        back = support(scene.model, data, body, -push)
     return TableStart(
         hand_pos=np.asarray(hand_pos, float),
         hand_quat=np.asarray(hand_quat, float),
@@ -272,8 +306,9 @@ def table_start(
         object_quat=kinematics.quat_from_mat(rot),
         target_pos=target_pos,
         target_top=target_top,
-        back_extent=support(scene.model, data, body, -push),
+        back_extent=float(back),
         hand_drop=float(hand_drop),
+        lateral=float(lateral),
     )
 
 
@@ -291,7 +326,9 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     :data:`MOVE_HOVER` above the table until its centre is over the mark, puts it down,
     releases and lifts away; **push** comes down :data:`PUSH_CONTACT_GAP` behind the
     object, :data:`PUSH_HEIGHT` above its underside,
-    pushes its back face along x until the centre is over the mark, and lifts away. The
+    pushes its back face along x until the centre is over the mark, and lifts away
+    (**push_two_hands**: each hand's plan is that push, :attr:`TableStart.lateral` to its
+    side of the crate's centre). The
     grip is ``"closed"`` while the hand moves the object. **press** comes down onto the cap
     and pushes it through its travel and :data:`PRESS_OVERTRAVEL` beyond, holds, lifts;
     **close_book** sweeps the open cover over (:func:`_close_book`).
@@ -300,7 +337,7 @@ def table_plan(config: TaskConfig, start: TableStart) -> list[Keyframe]:
     grasp = np.asarray(start.grasp_pos, float)
     up = np.array([0.0, 0.0, APPROACH_RAISE])
     reach = [_kf(0.0, start.hand_pos, start.hand_quat, "open")]
-    if config.task == "push":
+    if config.task in ("push", "push_two_hands"):
         return reach + _push(config, start, grasp)
     if config.task == "press":
         return reach + _press(start, grasp)
@@ -387,15 +424,20 @@ def _underside(config: TaskConfig, grasp) -> float:
 
 
 def _push(config: TaskConfig, start: TableStart, grasp) -> list[Keyframe]:
-    """The push after the reach: down behind the object, along x to the mark, up."""
+    """The push after the reach: down behind the object, along x to the mark, up.
+
+    The hand works :attr:`TableStart.lateral` along y from the object's centre.
+    """
     direction = np.array([1.0, 0.0, 0.0])  # push: away from the robot
+    side = np.array([0.0, start.lateral, 0.0])
     # low on the object, so that the push does not tip it over (friction at the table
     # is as strong as at the fingers)
-    center = np.array([grasp[0], grasp[1], _underside(config, grasp) + PUSH_HEIGHT])
+    height = CRATE_PUSH_HEIGHT if task_info(config.task).source == "crate" else PUSH_HEIGHT
+    center = np.array([grasp[0], grasp[1], _underside(config, grasp) + height]) + side
     offset = start.back_extent + PUSH_FINGER_DEPTH
     contact = center - direction * offset
     behind = contact - direction * PUSH_CONTACT_GAP
-    goal = np.array([start.target_pos[0], start.target_pos[1], center[2]])
+    goal = np.array([start.target_pos[0], start.target_pos[1], center[2]]) + side
     end = goal - direction * (offset - PUSH_OVERSHOOT)
     up = np.array([0.0, 0.0, APPROACH_RAISE])
     q = kinematics.quat_from_yaw(0.0)  # the pushing face square to the push

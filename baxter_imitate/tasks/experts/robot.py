@@ -38,7 +38,7 @@ import numpy as np
 from baxter_imitate.policy import Policy
 from baxter_imitate.tasks import grasping
 from baxter_imitate.tasks.experts import plan as task_plans
-from baxter_imitate.tasks.registry import task_info
+from baxter_imitate.tasks.registry import acting_arms, task_info
 from baxter_imitate.tasks.sim import CONTROL_HZ, EPISODE_STEPS, TaskSim
 from baxter_imitate.world import kinematics, robot
 from baxter_imitate.world.scene import SOURCE
@@ -66,19 +66,20 @@ def _start_poses(sim: TaskSim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def retime(qs: np.ndarray, grips: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Slow a joint path down where it would exceed the velocity limits.
 
-    ``qs`` (N + 1, 7) holds the start configuration and then one configuration per control
-    step. Each step that would move a joint faster than ``VELOCITY_MARGIN`` times its limit
-    is stretched in time by the factor needed, and the path is resampled at
-    :data:`CONTROL_HZ` on that warped time axis (linear in joint space between the
-    original rows; the gripper command is the one of the original row at or before).
+    ``qs`` (N + 1, 7 k) holds the start configuration of ``k`` arms (7 joints each) and
+    then one configuration per control step. Each step that would move a joint faster
+    than ``VELOCITY_MARGIN`` times its limit is stretched in time by the factor needed,
+    and the path is resampled at :data:`CONTROL_HZ` on that warped time axis (linear in
+    joint space between the original rows; the gripper commands, ``(N + 1,)`` or
+    ``(N + 1, k)``, are the ones of the original row at or before).
 
     Returns:
-        The retimed rows after the start (M, 7) and their gripper commands (M,); the input
-        rows unchanged if no step was too fast.
+        The retimed rows after the start (M, 7 k) and their gripper commands (M, ...); the
+        input rows unchanged if no step was too fast.
 
     """
     dt = 1.0 / CONTROL_HZ
-    limit = robot.VELOCITY_LIMITS[:7] * VELOCITY_MARGIN * dt
+    limit = np.tile(robot.VELOCITY_LIMITS[:7], qs.shape[1] // 7) * VELOCITY_MARGIN * dt
     ratio = (np.abs(np.diff(qs, axis=0)) / limit).max(axis=1)  # >1 where a step is too fast
     if ratio.size == 0 or ratio.max() <= 1.0:
         return qs[1:], grips[1:]
@@ -91,20 +92,19 @@ def retime(qs: np.ndarray, grips: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return q_out, grips[np.clip(idx, 0, len(grips) - 1)]
 
 
-def _top_grasp(sim: TaskSim, start: task_plans.TableStart) -> np.ndarray:
+def _top_grasp(sim: TaskSim, arm: str, start: task_plans.TableStart) -> np.ndarray:
     """Of the two hand turns that grasp the object from above, the one nearer the start.
 
-    Each is solved at the grasp from the start posture; the one the IK reaches, with the
-    least joint travel from the start posture (wrist roll included), is kept.
+    Each is solved, for ``arm``, at the grasp (moved :attr:`~baxter_imitate.tasks.experts.
+    plan.TableStart.lateral` along y) from the start posture; the one the IK reaches, with
+    the least joint travel from the start posture (wrist roll included), is kept.
     """
-    arm = sim.config.arm
     i = robot.ARMS.index(arm)
     q_start = sim.scene.robot.arm_qpos(sim.data)[7 * i : 7 * i + 7]
+    grasp = start.grasp_pos + np.array([0.0, start.lateral, 0.0])
     best = None
     for in_hand in (grasping.TOP_GRASP_IN_HAND, grasping.TOP_GRASP_TURNED):
-        pos, quat = grasping.hand_pose_for_object(
-            start.grasp_pos, start.object_quat, np.zeros(3), in_hand
-        )
+        pos, quat = grasping.hand_pose_for_object(grasp, start.object_quat, np.zeros(3), in_hand)
         result = kinematics.solve_ik(
             sim.model, sim.data, robot.grip_site(arm), pos, quat, joints=robot.arm_joints(arm),
             q_init=q_start, max_iters=400, nullspace_target=q_start,
@@ -116,11 +116,30 @@ def _top_grasp(sim: TaskSim, start: task_plans.TableStart) -> np.ndarray:
     return best[1]
 
 
+def _arm_plan(sim: TaskSim, arm: str) -> tuple[list[task_plans.Keyframe], np.ndarray]:
+    """The keyframes one acting arm follows, and the grasp rotation it holds them by."""
+    config, model, data = sim.config, sim.model, sim.data
+    if task_info(config.task).start != "table":
+        start_pos, start_quat, target_pos = _start_poses(sim)
+        plan = task_plans.task_plan(config, start_pos, start_quat, target_pos)
+        return plan, grasping.PROP_IN_HAND
+    hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(arm))
+    lateral = task_plans.hand_lateral(config, 1.0 if arm == "left" else -1.0)
+    probe = task_plans.table_start(sim.scene, data, hand_pos, hand_quat, lateral=lateral)
+    in_hand = _top_grasp(sim, arm, probe)
+    _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
+    start = task_plans.table_start(
+        sim.scene, data, hand_pos, virtual_quat, hand_drop=FINGERTIP_DROP, lateral=lateral
+    )
+    return task_plans.table_plan(config, start), in_hand
+
+
 def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
     """The joint-target trajectory that performs the episode's task from its start state.
 
     Call it right after ``sim.reset()``: the start poses are read from ``sim.data``. The
-    computation is deterministic (same configuration, same bytes).
+    computation is deterministic (same configuration, same bytes). A two-handed task
+    moves both arms, each along its own plan (:func:`_arm_plan`), on one time axis.
 
     Args:
         sim: the episode's simulator, at its start state.
@@ -135,68 +154,64 @@ def plan_robot_trajectory(sim: TaskSim) -> np.ndarray:
 
     """
     config, model, data, baxter = sim.config, sim.model, sim.data, sim.scene.robot
-    arm = config.arm
-    arm_slice = slice(7 * robot.ARMS.index(arm), 7 * robot.ARMS.index(arm) + 7)
     info = task_info(config.task)
-    in_hand = grasping.PROP_IN_HAND
-    if info.start == "table":
-        hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(arm))
-        in_hand = _top_grasp(sim, task_plans.table_start(sim.scene, data, hand_pos, hand_quat))
-        _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
-        start = task_plans.table_start(
-            sim.scene, data, hand_pos, virtual_quat, hand_drop=FINGERTIP_DROP
-        )
-        keyframes = task_plans.table_plan(config, start)
-    else:
-        start_pos, start_quat, target_pos = _start_poses(sim)
-        keyframes = task_plans.task_plan(config, start_pos, start_quat, target_pos)
-
-    q_arm = baxter.arm_qpos(data)[arm_slice]
+    arms = acting_arms(config.task, config.arm)
+    plans = [_arm_plan(sim, arm) for arm in arms]
     # Rows start from the commanded pose: the idle arm and its gripper keep their targets.
     hold = np.concatenate([data.ctrl[baxter.actuator_ids], data.ctrl[baxter.gripper_actuator_ids]])
-    posture = q_arm.copy()
     scratch = mujoco.MjData(model)
     dt = 1.0 / CONTROL_HZ
-    n_plan = int(math.ceil(task_plans.duration(keyframes) / dt - 1e-9))
+    n_plan = int(math.ceil(max(task_plans.duration(k) for k, _ in plans) / dt - 1e-9))
     times = np.arange(1, n_plan + 1) * dt
-    qs, grips = [q_arm.copy()], [hold[14 + robot.ARMS.index(arm)]]
-    for t in times:
-        pos, quat, grip = task_plans.sample(keyframes, t)
-        hand_pos, hand_quat = grasping.hand_pose_for_object(pos, quat, np.zeros(3), in_hand)
-        result = kinematics.solve_ik(
-            model,
-            data,
-            robot.grip_site(arm),
-            hand_pos,
-            hand_quat,
-            joints=robot.arm_joints(arm),
-            q_init=q_arm,
-            max_iters=IK_ITERS,
-            nullspace_target=posture,
-            nullspace_gain=NULLSPACE_GAIN,
-            scratch=scratch,
-        )
-        if result.pos_error > 0.01 or result.rot_error > 0.05:
-            raise RuntimeError(
-                f"the {arm} arm cannot follow the {config.task} plan at t={t:.1f} s (IK error "
-                f"{result.pos_error * 100:.1f} cm, {np.rad2deg(result.rot_error):.1f} deg)"
+    columns, grip_columns = [], []
+    for arm, (keyframes, in_hand) in zip(arms, plans, strict=True):
+        i = robot.ARMS.index(arm)
+        q_arm = baxter.arm_qpos(data)[7 * i : 7 * i + 7]
+        posture = q_arm.copy()
+        qs, grips = [q_arm.copy()], [hold[14 + i]]
+        for t in times:
+            pos, quat, grip = task_plans.sample(keyframes, t)
+            hand_pos, hand_quat = grasping.hand_pose_for_object(pos, quat, np.zeros(3), in_hand)
+            result = kinematics.solve_ik(
+                model,
+                data,
+                robot.grip_site(arm),
+                hand_pos,
+                hand_quat,
+                joints=robot.arm_joints(arm),
+                q_init=q_arm,
+                max_iters=IK_ITERS,
+                nullspace_target=posture,
+                nullspace_gain=NULLSPACE_GAIN,
+                scratch=scratch,
             )
-        q_arm = result.qpos
-        qs.append(q_arm.copy())
-        grips.append(GRIP_CLOSED if grip == "closed" or info.fist else GRIP_OPEN)
+            if result.pos_error > 0.01 or result.rot_error > 0.05:
+                raise RuntimeError(
+                    f"the {arm} arm cannot follow the {config.task} plan at t={t:.1f} s (IK "
+                    f"error {result.pos_error * 100:.1f} cm, {np.rad2deg(result.rot_error):.1f}"
+                    " deg)"
+                )
+            q_arm = result.qpos
+            qs.append(q_arm.copy())
+            grips.append(GRIP_CLOSED if grip == "closed" or info.fist else GRIP_OPEN)
+        columns.append(np.array(qs))
+        grip_columns.append(np.array(grips))
 
-    warped_q, warped_grip = retime(np.array(qs), np.array(grips))
+    warped_q, warped_grip = retime(np.hstack(columns), np.stack(grip_columns, axis=1))
     settle = int(round(SETTLE_TIME * CONTROL_HZ))
     rows = min(len(warped_q) + settle, EPISODE_STEPS)
     n_path = min(len(warped_q), rows)
-    grip_col = 14 + robot.ARMS.index(arm)
     out = np.tile(hold, (rows, 1))
-    out[:n_path, arm_slice] = warped_q[:n_path]
-    out[n_path:, arm_slice] = warped_q[n_path - 1]
-    out[:n_path, grip_col] = warped_grip[:n_path]
-    out[n_path:, grip_col] = warped_grip[n_path - 1]
-    if info.start == "table" and not info.fist:
-        out[:, grip_col] = _ramp_closing(out[:, grip_col])
+    for k, arm in enumerate(arms):
+        i = robot.ARMS.index(arm)
+        arm_slice, grip_col = slice(7 * i, 7 * i + 7), 14 + i
+        q = warped_q[:, 7 * k : 7 * k + 7]
+        out[:n_path, arm_slice] = q[:n_path]
+        out[n_path:, arm_slice] = q[n_path - 1]
+        out[:n_path, grip_col] = warped_grip[:n_path, k]
+        out[n_path:, grip_col] = warped_grip[n_path - 1, k]
+        if info.start == "table" and not info.fist:
+            out[:, grip_col] = _ramp_closing(out[:, grip_col])
     return out.astype(np.float32)
 
 
@@ -228,10 +243,10 @@ def _subtree_bodies(model: mujoco.MjModel, root: int) -> list[int]:
 
 
 def planned_clearance(sim: TaskSim, trajectory: np.ndarray, distmax: float = 0.1) -> float:
-    """Smallest distance (m) from the acting arm to the table and the target along a plan.
+    """Smallest distance (m) from the acting arm(s) to the table and the target along a plan.
 
     A kinematic check of the planned rows (not of the simulated motion): every collision
-    geom of the acting arm (upper shoulder to fingertips) against the table top and the
+    geom of the acting arm or arms (upper shoulder to fingertips) against the table top and the
     target's geoms, by :func:`mujoco.mj_geomDistance`, with the arm at each row's joint
     targets and the fingers where they are in ``sim.data``. Distances beyond ``distmax``
     are reported as ``distmax``; a negative value is a penetration.
@@ -242,10 +257,11 @@ def planned_clearance(sim: TaskSim, trajectory: np.ndarray, distmax: float = 0.1
         distmax: the largest distance worth resolving.
 
     """
-    model, baxter = sim.model, sim.scene.robot
-    arm = sim.config.arm
-    root = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{arm}_upper_shoulder")
-    bodies = set(_subtree_bodies(model, root))
+    model, baxter, config = sim.model, sim.scene.robot, sim.config
+    bodies = set()
+    for arm in acting_arms(config.task, config.arm):
+        root = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{arm}_upper_shoulder")
+        bodies |= set(_subtree_bodies(model, root))
     arm_geoms = [
         g
         for g in range(model.ngeom)
