@@ -141,8 +141,9 @@ def _run(args: tuple[str, str, int, int]) -> dict:
 def describe_failure(ep: dict) -> str:
     """One log line saying which flags failed and the final distances of an episode."""
     failed = [k for k in FLAGS[ep["task"]] if not ep[k]]
+    arms = "both arms" if ep["arm"] == "both" else f"{ep['arm']} arm"
     head = (
-        f"FAIL {ep['task']}/{ep['object_set']} seed {ep['seed']} ({ep['arm']} arm, "
+        f"FAIL {ep['task']}/{ep['object_set']} seed {ep['seed']} ({arms}, "
         f"{ep['source']}): not {', '.join(failed)}"
     )
     if ep["task"] == "pour":

@@ -14,8 +14,10 @@ class CloseBookEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built be
         """        ``info["turned"]`` latches once the cover has been past upright;
         ``info["closed"]`` once it rests within 10 degrees of closed;
         ``info["is_success"] = closed``; ``info["angle_deg"]`` is the least the cover has
-        been open (degrees).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
+        been open (degrees); ``info["reach_m"]`` the least distance from the grip site to
+        the cover's centre (m).""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings;
+          0.6.0 adds ``info["reach_m"]`` (the simulation is unchanged).""",
     )
 
     task = "close_book"

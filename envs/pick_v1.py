@@ -14,8 +14,10 @@ class PickEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below)
         underside off the table; ``info["lifted"]`` once, in the gripper, its underside has
         been 10 cm above the table top; ``info["is_success"] = lifted``;
         ``info["lift_m"]`` is the highest the underside has been above the table in the
-        hand (``None`` until grasped).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
+        hand (``None`` until grasped); ``info["reach_m"]`` the least distance from the
+        grip site to the object's centre (m).""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings;
+          0.6.0 adds ``info["reach_m"]`` (the simulation is unchanged).""",
     )
 
     task = "pick"

@@ -13,8 +13,10 @@ class PressEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below)
         its closed fingers.""",
         """        ``info["pressed"]`` latches once the cap has been 8 mm below its rest;
         ``info["is_success"] = pressed``; ``info["depth_m"]`` is the deepest the cap has
-        been (m).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
+        been (m); ``info["reach_m"]`` the least distance from the grip site (between the
+        finger pads, 2 cm above the fingertips) to the cap's top (m).""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings;
+          0.6.0 adds ``info["reach_m"]`` (the simulation is unchanged).""",
     )
 
     task = "press"

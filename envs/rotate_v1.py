@@ -15,8 +15,10 @@ class RotateEnvV1(BaxterImitateEnv):  # noqa: D101 (the docstring is built below
         ``info["turned"]`` once, released and at rest on the table, upright and
         within 5 cm of where it started, it has been turned 45 degrees or more about the
         vertical; ``info["is_success"] = turned``; ``info["turn_deg"]`` is the largest
-        turn it has had (degrees).""",
-        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings.""",
+        turn it has had (degrees); ``info["reach_m"]`` the least distance from the grip
+        site to the object's centre (m).""",
+        """        * v1: initial release (baxter-imitate 0.5.0), Pour-v1's simulation settings;
+          0.6.0 adds ``info["reach_m"]`` (the simulation is unchanged).""",
     )
 
     task = "rotate"

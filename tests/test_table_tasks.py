@@ -198,7 +198,7 @@ def test_pick_flags_at_the_lift_line():
     flags = success.update_pick(flags, TABLE_Z + 0.1001, held=True, table_z=TABLE_Z)
     assert flags.lifted and flags.is_success
     assert success.update_pick(flags, TABLE_Z, held=False, table_z=TABLE_Z).lifted  # latched
-    assert flags.measures() == {"lift_m": pytest.approx(0.1001)}
+    assert flags.measures() == {"reach_m": None, "lift_m": pytest.approx(0.1001)}
 
 
 def _stack(dx: float, dz: float, released=True, speed=0.0, tilt=0.0):
@@ -248,7 +248,7 @@ def test_press_flags_at_the_depth_line():
     flags = success.update_press(flags, success.PRESS_DEPTH + 1e-4)
     assert flags.pressed and flags.is_success
     flags = success.update_press(flags, 0.0)
-    assert flags.pressed and flags.measures() == {"depth_m": pytest.approx(0.0081)}
+    assert flags.pressed and flags.measures() == {"reach_m": None, "depth_m": pytest.approx(0.0081)}
 
 
 def test_button_rests_up_and_stops_at_its_travel():
@@ -293,7 +293,10 @@ def test_close_book_flags_at_the_closed_line():
     assert not success.update_close_book(flags, closed + 1e-3, 0.0).closed
     flags = success.update_close_book(flags, closed - 1e-3, 0.0)
     assert flags.closed and flags.is_success
-    assert flags.measures() == {"angle_deg": pytest.approx(np.rad2deg(closed - 1e-3))}
+    assert flags.measures() == {
+        "reach_m": None,
+        "angle_deg": pytest.approx(np.rad2deg(closed - 1e-3)),
+    }
 
 
 def test_book_cover_starts_open_against_its_stop():
@@ -318,7 +321,7 @@ def test_rotate_flags_at_each_threshold():
     assert not _rotate(60, tilt=success.UPRIGHT_TILT + 1e-3).turned
     assert not _rotate(60, lift=success.ON_TABLE_TOLERANCE + 1e-3).turned
     assert not _rotate(60, released=False).turned
-    assert _rotate(60).measures() == {"turn_deg": pytest.approx(60)}
+    assert _rotate(60).measures() == {"reach_m": None, "turn_deg": pytest.approx(60)}
     rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     assert success.yaw_change(np.eye(3), rot) == pytest.approx(np.pi / 2)
 
@@ -355,3 +358,33 @@ def test_two_handed_person_uses_both_hands():
     assert scene.human_sides == ("right", "left")  # the mirrors of Baxter's left and right
     demo = seeded_human_demo(config, 5, image_size=16)
     assert demo.success["is_success"], demo.success
+
+
+@pytest.mark.parametrize("task", [t for t in TABLE_TASKS if "reach_m" in success.MEASURES[t]])
+def test_reach_tells_a_near_miss_from_a_wild_one(task):
+    """reach_m: the hand's least distance to the object, for the robot and the person."""
+    flags = success.update_reach(success.update_reach(judge_flags(task), 0.3), 0.05)
+    assert flags.reach == 0.05 and success.update_reach(flags, 0.2).reach == 0.05
+    config = sample_task_config(task, np.random.default_rng(1))
+    expert, sim = _run_expert(config)
+    still = TaskSim(config)
+    for _ in range(3):
+        still.step(plan_robot_trajectory(still)[0])
+    start = still.success_info()["reach_m"]
+    grip = still.data.site_xpos[
+        still.scene.robot.grip_site_ids[["left", "right"].index(config.arm)]
+    ]
+    assert start == pytest.approx(np.linalg.norm(grip - still.judge.reach_point(still.data)))
+    assert start > 0.3 and expert["reach_m"] < 0.03  # the fingers at, or on, the object
+    person = seeded_human_demo(config, 3, image_size=16).success
+    assert person["reach_m"] < 0.03
+
+
+def judge_flags(task):
+    """A task's fresh flags, as its judge starts them."""
+    return {
+        "pick": success.PickFlags,
+        "rotate": success.RotateFlags,
+        "press": success.PressFlags,
+        "close_book": success.CloseBookFlags,
+    }[task]()

@@ -61,6 +61,8 @@ _MEASURE_DOCS = {  # baxter_imitate.tasks.success's continuous measures
     "turn_deg": "rotate: the largest turn about the vertical, degrees",
     "depth_m": "press: the deepest the cap went below its rest",
     "angle_deg": "close_book: the least the cover was open, degrees (a hair below 0 closed)",
+    "reach_m": "pick, rotate, press, close_book: the least distance from the acting hand to "
+    "the object (a place object's centre, the cap's top, the cover's centre)",
 }
 
 EVAL_INFO_SCHEMA = {

@@ -9,7 +9,8 @@ carries it for the person), so the caller passes that test in.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
+from collections.abc import Callable, Sequence
 
 import mujoco
 import numpy as np
@@ -27,14 +28,21 @@ class SuccessJudge:
         scene: the composed scene.
         data: its start state (the target's pose is read once from it: targets are fixed).
         released: ``released(data)`` tells whether the source is out of the acting hand.
+        hand_sites: the acting hand's site (or two hands' sites) for ``reach_m``: Baxter's
+            grip sites, the person's palm sites.
 
     """
 
     def __init__(
-        self, scene: Scene, data: mujoco.MjData, released: Callable[[mujoco.MjData], bool]
+        self,
+        scene: Scene,
+        data: mujoco.MjData,
+        released: Callable[[mujoco.MjData], bool],
+        hand_sites: Sequence[int] = (),
     ) -> None:
         config = scene.config
         self.scene = scene
+        self.hand_sites = np.asarray(hand_sites, dtype=int)
         self.task = config.task
         self.facts = task_info(config.task)  # the registry entry: flags, measures ...
         self.released = released
@@ -70,8 +78,34 @@ class SuccessJudge:
         dof = self.scene.model.body_dofadr[self.scene.source_body]
         return float(np.linalg.norm(data.qvel[dof : dof + 3]))
 
+    def reach_point(self, data: mujoco.MjData) -> np.ndarray:
+        """The point of the object that ``reach_m`` measures the hand's distance to.
+
+        A place object's centre, a button cap's top, a book cover's centre.
+        """
+        scene, config = self.scene, self.scene.config
+        body = scene.source_body
+        rot = data.xmat[body].reshape(3, 3)
+        kind = self.facts.source
+        if kind == "button":
+            return data.xpos[body] + rot @ np.array([0.0, 0.0, props.BUTTON_CAP_HEIGHT])
+        if kind == "book":  # the cover's frame is on the hinge, the cover along its +x
+            half = np.array([config.source.length / 2, 0.0, props.BOOK_COVER_THICKNESS / 2])
+            return data.xpos[body] + rot @ half
+        return self.source_center(data)
+
     def _update_table_task(self, data: mujoco.MjData) -> None:
         """The flags of the tasks that start with the source on the table."""
+        reach = getattr(self.flags, "reach", None)
+        self._update_table_flags(data)
+        if reach is not None and self.hand_sites.size:
+            point = self.reach_point(data)
+            distance = np.linalg.norm(data.site_xpos[self.hand_sites] - point, axis=1).min()
+            self.flags = success.update_reach(dataclasses.replace(self.flags, reach=reach),
+                                              distance)  # fmt: skip
+
+    def _update_table_flags(self, data: mujoco.MjData) -> None:
+        """The task's own flags (all but ``reach``, which the update functions reset)."""
         scene, config = self.scene, self.scene.config
         if self.task == "press":
             depth = -float(data.qpos[scene.source_qpos_adr])

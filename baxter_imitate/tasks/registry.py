@@ -91,7 +91,7 @@ _INFOS = (
     ),
     TaskInfo(
         "pick", "Pick", "place_object", None, False, "table", "lifted", ("grasped", "lifted"),
-        ("lift_m",),
+        ("reach_m", "lift_m"),
         "the object held off the table, its underside 10 cm above the table top",
     ),
     TaskInfo(
@@ -112,7 +112,7 @@ _INFOS = (
     ),
     TaskInfo(
         "rotate", "Rotate", "place_object", None, False, "table", "turned", ("grasped", "turned"),
-        ("turn_deg",),
+        ("reach_m", "turn_deg"),
         "the object turned 45 deg or more about the vertical, set down where it stood",
     ),
     TaskInfo(
@@ -121,13 +121,14 @@ _INFOS = (
         "the object let go 5 cm or more above the box's rim, at rest inside the box",
     ),
     TaskInfo(
-        "press", "Press", "button", None, False, "table", "pressed", ("pressed",), ("depth_m",),
+        "press", "Press", "button", None, False, "table", "pressed", ("pressed",),
+        ("reach_m", "depth_m"),
         "the button's cap pressed 8 mm down (of its 12 mm travel)",
         fist=True,
     ),
     TaskInfo(
         "close_book", "CloseBook", "book", None, False, "table", "closed", ("turned", "closed"),
-        ("angle_deg",),
+        ("reach_m", "angle_deg"),
         "the book's open cover turned over and at rest within 10 deg of closed",
         fist=True,
     ),

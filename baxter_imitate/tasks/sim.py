@@ -105,7 +105,11 @@ class TaskSim:
         # position servo: force = kp (ctrl - q) - kv qdot, so kv / kp is the lead time
         self._lead = -self.model.actuator_biasprm[ids, 2] / self.model.actuator_gainprm[ids, 0]
         self._max_speed = robot.VELOCITY_LIMITS * SPEED_LIMIT_MARGIN
-        self.judge = SuccessJudge(self.scene, self._start, self.source_released)
+        hands = [
+            self.scene.robot.grip_site_ids[robot.ARMS.index(arm)]
+            for arm in acting_arms(self.config.task, self.config.arm)
+        ]
+        self.judge = SuccessJudge(self.scene, self._start, self.source_released, hands)
         self.reset()
 
     def _resolve_fingers(self) -> None:

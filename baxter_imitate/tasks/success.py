@@ -71,18 +71,20 @@ def object_over_box(object_pos, box_center_xy, box_rim_z: float) -> bool:
     )
 
 
-# each task's continuous measures, as ``info`` names them: ``<field>_m`` is its flags' field
+# each task's continuous measures, as ``info`` names them: ``<field>_m`` is its flags' field.
+# ``reach_m`` (the tasks whose other measures stay put until the object is touched) is
+# the least distance from the acting hand to the object (:func:`update_reach`).
 MEASURES = {
     "pour": ("closest_m", "tilt_offset_m"),
     "place": ("closest_m", "release_offset_m"),
-    "pick": ("lift_m",),
+    "pick": ("reach_m", "lift_m"),
     "stack": ("closest_m", "release_offset_m"),
     "push": ("closest_m",),
     "pull": ("closest_m",),
-    "press": ("depth_m",),
+    "press": ("reach_m", "depth_m"),
     "drop": ("closest_m", "release_height_m"),
-    "close_book": ("angle_deg",),
-    "rotate": ("turn_deg",),
+    "close_book": ("reach_m", "angle_deg"),
+    "rotate": ("reach_m", "turn_deg"),
     "push_two_hands": ("closest_m",),
 }
 
@@ -172,11 +174,13 @@ class PickFlags:
     * ``lifted``: in the hand, its underside has been :data:`LIFT_HEIGHT` (10 cm) above the
       table top. ``is_success = lifted``.
     * ``lift_m``: the highest its underside has been above the table top in the hand.
+    * ``reach_m``: the least distance from the acting hand to the object (:func:`update_reach`).
     """
 
     grasped: bool = False
     lifted: bool = False
     lift: float | None = None  # metres: the highest underside above the table, in hand
+    reach: float = math.inf  # metres: the least distance from the hand to the object
 
     @property
     def is_success(self) -> bool:
@@ -184,7 +188,7 @@ class PickFlags:
         return self.lifted
 
     def measures(self) -> dict:
-        """``lift_m`` (``None`` until grasped)."""
+        """``reach_m`` and ``lift_m`` (``None`` until grasped)."""
         return _measures(self, "pick")
 
 
@@ -316,10 +320,12 @@ class PressFlags:
     * ``pressed``: the cap has been :data:`PRESS_DEPTH` (8 mm of its 12 mm travel) below
       its rest. ``is_success = pressed``.
     * ``depth_m``: the deepest it has been.
+    * ``reach_m``: the least distance from the acting hand to the cap's top.
     """
 
     pressed: bool = False
     depth: float = 0.0  # metres below the cap's rest
+    reach: float = math.inf  # metres: the least distance from the hand to the cap's top
 
     @property
     def is_success(self) -> bool:
@@ -327,7 +333,7 @@ class PressFlags:
         return self.pressed
 
     def measures(self) -> dict:
-        """``depth_m``."""
+        """``reach_m`` and ``depth_m``."""
         return _measures(self, "press")
 
 
@@ -403,11 +409,13 @@ class CloseBookFlags:
     * ``closed``: the cover has come to rest (slower than :data:`COVER_REST_SPEED`)
       within :data:`CLOSED_ANGLE` (10 degrees) of closed. ``is_success = closed``.
     * ``angle_deg``: the least the cover has been open, in degrees.
+    * ``reach_m``: the least distance from the acting hand to the cover's centre.
     """
 
     turned: bool = False
     closed: bool = False
     angle: float | None = None  # degrees: the least the cover has been open
+    reach: float = math.inf  # metres: the least distance from the hand to the cover's centre
 
     @property
     def is_success(self) -> bool:
@@ -415,7 +423,7 @@ class CloseBookFlags:
         return self.closed
 
     def measures(self) -> dict:
-        """``angle_deg``."""
+        """``reach_m`` and ``angle_deg``."""
         return _measures(self, "close_book")
 
 
@@ -443,11 +451,13 @@ class RotateFlags:
       started, has been turned :data:`TURN_ANGLE` (45 degrees) or more about the vertical
       from its start. ``is_success = turned``.
     * ``turn_deg``: the largest turn about the vertical it has had, in degrees.
+    * ``reach_m``: the least distance from the acting hand to the object (:func:`update_reach`).
     """
 
     grasped: bool = False
     turned: bool = False
     turn: float = 0.0  # degrees
+    reach: float = math.inf  # metres: the least distance from the hand to the object
 
     @property
     def is_success(self) -> bool:
@@ -455,7 +465,7 @@ class RotateFlags:
         return self.turned
 
     def measures(self) -> dict:
-        """``turn_deg``."""
+        """``reach_m`` and ``turn_deg``."""
         return _measures(self, "rotate")
 
 
@@ -508,6 +518,17 @@ def update_press(flags: PressFlags, depth: float) -> PressFlags:
     return PressFlags(
         pressed=bool(flags.pressed or depth >= PRESS_DEPTH), depth=max(flags.depth, float(depth))
     )
+
+
+def update_reach(flags, distance: float):
+    """The flags with ``reach`` lowered to ``distance`` (m) if that is nearer.
+
+    ``distance`` is the acting hand's point (Baxter's grip site between the finger pads,
+    the person's palm; the nearer of two hands) to the object's point: a place object's
+    centre, a button cap's top, a book cover's centre. It tells a hand that stopped 2 cm
+    short of the object from one that never went near it.
+    """
+    return dataclasses.replace(flags, reach=min(flags.reach, float(distance)))
 
 
 def update_pick(flags: PickFlags, underside_z: float, held: bool, table_z: float) -> PickFlags:

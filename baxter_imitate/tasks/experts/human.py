@@ -501,7 +501,8 @@ def record_human_demo(
 
     person = _Person(scene, data, arm, second)
     stats = {"lean": 0.0, "misses": 0}
-    judge = SuccessJudge(scene, data, lambda d: not d.eq_active[scene.source_weld])
+    hands = [model.site(HUMAN_PREFIX + human.HAND_SITES[side]).id for side in scene.human_sides]
+    judge = SuccessJudge(scene, data, lambda d: not d.eq_active[scene.source_weld], hands)
     own = renderer is None
     if own:
         renderer = Renderer(model, image_size, image_size, quality="fast")
