@@ -30,6 +30,7 @@ beads run out and a released object comes to rest; ``T`` is at most
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -125,12 +126,13 @@ def _arm_plan(sim: TaskSim, arm: str) -> tuple[list[task_plans.Keyframe], np.nda
         return plan, grasping.PROP_IN_HAND
     hand_pos, hand_quat = kinematics.site_pose(model, data, robot.grip_site(arm))
     lateral = task_plans.hand_lateral(config, 1.0 if arm == "left" else -1.0)
-    probe = task_plans.table_start(sim.scene, data, hand_pos, hand_quat, lateral=lateral)
-    in_hand = _top_grasp(sim, arm, probe)
-    _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
     start = task_plans.table_start(
-        sim.scene, data, hand_pos, virtual_quat, hand_drop=FINGERTIP_DROP, lateral=lateral
+        sim.scene, data, hand_pos, hand_quat, hand_drop=FINGERTIP_DROP, lateral=lateral
     )
+    in_hand = _top_grasp(sim, arm, start)
+    # the plan moves the object the hand would hold by that grasp from its start pose
+    _, virtual_quat = grasping.object_pose_in_hand(hand_pos, hand_quat, np.zeros(3), in_hand)
+    start = dataclasses.replace(start, hand_quat=virtual_quat)
     return task_plans.table_plan(config, start), in_hand
 
 
