@@ -271,6 +271,14 @@ def robot_table_start_state(scene: Scene) -> mujoco.MjData:
     return data
 
 
+def resting_arm(model: mujoco.MjModel, side: str, include_waist: bool = True) -> human.HumanArm:
+    """The person's ``side`` arm IK, warm-started at the rest pose (arms hanging)."""
+    arm = human.HumanArm(model, side, prefix=HUMAN_PREFIX, include_waist=include_waist)
+    rest = human.pose_dict(human.REST_POSE)
+    arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
+    return arm
+
+
 def human_table_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm]:
     """The person at rest beside a source on the table (the weld to its driver off).
 
@@ -284,9 +292,7 @@ def human_table_start_state(scene: Scene) -> tuple[mujoco.MjData, human.HumanArm
     scene.robot.set_gripper_opening(data, 1.0, 1.0)
     scene.robot.set_ctrl(data, robot.HOME_QPOS, np.ones(2))
     human.set_human_qpos(model, data, human.REST_POSE, prefix=HUMAN_PREFIX)
-    arm = human.HumanArm(model, scene.human_side, prefix=HUMAN_PREFIX)
-    rest = human.pose_dict(human.REST_POSE)
-    arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
+    arm = resting_arm(model, scene.human_side)
     mujoco.mj_kinematics(model, data)
     data.mocap_pos[scene.driver_mocap] = data.xpos[scene.source_body]
     data.mocap_quat[scene.driver_mocap] = data.xquat[scene.source_body]

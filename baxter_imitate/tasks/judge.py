@@ -9,7 +9,6 @@ carries it for the person), so the caller passes that test in.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Sequence
 
 import mujoco
@@ -96,16 +95,14 @@ class SuccessJudge:
 
     def _update_table_task(self, data: mujoco.MjData) -> None:
         """The flags of the tasks that start with the source on the table."""
-        reach = getattr(self.flags, "reach", None)
         self._update_table_flags(data)
-        if reach is not None and self.hand_sites.size:
+        if "reach_m" in self.facts.measures and self.hand_sites.size:
             point = self.reach_point(data)
             distance = np.linalg.norm(data.site_xpos[self.hand_sites] - point, axis=1).min()
-            self.flags = success.update_reach(dataclasses.replace(self.flags, reach=reach),
-                                              distance)  # fmt: skip
+            self.flags = success.update_reach(self.flags, distance)
 
     def _update_table_flags(self, data: mujoco.MjData) -> None:
-        """The task's own flags (all but ``reach``, which the update functions reset)."""
+        """The task's own flags and measures, all but ``reach_m``."""
         scene, config = self.scene, self.scene.config
         if self.task == "press":
             depth = -float(data.qpos[scene.source_qpos_adr])

@@ -430,7 +430,8 @@ class CloseBookFlags:
 def update_close_book(flags: CloseBookFlags, angle: float, speed: float) -> CloseBookFlags:
     """Advance the book-closing flags by the cover's opening and angular speed (rad, rad/s)."""
     degrees = float(np.rad2deg(angle))
-    return CloseBookFlags(
+    return dataclasses.replace(
+        flags,
         turned=bool(flags.turned or angle < np.pi / 2),
         closed=bool(flags.closed or (angle <= CLOSED_ANGLE and abs(speed) < COVER_REST_SPEED)),
         angle=degrees if flags.angle is None else min(flags.angle, degrees),
@@ -506,7 +507,8 @@ def update_rotate(
         and tilt < UPRIGHT_TILT
         and shift <= GOAL_RADIUS
     )
-    return RotateFlags(
+    return dataclasses.replace(
+        flags,
         grasped=bool(flags.grasped or (not released and height > ON_TABLE_TOLERANCE)),
         turned=bool(flags.turned or (down and abs(turn) >= TURN_ANGLE)),
         turn=max(flags.turn, float(np.rad2deg(abs(turn)))),
@@ -515,13 +517,17 @@ def update_rotate(
 
 def update_press(flags: PressFlags, depth: float) -> PressFlags:
     """Advance the pressing flags by the cap's depth below its rest (m)."""
-    return PressFlags(
-        pressed=bool(flags.pressed or depth >= PRESS_DEPTH), depth=max(flags.depth, float(depth))
+    return dataclasses.replace(
+        flags,
+        pressed=bool(flags.pressed or depth >= PRESS_DEPTH),
+        depth=max(flags.depth, float(depth)),
     )
 
 
 def update_reach(flags, distance: float):
     """The flags with ``reach`` lowered to ``distance`` (m) if that is nearer.
+
+    The tasks' own update functions keep ``reach`` as it is; the judge calls this after.
 
     ``distance`` is the acting hand's point (Baxter's grip site between the finger pads,
     the person's palm; the nearer of two hands) to the object's point: a place object's
@@ -546,7 +552,8 @@ def update_pick(flags: PickFlags, underside_z: float, held: bool, table_z: float
     lift = flags.lift
     if held and (flags.grasped or grasped):
         lift = height if lift is None else max(lift, height)
-    return PickFlags(
+    return dataclasses.replace(
+        flags,
         grasped=bool(flags.grasped or grasped),
         lifted=bool(flags.lifted or (held and height >= LIFT_HEIGHT)),
         lift=lift,

@@ -278,7 +278,7 @@ def _table_path(scene: Scene, data: mujoco.MjData, arm: human.HumanArm) -> _Hand
     return _HandPath(task_plans.table_plan(scene.config, start), HAND_DROP)
 
 
-def _second_hand(scene: Scene, data: mujoco.MjData) -> human.HumanArm | None:
+def _second_hand(scene: Scene) -> human.HumanArm | None:
     """The person's other hand of a two-handed task (``None`` for one hand).
 
     Its IK moves the arm alone: the trunk is the leading hand's (see
@@ -286,10 +286,7 @@ def _second_hand(scene: Scene, data: mujoco.MjData) -> human.HumanArm | None:
     """
     if len(scene.human_sides) == 1:
         return None
-    arm = human.HumanArm(scene.model, scene.human_sides[1], HUMAN_PREFIX, include_waist=False)
-    rest = human.pose_dict(human.REST_POSE)
-    arm.warm_start([rest[name[len(HUMAN_PREFIX) :]] for name in arm.joint_names])
-    return arm
+    return grasping.resting_arm(scene.model, scene.human_sides[1], include_waist=False)
 
 
 def _grab(scene: Scene, data: mujoco.MjData, hand, hand_drop: float):
@@ -358,7 +355,7 @@ class _Person:
     The acting arm (and the trunk) from its IK, the free arm hanging, swung forward with
     the trunk's lean as far as its hand stays clear of the table (the person does not
     lean on the table), and the head turned to look at the held object's hand. In a
-    two-handed task the second arm is set from its own IK (:meth:`set_second`) and
+    two-handed task the second arm is set from its own IK (:meth:`pose`'s ``second``) and
     nothing hangs.
     """
 
@@ -481,7 +478,7 @@ def record_human_demo(
         data, arm = grasping.human_table_start_state(scene)
         offset = None
         path = _table_path(scene, data, arm)
-        second = _second_hand(scene, data)
+        second = _second_hand(scene)
         if second is not None:
             second_path = _table_path(scene, data, second)
     else:
