@@ -254,6 +254,24 @@ def test_the_policy_runs_a_full_episode_built_by_name(tmp_path):
         make_policy("end_to_end", env, [])
 
 
+def test_an_evaluation_records_the_tasks_its_checkpoint_saw_and_a_task_it_did_not(tmp_path):
+    from baxter_imitate.evaluation.runner import EvalSettings, evaluate
+
+    saw = {"task": "pour+place", "human_rate": 1.5}  # a multi-task run's record
+    path = save_checkpoint(tmp_path / "e2e.pt", EndToEnd(tiny()), {}, 1, 0.0, [], saw)
+    runs = {}
+    for task in ("pick", "place"):
+        messages = []
+        settings = EvalSettings(policy="end_to_end", task=task, episodes=1,
+                                checkpoints=(str(path),), image_size=SIZE)  # fmt: skip
+        runs[task] = evaluate(settings, tmp_path / task, log=messages.append), messages
+    (pick, said), (place, quiet) = runs["pick"], runs["place"]
+    assert pick["checkpoints"][0]["trained_on"] == "pour+place" and pick["unseen_task"] is True
+    assert any("pick is a task the checkpoints did not all train on (trained on pour+place)"
+               in m for m in said)  # fmt: skip
+    assert place["unseen_task"] is False and not any("did not all train" in m for m in quiet)
+
+
 # ---------------------------------------------------------------------------- nearest
 def test_nearest_replays_the_demo_whose_video_it_is_shown(pour):
     policy = NearestNeighbourPolicy(pour, task="pour", image_size=SIZE)

@@ -51,6 +51,24 @@ def test_every_protocol_group_is_disjoint_from_every_other():
         episode_seeds("pour", "novel", 5, person_set="odd")
 
 
+def test_the_task_split_is_published_disjoint_and_covers_every_task():
+    from baxter_imitate.evaluation.protocol import TASK_SPLIT, split_tasks
+    from baxter_imitate.tasks.registry import task_info
+
+    train, held_out = split_tasks("train"), split_tasks("held_out")
+    # every user holds out the same tasks: the published split must never drift
+    assert held_out == ("stack", "close_book", "push_two_hands")
+    assert not set(train) & set(held_out)
+    # a new task must be placed in one group before it lands
+    assert sorted(train + held_out) == sorted(TASKS) and len(TASK_SPLIT) == 2
+    # the held-out tasks differ in kind: one two-handed, one articulated, one grasp
+    assert {task_info(t).hands for t in held_out} == {1, 2}
+    assert all(task_info(t).hands == 1 for t in train)
+    assert task_info("close_book").source == "book" and "press" in train
+    with pytest.raises(ValueError, match="task group must be one of train, held_out"):
+        split_tasks("test")
+
+
 def test_wilson_interval():
     lo, hi = wilson_interval(0, 10)
     assert lo == 0.0 and 0.27 < hi < 0.29

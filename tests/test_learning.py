@@ -180,6 +180,84 @@ def test_resume_refuses_another_configuration_or_kind(data, tmp_path):
         train(Other, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
 
 
+class _Tagged(torch.utils.data.Dataset):
+    """A file's samples, each tagged with the file's task (which file a draw came from)."""
+
+    def __init__(self, inner, task):
+        self.inner, self.task = inner, task
+
+    def __len__(self):
+        return len(self.inner)
+
+    def __getitem__(self, i):
+        return {**self.inner[i], "task": self.task}
+
+
+class TaskCounting(Toy):
+    """The toy, counting the tasks of the samples it trains on."""
+
+    seen: list = []
+
+    def make_dataset(self, path, split):
+        import h5py
+
+        with h5py.File(path) as f:
+            task = str(f.attrs["task"])
+        return _Tagged(super().make_dataset(path, split), task)
+
+    def train_step(self, batch, optimizers):
+        TaskCounting.seen += list(batch.pop("task"))
+        return super().train_step(batch, optimizers)
+
+
+@pytest.fixture(scope="module")
+def two_tasks(tmp_path_factory):
+    """A long task (4 train demos) and a short one (1): 80% and 20% of the samples."""
+    root = tmp_path_factory.mktemp("tasks")
+    counts = {"pour": {"train": 4, "val": 1, "test": 0}, "place": {"train": 1, "val": 1, "test": 0}}
+    return [write_synthetic(root / t, c, SIZE, task=t, seed=i)
+            for i, (t, c) in enumerate(counts.items())]  # fmt: skip
+
+
+@pytest.mark.parametrize("balance", [False, True])
+def test_several_tasks_train_together_each_recorded_and_evenly_sampled_if_asked(
+    two_tasks, tmp_path, balance
+):
+    TaskCounting.seen = []
+    options = dataclasses.replace(
+        _options(two_tasks, tmp_path / "run", balance_tasks=balance), steps_per_epoch=25
+    )
+    train(TaskCounting, ToyConfig(epochs=1), options)
+    share = TaskCounting.seen.count("place") / len(TaskCounting.seen)
+    assert set(TaskCounting.seen) == {"pour", "place"} and len(TaskCounting.seen) == 200
+    # a plain shuffle follows the samples (place 20%); balanced, each task about half
+    assert 0.4 < share < 0.6 if balance else share < 0.3
+    ckpt = load_checkpoint(tmp_path / "run" / "last.pt")
+    assert ckpt.dataset["task"] == "pour+place"
+    assert [f["task"] for f in ckpt.dataset["files"]] == ["pour", "place"]
+    assert ckpt.dataset["task_sampling"] == ("even" if balance else "proportional")
+    # the draws come from the run's seeded generator: the same run, the same draws
+    first, TaskCounting.seen = TaskCounting.seen, []
+    train(TaskCounting, ToyConfig(epochs=1), dataclasses.replace(options, out=tmp_path / "b"))
+    assert TaskCounting.seen == first
+    # a resumed run must keep its sampling
+    with pytest.raises(CheckpointError, match="task_sampling"):
+        train(TaskCounting, ToyConfig(epochs=2),
+              dataclasses.replace(options, balance_tasks=not balance))  # fmt: skip
+
+
+def test_balancing_one_task_is_a_plain_shuffle(data, tmp_path):
+    messages = []
+    options = dataclasses.replace(
+        _options(data, tmp_path / "even", balance_tasks=True), log=messages.append
+    )
+    train(Toy, ToyConfig(epochs=1), options)
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "plain"))
+    even, plain = _weights(tmp_path / "even" / "last.pt"), _weights(tmp_path / "plain" / "last.pt")
+    assert all(torch.equal(even[k], plain[k]) for k in even)
+    assert any("holds one task (pour): a plain shuffle" in m for m in messages)
+
+
 def test_bad_inputs_fail_before_any_work(data, tmp_path):
     with pytest.raises(FileNotFoundError, match="baxter-imitate generate"):
         train(Toy, ToyConfig(), _options(tmp_path / "none.h5", tmp_path / "x"))

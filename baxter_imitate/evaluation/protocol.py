@@ -30,6 +30,21 @@ place  train       3599141380, 2243820091, 3186297706, ...
 place  novel       1166260805, 279593848, 969891100, ...
 =====  ==========  ==========================================
 
+The protocol also fixes the **task split** of task transfer (the paper's Table 3: an inverse
+model trained on some tasks, scored on tasks it never saw), so every user holds out the same
+tasks. :data:`TASK_SPLIT` puts every registered task in exactly one group (a test checks it,
+so a new task must be placed); the held-out tasks differ in kind from each other and each
+needs something the train tasks only partly show:
+
+===========  ===============================================================================
+group        tasks
+===========  ===============================================================================
+train        pour, place, pick, push, pull, rotate, drop, press
+held_out     stack (a grasp, then a placing onto a block), close_book (a hinged cover: the
+             train tasks' only articulated object is press's button), push_two_hands (both
+             arms: every train task uses one)
+===========  ===============================================================================
+
 ``python -m baxter_imitate.evaluation.protocol`` prints more.
 """
 
@@ -48,6 +63,11 @@ SPLITS = tuple(SPLIT_KEY)
 # episodes per group: the test groups are v0's 100; validation needs fewer to rank choices
 SPLIT_EPISODES = {"test": 100, "val": 50}
 EPISODES_PER_GROUP = SPLIT_EPISODES["test"]
+# task transfer: the tasks a multi-task model trains on, and the ones it is scored on unseen
+TASK_SPLIT = {
+    "train": ("pour", "place", "pick", "push", "pull", "rotate", "drop", "press"),
+    "held_out": ("stack", "close_book", "push_two_hands"),
+}
 
 
 def _check(name: str, value: str, allowed: dict) -> None:
@@ -98,6 +118,17 @@ def episode_seeds(
     return [int(s) for s in words[:n]]
 
 
+def split_tasks(group: str) -> tuple[str, ...]:
+    """The tasks of one group of :data:`TASK_SPLIT` (``"train"`` or ``"held_out"``).
+
+    Raises:
+        ValueError: for another group name.
+
+    """
+    _check("task group", group, TASK_SPLIT)
+    return TASK_SPLIT[group]
+
+
 def groups() -> list[dict]:
     """Every group of the protocol: task, object set, split, person set and its size."""
     return [
@@ -110,6 +141,8 @@ def groups() -> list[dict]:
 
 
 if __name__ == "__main__":  # print the published table
+    for name, tasks in TASK_SPLIT.items():
+        print(f"{name} tasks:", ", ".join(tasks))
     for group in groups():
         seeds = episode_seeds(group["task"], group["object_set"], 6, split=group["split"],
                               person_set=group["person_set"])  # fmt: skip

@@ -13,7 +13,9 @@ to ``out/``:
 * ``settings.json``: what was asked, written with the first finished episode (a rerun with
   other settings is refused; the same command resumes, keeping the finished episodes);
 * ``eval_info.json``: the settings, versions (package, MuJoCo, torch), protocol version,
-  each checkpoint's sha256, every episode, and the aggregate: rates of every flag with
+  each checkpoint's sha256 and the task(s) it was trained on (``trained_on``; a task none
+  of them saw is ``unseen_task``: task transfer), every episode, and the aggregate: rates of
+  every flag with
   Wilson 95% intervals, mean ``beads_in_target``, mean steps, the median of each measure
   (``closest_m`` and ``tilt_offset_m`` / ``release_offset_m``) (every key, its type and
   meaning: the JSON Schema :data:`baxter_imitate.evaluation.schema.EVAL_INFO_SCHEMA`);
@@ -227,6 +229,22 @@ def _finished(path: Path) -> dict[int, dict]:
     return done
 
 
+def trained_on(path) -> str | None:
+    """The task(s) a checkpoint (or a dataset file, nearest neighbour's) holds, ``+``-joined.
+
+    ``None`` where the file records none (a checkpoint written without a dataset).
+    """
+    path = Path(path)
+    if path.suffix == ".h5":
+        from baxter_imitate.data import dataset as ds
+
+        with ds.open_dataset(path) as f:
+            return str(f.attrs["task"])
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+
+    return load_checkpoint(path).dataset.get("task")
+
+
 def evaluate(
     settings: EvalSettings,
     out: str | Path,
@@ -272,6 +290,11 @@ def evaluate(
     if missing:
         raise ValueError(f"no checkpoint at {', '.join(missing)}")
     resolve_policy(settings.policy)  # a wrong name fails before anything is written
+    seen = [t for t in map(trained_on, checkpoint_files) if t is not None]
+    unseen = any(settings.task not in t.split("+") for t in seen) if seen else None
+    if unseen:
+        say(f"{settings.task} is a task the checkpoints did not all train on (trained on "
+            f"{', '.join(dict.fromkeys(seen))}): task transfer")  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
     marker = out / "settings.json"
     wanted = settings.to_dict()
@@ -346,7 +369,11 @@ def evaluate(
             "mujoco": mujoco.__version__,
             "torch": torch.__version__,
         },
-        "checkpoints": [{"path": c, "sha256": file_sha256(c)} for c in checkpoint_files],
+        "checkpoints": [
+            {"path": c, "sha256": file_sha256(c), "trained_on": trained_on(c)}
+            for c in checkpoint_files
+        ],
+        "unseen_task": unseen,
         "aggregate": aggregate(settings.task, records),
         "episodes": records,
         "wall_s_this_run": time.perf_counter() - start,

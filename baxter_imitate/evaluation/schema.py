@@ -159,10 +159,20 @@ EVAL_INFO_SCHEMA = {
                 "properties": {
                     "path": {"type": "string"},
                     "sha256": {"type": "string", "pattern": "^[0-9a-f]{64}$"},
+                    "trained_on": {
+                        "type": ["string", "null"],
+                        "description": "the task(s) the model was trained on, '+'-joined "
+                        "(pour+place); null where the file records none",
+                    },
                 },
-                "required": ["path", "sha256"],
+                "required": ["path", "sha256", "trained_on"],
                 "additionalProperties": False,
             },
+        },
+        "unseen_task": {
+            "type": ["boolean", "null"],
+            "description": "true when the task scored is not among the tasks of every "
+            "checkpoint that records its training data (task transfer); null when none does",
         },
         "aggregate": {
             "type": "object",
@@ -270,6 +280,7 @@ EVAL_INFO_SCHEMA = {
         "action_help",
         "versions",
         "checkpoints",
+        "unseen_task",
         "aggregate",
         "episodes",
         "wall_s_this_run",

@@ -9,6 +9,10 @@ losses; this loop owns the rest:
 * **Several files** (``data`` a list; ``--data`` repeated): each split is the
   concatenation of the files' splits (the paper's "all tasks" models); the files must
   have one image size, and the run's task is their tasks joined by ``+`` (``pour+place``).
+  Each file's task is recorded in the checkpoint's ``dataset["files"]``. Tasks differ in
+  length, so a plain shuffle gives a long task more steps; ``balance_tasks``
+  (``--balance-tasks``) draws every epoch's samples so each task gets an even share
+  (with replacement, from the same seeded generator; files of one task share its share).
 * **Seeding**: the weights are initialised from ``seed``; every epoch's shuffling,
   augmentation and dropout are drawn from generators seeded by ``(seed, epoch)``, so a
   run resumed from its ``last`` checkpoint ends exactly where an uninterrupted run would
@@ -80,6 +84,9 @@ class TrainOptions:
         keep_epochs: also keep every epoch's checkpoint as ``epoch_<n>.pt`` (the validation
             metric need not rank checkpoints the way closed-loop success does: evaluate
             each epoch's).
+        balance_tasks: with files of several tasks, sample each task evenly in every epoch
+            rather than in proportion to its samples (recorded as the run's
+            ``task_sampling``; a resumed run must keep it).
 
     """
 
@@ -94,6 +101,7 @@ class TrainOptions:
     log: Callable[[str], None] | None = print
     init: Path | None = None
     keep_epochs: bool = False
+    balance_tasks: bool = False
 
 
 def resolve_device(name: str) -> torch.device:
@@ -171,6 +179,33 @@ def _datasets_info(paths: list[Path]) -> dict:
         "gripper_changes": max(i["gripper_changes"] for i in infos),
         "gripper_lag": _mean_known([i["gripper_lag"] for i in infos]),
     }
+
+
+def _task_sampling(dataset: dict, balance: bool) -> str:
+    """``"even"`` when asked for and the files hold several tasks, else ``"proportional"``."""
+    tasks = {i["task"] for i in dataset.get("files", [dataset])}
+    return "even" if balance and len(tasks) > 1 else "proportional"
+
+
+def task_weights(dataset, tasks: list[str]) -> torch.Tensor:
+    """Per-sample weights that give each task the same share of an epoch's draws.
+
+    Args:
+        dataset: one file's dataset, or the :class:`~torch.utils.data.ConcatDataset` of
+            several (a model's :meth:`make_datasets`), in the order of ``tasks``.
+        tasks: the task of each file.
+
+    """
+    ends = getattr(dataset, "cumulative_sizes", [len(dataset)])
+    sizes = np.diff([0, *ends])
+    if len(sizes) != len(tasks):
+        raise ValueError(f"{len(sizes)} dataset parts for {len(tasks)} files' tasks")
+    per_task = {t: sum(int(n) for n, u in zip(sizes, tasks, strict=True) if u == t) for t in tasks}
+    share = 1.0 / len(per_task)
+    return torch.cat(
+        [torch.full((int(n),), share / per_task[t], dtype=torch.float64)
+         for n, t in zip(sizes, tasks, strict=True)]
+    )  # fmt: skip
 
 
 def _mean_known(values: list) -> float | None:
@@ -269,8 +304,9 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
             + ", ".join(f"{k}: run {a!r}, asked {b!r}" for k, (a, b) in diff.items())
             + "); rerun with the same options to resume, or choose another --out"
         )
-    for key in ("task", "image_size"):
-        if ckpt.dataset.get(key) != dataset[key]:
+    # runs from before task_sampling was recorded drew in proportion to the samples
+    for key, before in (("task", None), ("image_size", None), ("task_sampling", "proportional")):
+        if ckpt.dataset.get(key, before) != dataset[key]:
             raise CheckpointError(
                 f"{ckpt.path} was trained on a {key} {ckpt.dataset.get(key)!r} dataset, "
                 f"{dataset['path']} has {key} {dataset[key]!r}: resume on the same data, "
@@ -353,7 +389,10 @@ def train(model_class, config, options: TrainOptions) -> dict:
     say = options.log or (lambda _m: None)
     paths, out = data_paths(options.data), Path(options.out)
     dataset = _datasets_info(paths)  # raises before any work on a bad file
+    dataset["task_sampling"] = _task_sampling(dataset, options.balance_tasks)
     data = " + ".join(str(p) for p in paths)  # for messages
+    if options.balance_tasks and dataset["task_sampling"] != "even":
+        say(f"balance_tasks: {data} holds one task ({dataset['task']}): a plain shuffle")
     if dataset["image_size"] != config.image_size:
         raise ValueError(
             f"{data} holds {dataset['image_size']}x{dataset['image_size']} images but the "
@@ -372,6 +411,9 @@ def train(model_class, config, options: TrainOptions) -> dict:
                 f"the {split} split of {data} has no samples: generate it with --n-{split} > 0"
             )
         loaders[split] = part
+    weights = None
+    if dataset["task_sampling"] == "even":
+        weights = task_weights(loaders["train"], [i["task"] for i in dataset["files"]])
     model.to(device)
     optimizers = model.configure_optimizers()
 
@@ -416,7 +458,7 @@ def train(model_class, config, options: TrainOptions) -> dict:
             tick = time.perf_counter()
             train_rows = _run_epoch(
                 model, loaders["train"], optimizers, device, config, options, epoch, shuffle,
-                workers,
+                workers, weights,
             )  # fmt: skip
             model.end_epoch(epoch, optimizers)
             val_rows, sample = _validate(model, loaders["val"], device, config, options, workers)
@@ -460,13 +502,21 @@ def train(model_class, config, options: TrainOptions) -> dict:
     }
 
 
-def _run_epoch(model, dataset, optimizers, device, config, options, epoch, shuffle, workers):
+def _run_epoch(
+    model, dataset, optimizers, device, config, options, epoch, shuffle, workers, weights=None
+):
     from tqdm import tqdm
 
+    sampler = None
+    if weights is not None:  # each task an even share: draws with replacement
+        sampler = torch.utils.data.WeightedRandomSampler(
+            weights, len(dataset), replacement=True, generator=shuffle
+        )
     loader = DataLoader(
         dataset,
         batch_size=int(config.batch_size),
-        shuffle=True,
+        shuffle=sampler is None,
+        sampler=sampler,
         generator=shuffle,
         num_workers=workers,
         drop_last=len(dataset) >= int(config.batch_size),
@@ -529,6 +579,7 @@ def _cmd_train(args) -> int:
         progress=not args.no_progress,
         init=args.init,
         keep_epochs=args.keep_epochs,
+        balance_tasks=args.balance_tasks,
     )
     summary = train(model_class, config, options)
     print(
@@ -583,6 +634,12 @@ def add_cli(subparsers) -> None:
         "--keep-epochs",
         action="store_true",
         help="also keep each epoch's checkpoint as epoch_<n>.pt beside last.pt and best.pt",
+    )
+    p.add_argument(
+        "--balance-tasks",
+        action="store_true",
+        help="with --data files of several tasks, give each task an even share of every "
+        "epoch's samples (default: in proportion to their samples)",
     )
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=_cmd_train)
