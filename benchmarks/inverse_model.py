@@ -59,11 +59,12 @@ def per_demo_rmse(dataset, predict) -> tuple[np.ndarray, float]:
 
 
 def row(name: str, rmse: np.ndarray, grip: float, extra=None) -> dict:
-    """A table row: mean and standard error over demos, in degrees and radians."""
+    """A table row: mean and standard error over demos, in degrees and radians, and each demo's."""
     stderr = rmse.std(ddof=1) / np.sqrt(len(rmse)) if len(rmse) > 1 else 0.0
     return {"method": name, "rmse_rad": float(rmse.mean()), "stderr_rad": float(stderr),
             "rmse_deg": float(np.rad2deg(rmse.mean())), "stderr_deg": float(np.rad2deg(stderr)),
-            "gripper_mae": grip, "demos": len(rmse), **(extra or {})}  # fmt: skip
+            "gripper_mae": grip, "demos": len(rmse),
+            "per_demo_rad": [float(x) for x in rmse], **(extra or {})}  # fmt: skip
 
 
 def floor_rows(data, split: str = "test", k: int = 1) -> list[dict]:

@@ -286,6 +286,7 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
                 progress=False,
                 log=log,
                 keep_epochs=last,
+                balance_tasks=stage.balance_tasks,
             )
             summary = train(model_class, config, options)
             seconds = sum(row.get("seconds", 0.0) for row in summary["history"])
@@ -667,11 +668,6 @@ def run_pipeline(
         log: where progress lines go.
 
     """
-    import mujoco
-    import torch
-
-    import baxter_imitate
-    from baxter_imitate.doctor import versions
     from baxter_imitate.evaluation import report
 
     started = time.perf_counter()
@@ -749,14 +745,7 @@ def run_pipeline(
         timed("tables", tick)
 
         summary = {
-            "profile": dataclasses.asdict(profile),
-            "command": " ".join(sys.argv),
-            "versions": {
-                "baxter_imitate": baxter_imitate.__version__,
-                "mujoco": mujoco.__version__,
-                "torch": torch.__version__,
-            },
-            "all_versions": versions(),
+            **run_header(profile),
             "budget": {
                 "train_wall_s_per_method_task_seed": rc.BUDGET_S,
                 "threads": rc.THREADS,
@@ -883,6 +872,26 @@ def run_pipeline(
                 )
     timed("test", tick)
     return write_outputs(partial=None)
+
+
+def run_header(profile: Profile) -> dict:
+    """What every summary starts with: the profile, the command and the versions."""
+    import mujoco
+    import torch
+
+    import baxter_imitate
+    from baxter_imitate.doctor import versions
+
+    return {
+        "profile": dataclasses.asdict(profile),
+        "command": " ".join(sys.argv),
+        "versions": {
+            "baxter_imitate": baxter_imitate.__version__,
+            "mujoco": mujoco.__version__,
+            "torch": torch.__version__,
+        },
+        "all_versions": versions(),
+    }
 
 
 def _kind(path: str) -> str:

@@ -36,6 +36,9 @@ from __future__ import annotations
 
 import dataclasses
 
+from baxter_imitate.evaluation.protocol import split_tasks
+from baxter_imitate.tasks.registry import TASKS
+
 # seconds of wall time one (method, task, seed) may train on the 2-core machine at 1 thread
 # with a second training beside it: the hierarchy's pour recipe is the longest (its inverse
 # model's epoch took 849 s so, 2026-12-20, Pour-v1 floor 214 steps/s in the same run)
@@ -89,7 +92,9 @@ class Stage:
         steps_per_epoch: cap on an epoch's steps (``None``: the whole train split).
         reads: ``(field, stage)`` pairs: the field is set to that earlier stage's
             ``best.pt`` (the goal generator trained to be read by the recipe's inverse model).
-        data: names of the :data:`DATA` files it trains on (``None``: all the task's).
+        data: names of the data files it trains on (``None``: all the task's :data:`DATA`).
+        balance_tasks: give each task of its files an even share of every epoch (the
+            trainer's ``balance_tasks``: the multi-task recipes of task transfer).
 
     """
 
@@ -100,6 +105,7 @@ class Stage:
     steps_per_epoch: int | None = None
     reads: tuple[tuple[str, str], ...] = ()
     data: tuple[str, ...] | None = None
+    balance_tasks: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -134,9 +140,10 @@ class Recipe:
         return f"{self.method}-{self.task}"
 
     def files(self) -> tuple[DataFile, ...]:
-        """The data files its stages read, in :data:`DATA`'s order."""
-        wanted = {n for s in self.stages for n in (s.data or [f.name for f in DATA[self.task]])}
-        return tuple(f for f in DATA[self.task] if f.name in wanted)
+        """The data files its stages read, in :data:`DATA_FILES`' order."""
+        default = [f.name for f in DATA.get(self.task, ())]
+        wanted = {n for s in self.stages for n in (s.data or default)}
+        return tuple(f for f in DATA_FILES.values() if f.name in wanted)
 
 
 DATA: dict[str, tuple[DataFile, ...]] = {
@@ -155,6 +162,20 @@ DATA: dict[str, tuple[DataFile, ...]] = {
         DataFile("pick64_noise6", "pick", 1, (230, 29, 0), action_noise=6.0),
     ),
 }
+
+
+def task_file(task: str) -> DataFile:
+    """A task's clean file: its recipe's first (``pour64`` ...), else one of the same kind.
+
+    The same sizes (230/29/30 demos) and seed (0) as pouring's, named ``<task>64``.
+    """
+    return DATA[task][0] if task in DATA else DataFile(f"{task}64", task, 0, (230, 29, 30))
+
+
+# every file a recipe or task transfer reads, by name: the recipes' files, then each other
+# task's clean file
+DATA_FILES: dict[str, DataFile] = {f.name: f for files in DATA.values() for f in files}
+DATA_FILES.update({task_file(t).name: task_file(t) for t in TASKS if t not in DATA})
 
 # the inverse model both tasks' hierarchies read: the current joints in, a 10-step target
 # (1.6 deg test RMSE against 6.2 deg with the paper's k = 1 and no state)
@@ -222,6 +243,39 @@ for _task in PAPER_TASKS:
         _baseline("daml", "daml", "daml", _task),
     ):
         RECIPES[(_recipe.method, _task)] = _recipe
+
+
+# ---------------------------------------------------------------------------- task transfer
+# The paper's Table 3: a model trained on the protocol's train tasks (protocol.TASK_SPLIT),
+# scored offline (joint RMSE) on their test demos and on the held-out tasks' it never saw.
+# Every method trains on the same files, the train tasks' clean files, each task an even
+# share of every epoch, and is given the optimisation steps of its pour recipe: an epoch of
+# the inverse model and end-to-end is the 2 pour files' 460 train demos x 190 samples (the
+# 10-step target) in batches of 64, of DAML their 460 demos in meta-batches of 8.
+TRANSFER = "transfer"  # the multi-task recipes' task name in manifests and summaries
+TRANSFER_STEPS = {"inverse-model": 1365, "end-to-end": 1365, "daml": 57}
+_TRAIN_TASK_FILES = tuple(task_file(t).name for t in split_tasks("train"))
+_TRANSFER_FIELDS = {"inverse-model": _INVERSE, "end-to-end": _INVERSE, "daml": ()}
+_TRANSFER_EPOCHS = {"inverse-model": 2, "end-to-end": 2, "daml": None}  # the pour recipes'
+TRANSFER_RECIPES = {
+    method: Recipe(
+        method,
+        None,  # scored offline: its best.pt (the lowest val loss over the train tasks)
+        TRANSFER,
+        (
+            Stage(
+                method,
+                method,
+                _TRANSFER_FIELDS[method],
+                epochs=_TRANSFER_EPOCHS[method],
+                steps_per_epoch=TRANSFER_STEPS[method],
+                data=_TRAIN_TASK_FILES,
+                balance_tasks=True,
+            ),
+        ),
+    )
+    for method in ("inverse-model", "end-to-end", "daml")
+}
 
 
 def recipe(method: str, task: str) -> Recipe:

@@ -1,0 +1,85 @@
+"""Task transfer (the paper's Table 3): the multi-task recipes, the table's arithmetic, --quick."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from benchmark_scripts import load_benchmark
+
+from baxter_imitate.evaluation.protocol import split_tasks
+from baxter_imitate.learning import recipes as rc
+from baxter_imitate.learning.checkpoint import load_checkpoint
+from baxter_imitate.tasks.registry import TASKS
+
+pytestmark = pytest.mark.usefixtures("torch_one_thread_seeded")
+
+
+@pytest.fixture(scope="module")
+def transfer():
+    return load_benchmark("task_transfer")
+
+
+def test_every_method_trains_on_the_same_files_the_train_tasks_evenly():
+    files = {r.method: r.files() for r in rc.TRANSFER_RECIPES.values()}
+    assert set(files) == {"inverse-model", "end-to-end", "daml"}
+    train = [f.task for f in files["inverse-model"]]
+    assert train == list(split_tasks("train")) and len({*map(tuple, files.values())}) == 1
+    for r in rc.TRANSFER_RECIPES.values():
+        (stage,) = r.stages
+        assert stage.balance_tasks and stage.steps_per_epoch == rc.TRANSFER_STEPS[r.method]
+        assert r.policy is None  # scored offline: no closed-loop selection
+    # every task has a clean file of pouring's size and seed; the recipes' own are reused
+    assert {rc.task_file(t).task for t in TASKS} == set(TASKS)
+    assert rc.task_file("pour") is rc.DATA["pour"][0]
+    assert rc.task_file("stack") == rc.DataFile("stack64", "stack", 0, (230, 29, 30))
+
+
+def test_the_table_pools_demos_per_group_and_averages_seeds(transfer):
+    def rows(values):  # one task's Table 2 row: per-demo RMSE in radians
+        return {"per_demo_rad": list(np.deg2rad(values)), "rmse_rad": np.deg2rad(np.mean(values))}
+
+    by_seed = {
+        0: {"a": rows([1.0, 3.0]), "b": rows([2.0]), "c": rows([4.0])},
+        1: {"a": rows([2.0, 2.0]), "b": rows([5.0]), "c": rows([8.0])},
+    }
+    floors = {10: {"a": rows([9.0]), "b": rows([9.0]), "c": rows([9.0])}}
+    (model, floor) = transfer.table3_rows({"inverse-model": by_seed}, floors, ("a", "b"), ("c",))
+    seed0, seed1 = model["per_seed"]
+    assert seed0["seen"]["rmse_deg"] == pytest.approx(2.0) and seed0["seen"]["demos"] == 3
+    assert seed0["seen"]["stderr_deg"] == pytest.approx(np.std([1, 3, 2], ddof=1) / np.sqrt(3))
+    assert seed1["unseen"]["rmse_deg"] == pytest.approx(8.0)
+    assert model["seen_deg"] == pytest.approx(2.5) and model["unseen_deg"] == pytest.approx(6.0)
+    assert model["unseen_over_seen"] == pytest.approx(6.0 / 2.5)
+    assert model["per_task_deg"]["a"] == pytest.approx(2.0) and model["paper"] == (18.05, 16.9)
+    assert floor["label"] == "repeat the current joints (floor, k=10)" and floor["seeds"] == [None]
+    markdown = transfer.table3_markdown([model, floor])
+    assert "| inverse model (ours) | 2.50 | 6.00 | 2.40 | 0: 2.00" in markdown
+    assert "c (held out)" in transfer.per_task_markdown([model], ("a", "b"), ("c",))
+
+
+def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(transfer, tmp_path):
+    out = tmp_path / "transfer"
+    assert transfer.main(["--quick", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    train, held_out = split_tasks("train"), split_tasks("held_out")
+    assert summary["task_split"] == {"train": list(train), "held_out": list(held_out)}
+    assert {f["task"] for f in summary["data"].values()} == set(TASKS)
+    assert {(t["recipe"], t["seed"]) for t in summary["trainings"]} == {
+        (f"{m}-transfer", s) for m in transfer.METHODS for s in (0, 1)
+    }
+    for training in summary["trainings"]:
+        (stage,) = training["stages"].values()
+        ckpt = load_checkpoint(stage["best"])
+        # the checkpoint records the tasks it saw, and that each had an even share
+        assert ckpt.dataset["task"] == "+".join(train)
+        assert ckpt.dataset["task_sampling"] == "even"
+    rows = {r["method"]: r for r in summary["rows"]}
+    assert set(rows) >= set(transfer.METHODS) and any(m.startswith("floor-k") for m in rows)
+    for method in transfer.METHODS:
+        assert rows[method]["seeds"] == [0, 1]
+        for seed in rows[method]["per_seed"]:  # one test demo a file at toy size
+            assert (seed["seen"]["demos"], seed["unseen"]["demos"]) == (len(train), len(held_out))
+        assert np.isfinite([rows[method]["seen_deg"], rows[method]["unseen_deg"]]).all()
+    assert "push_two_hands (held out)" in (out / "table3.md").read_text()
