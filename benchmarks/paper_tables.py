@@ -19,7 +19,9 @@ real-robot figures (MIME, as printed):
    expert, hold-still and nearest-neighbour rows run in the same run.
 5. **Tables and report**: Table 4 per method (each seed's rate, the mean, the pooled Wilson
    95% interval, and rliable's interquartile mean with a stratified-bootstrap 95%
-   interval), Table 2 (joint RMSE) and Table 1 (imagined goals) of each seed's model;
+   interval), Table 2 (joint RMSE) and Table 1 (imagined goals) of each seed's model, and
+   with ``--transfer`` Table 3 (task transfer: ``benchmarks/task_transfer.py``'s models,
+   trained on the protocol's train tasks, in ``<out>/transfer``);
    ``<out>/report.html`` (plots with the per-seed points) and ``<out>/summary.json``, whose
    ``runs`` list holds one record per evaluation (method, task trained on, task scored,
    seed, split, object set, person set, action help, episodes, each flag's rate,
@@ -90,6 +92,7 @@ TASKS = tuple(rc.DATA)  # every task with data files (a new task: the hierarchy'
 TABLE_TITLES = {
     1: "Table 1: imagined goals on the pour test split (novel objects)",
     2: "Table 2: joint RMSE on the test split (novel objects)",
+    3: "Table 3: task transfer, joint RMSE on the train tasks and the held-out tasks",
     4: "Table 4: closed loop on the novel objects' test episodes (protocol v0)",
 }
 LEARNED = ("hierarchy", "end-to-end", "daml")  # the methods with a recipe
@@ -655,6 +658,7 @@ def run_pipeline(
     data_dir: Path,
     workers: int | None = None,
     log=print,
+    transfer: bool = False,
 ) -> dict:
     """Data, training, val selection, test evaluation, tables and report; the summary.
 
@@ -666,6 +670,8 @@ def run_pipeline(
         data_dir: where the data files are found or generated.
         workers: processes for generation and evaluation (``None``: the profile's).
         log: where progress lines go.
+        transfer: also run Table 3 (``benchmarks/task_transfer.py``'s multi-task models,
+            in ``<out>/transfer``, with the same profile and data folder).
 
     """
     from baxter_imitate.evaluation import report
@@ -700,6 +706,7 @@ def run_pipeline(
     stage_wall["data"] = time.perf_counter() - tick
 
     runs, evals, trained, selected = [], [], {}, {}
+    table3 = None  # task transfer's table, when run
 
     def data_sha(task: str, recipe=None) -> list[str]:
         chosen = recipe.files() if recipe else rc.DATA[task][:1]
@@ -730,6 +737,8 @@ def run_pipeline(
         pour_test = files[rc.DATA["pour"][0].name]["path"] if "pour" in tasks and files else None
         rows = table4_rows(runs)
         tables = build_tables(models, rows, pour_test, profile)
+        if table3 is not None:
+            tables[3] = table3
         figure = report.plot_seed_rates(
             [
                 {
@@ -871,6 +880,16 @@ def run_pipeline(
                     wall,
                 )
     timed("test", tick)
+    if transfer:  # Table 3, in its own folder: its summary stays readable alone
+        import task_transfer
+
+        tick = time.perf_counter()
+        moved = task_transfer.run(
+            profile, out / "transfer", task_transfer.METHODS, data_dir, workers, say
+        )
+        table3 = {"rows": moved["rows"], "markdown": moved["markdown"], "title": TABLE_TITLES[3],
+                  "notes": [f"summary: {out / 'transfer' / 'summary.json'}"]}  # fmt: skip
+        timed("transfer", tick)
     return write_outputs(partial=None)
 
 
@@ -1065,6 +1084,11 @@ def main(argv=None) -> int:
         "--workers", type=int, default=None, help="generation/eval processes (2; quick: 1)"
     )
     parser.add_argument("--jobs", type=int, default=None, help="trainings side by side (2)")
+    parser.add_argument(
+        "--transfer",
+        action="store_true",
+        help="also run Table 3, task transfer (benchmarks/task_transfer.py) into OUT/transfer",
+    )
     parser.add_argument("--json", type=Path, help="also write the summary here")
     parser.add_argument(
         "--export-shipped",
@@ -1096,7 +1120,13 @@ def main(argv=None) -> int:
     out = args.out or Path("results/quick" if args.quick else "results/comparison")
     data_dir = args.data_dir or out / "data"
     summary = run_pipeline(
-        profile, out, select_methods(args.methods), args.tasks, data_dir, workers=args.workers
+        profile,
+        out,
+        select_methods(args.methods),
+        args.tasks,
+        data_dir,
+        workers=args.workers,
+        transfer=args.transfer,
     )
     print_summary(summary)
     print(f"\nwrote {out / 'report.html'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")

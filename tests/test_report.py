@@ -11,6 +11,8 @@ import csv
 import dataclasses
 import json
 import math
+import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -271,6 +273,29 @@ def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path)
     row = next(r for r in summary["tables"]["4"]["rows"] if r["method"] == "hierarchy")
     assert row["task"] == "pick" and row["first_flag"] == "grasped"
     assert "| pick | hierarchy" in summary["tables"]["4"]["markdown"]
+
+
+def test_transfer_adds_table_3_from_task_transfers_own_run(tmp_path, monkeypatch):
+    """``paper_tables.py --transfer`` runs task_transfer in OUT/transfer; its table is Table 3."""
+    pt = paper_tables()
+    asked = {}
+
+    def fake_run(profile, out, methods, data_dir, workers, log):
+        asked.update(out=out, methods=methods, data_dir=data_dir, profile=profile.name)
+        return {"rows": [{"method": "inverse-model"}], "markdown": "| inverse model |"}
+
+    fake = types.SimpleNamespace(run=fake_run, METHODS=("inverse-model",))
+    monkeypatch.setitem(sys.modules, "task_transfer", fake)
+    profile = dataclasses.replace(pt.QUICK, name="test", seeds=(0,))
+    out = tmp_path / "out"
+    summary = pt.run_pipeline(profile, out, ["hold_still"], ["pour"], tmp_path / "data",
+                              log=None, transfer=True)  # fmt: skip
+    assert asked == {"out": out / "transfer", "methods": ("inverse-model",),
+                     "data_dir": tmp_path / "data", "profile": "test"}  # fmt: skip
+    table3 = summary["tables"]["3"]
+    assert table3["markdown"] == "| inverse model |" and table3["title"].startswith("Table 3")
+    assert "transfer" in summary["stage_wall_s"]
+    assert "Table 3: task transfer" in (out / "report.html").read_text()
 
 
 def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
