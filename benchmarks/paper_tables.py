@@ -14,8 +14,8 @@ real-robot figures (MIME, as printed):
    episodes (novel objects, the recipe's ``select_help``); the best is that seed's model.
 4. **Test**: each seed's model on the 100 ``test`` episodes of the novel objects, with each
    action help of its recipe (:mod:`baxter_imitate.evaluation.action_help`), on its own
-   task and, trained on pour, on placing (the paper's protocol); the hierarchy and the
-   baseline best on val also with the novel demonstrator (``person_set="novel"``). The
+   task and, trained on pour, on placing (the paper's protocol); and on its own task with
+   the novel demonstrator (``person_set="novel"``, the help it was chosen with). The
    expert, hold-still and nearest-neighbour rows run in the same run.
 5. **Tables and report**: Table 4 per method (each seed's rate, the mean, the pooled Wilson
    95% interval, and rliable's interquartile mean with a stratified-bootstrap 95%
@@ -29,8 +29,18 @@ real-robot figures (MIME, as printed):
 
 Steps 2-4 run one training seed at a time (every recipe's seed 0, then seed 1, ...), and
 after each seed the summary and report are written with ``"partial"`` saying how far the
-run got. Every step keeps what it finished (trainings resume, evaluations keep their
-episodes), and worker processes end with the run
+run got. Each finished **unit** (a recipe's seed: trained, selected on val, scored on test
+with and without the novel demonstrator, its Table 1 and 2 rows) is written to
+``<out>/units/<recipe>-seed<k>.json``; a later run restores a unit from its record rather
+than redoing it, on this machine or on a fresh one, so a run longer than a session goes on
+where the last session stopped once its units are kept (``results/comparison/units/`` is
+committed for that: each session finishes what units it can and commits their records). A
+record made with another recipe or profile is redone; a damaged one is refused, naming it.
+A restored unit's checkpoints stay on the machine that trained it: ``--export-shipped``
+ships a hierarchy only from a run whose files are here.
+
+Every step keeps what it finished (trainings resume, evaluations keep their episodes), and
+worker processes end with the run
 (:func:`baxter_imitate.parallel.exit_with_parent`), so the same command continues where a
 ``kill -9`` stopped it. ``--quick`` runs the same pipeline at toy size (4 demos a file at
 32 px, one epoch of two steps at tiny widths, two seeds, one episode a group) into
@@ -362,6 +372,75 @@ def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict
     return done
 
 
+# ---------------------------------------------------------------------------- units
+UNITS = "units"  # <out>/units/<recipe>-seed<k>.json: one finished (recipe, seed)
+# profile fields that do not change a unit's result (how many seeds, processes, videos)
+_UNIT_NEUTRAL = ("name", "seeds", "jobs", "workers", "videos")
+
+
+def _plain(value):
+    """``value`` as JSON reads it back (tuples become lists): what a record compares."""
+    return json.loads(json.dumps(value, default=str))
+
+
+def _unit_key(recipe: rc.Recipe, profile: Profile) -> dict:
+    profile_fields = {
+        k: v for k, v in dataclasses.asdict(profile).items() if k not in _UNIT_NEUTRAL
+    }
+    return _plain({"recipe": dataclasses.asdict(recipe), "profile": profile_fields})
+
+
+def unit_path(out: Path, recipe: rc.Recipe, seed: int) -> Path:
+    """Where a finished (recipe, seed) is recorded: ``<out>/units/<recipe>-seed<k>.json``."""
+    return out / UNITS / f"{recipe.name}-seed{seed}.json"
+
+
+def save_unit(out: Path, recipe: rc.Recipe, seed: int, profile: Profile, record: dict) -> Path:
+    """Write one finished unit's record atomically (its recipe and profile beside it)."""
+    path = unit_path(out, recipe, seed)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    body = {"seed": seed, **_unit_key(recipe, profile), **_plain(record)}
+    tmp.write_text(json.dumps(body, indent=1))
+    tmp.replace(path)
+    return path
+
+
+def load_units(out: Path, units, profile: Profile, log) -> dict:
+    """The finished ``units`` (``(recipe, seed)`` pairs) recorded in ``<out>/units/``.
+
+    Keyed by (recipe name, seed). A record of another recipe or profile (the recipe changed
+    since) is left to be redone.
+
+    Raises:
+        SystemExit: for a damaged record (it names the file and what to do).
+
+    """
+    restored = {}
+    for recipe, seed in units:
+        path = unit_path(out, recipe, seed)
+        if not path.exists():
+            continue
+        try:
+            record = json.loads(path.read_text())
+            stored = {k: record[k] for k in ("recipe", "profile")}
+            for key in ("training", "selection", "runs", "tables"):
+                record[key]  # noqa: B018
+        except (ValueError, KeyError, TypeError) as err:
+            raise SystemExit(
+                f"{path} is damaged ({type(err).__name__}: {err}): delete it to redo "
+                f"{recipe.name} seed {seed}, or restore it from git"
+            ) from err
+        if stored != _unit_key(recipe, profile):
+            log(f"{path} was made with another recipe or profile: {recipe.name} seed {seed} "
+                "is redone")  # fmt: skip
+            continue
+        restored[(recipe.name, seed)] = record
+    if restored:
+        log(f"restored {len(restored)} finished unit(s) from {out / UNITS}")
+    return restored
+
+
 def policy_checkpoints(recipe: rc.Recipe, trained: dict, candidate: str) -> list[str]:
     """The policy's checkpoints: each earlier stage's best and ``candidate`` for the last."""
     return [trained["stages"][s.name]["best"] for s in recipe.stages[:-1]] + [candidate]
@@ -595,45 +674,59 @@ def table4_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def build_tables(models: list[dict], evals_rows: list[dict], pour_test, profile: Profile) -> dict:
+def model_table_rows(model: dict, pour_test, profile: Profile) -> dict:
+    """Tables 1 and 2's rows of one selected model trained on pour, with their floors.
+
+    ``model`` is ``{"method", "task", "seed", "checkpoints"}``; its goal generators are
+    scored for Table 1, its low levels for Table 2, on the pour file's test split, each
+    table's floors beside them (named by horizon). A checkpoint a table cannot score gets a
+    note instead. A unit's record keeps these, so a restored unit needs no checkpoint.
+    """
+    out = {"rows": {"1": [], "2": []}, "floors": {"1": [], "2": []}, "notes": {"1": [], "2": []}}
+    if model["task"] != "pour" or not pour_test:
+        return out
+    what = f"{model['method']} seed {model['seed']}"
+    out["floors"]["1"] = goal_generator.table1_rows(pour_test, [], "test", profile.max_samples)
+    horizons = set()
+    for ckpt in model["checkpoints"]:
+        kind = _kind(ckpt)
+        if kind in ("goal_generator", "cycle_gan"):
+            _try_row(out["rows"]["1"], out["notes"]["1"], what,
+                     lambda c=ckpt: goal_generator.checkpoint_row(
+                         pour_test, "test", c, profile.max_samples))  # fmt: skip
+        elif kind in ("inverse_model", "end_to_end", "daml"):
+            paper = inverse_model.PAPER.get(PAPER_KEYS[model["method"]][0])
+            before = len(out["rows"]["2"])
+            _try_row(out["rows"]["2"], out["notes"]["2"], what,
+                     lambda c=ckpt, p=paper: inverse_model.checkpoint_row(
+                         pour_test, "test", c, p))  # fmt: skip
+            if len(out["rows"]["2"]) > before:
+                horizons.add(inverse_model._horizon(ckpt))
+    for k in sorted(horizons):
+        for r in inverse_model.floor_rows(pour_test, "test", k):
+            out["floors"]["2"].append({**r, "method": r["method"].replace(
+                "(floor)", f"(floor, k={k})")})  # fmt: skip
+    return out
+
+
+def build_tables(model_rows: list[dict], evals_rows: list[dict]) -> dict:
     """Tables 1, 2 and 4: rows, Markdown, notes.
 
-    ``models`` are the selected models (``{"method", "task", "seed", "checkpoints"}``);
-    Tables 1 and 2 score those trained on pour on the pour file's test split. A model a
-    table cannot score gets a note saying so instead of a row.
+    ``model_rows`` are :func:`model_table_rows` of every selected model (restored units'
+    from their records): Tables 1 and 2 are their floors (once each) and rows.
     """
     tables, notes = {}, {1: [], 2: [], 4: []}
-    pour_models = [m for m in models if m["task"] == "pour"]
-    if pour_test and pour_models:
-        rows = goal_generator.table1_rows(pour_test, [], "test", profile.max_samples)
-        for m in pour_models:
-            for ckpt in m["checkpoints"]:
-                if _kind(ckpt) in ("goal_generator", "cycle_gan"):
-                    _try_row(
-                        rows,
-                        notes[1],
-                        f"{m['method']} seed {m['seed']}",
-                        lambda c=ckpt: goal_generator.checkpoint_row(
-                            pour_test, "test", c, profile.max_samples
-                        ),
-                    )
-        tables[1] = {"rows": rows, "markdown": goal_generator.table1_markdown(rows)}
-        rows = []
-        for m in pour_models:
-            for ckpt in m["checkpoints"]:
-                if _kind(ckpt) in ("inverse_model", "end_to_end", "daml"):
-                    paper = inverse_model.PAPER.get(PAPER_KEYS[m["method"]][0])
-                    _try_row(
-                        rows,
-                        notes[2],
-                        f"{m['method']} seed {m['seed']}",
-                        lambda c=ckpt, p=paper: inverse_model.checkpoint_row(
-                            pour_test, "test", c, p
-                        ),
-                    )
-        scored = [r["checkpoint"] for r in rows]
-        rows = inverse_model.horizon_floor_rows(pour_test, "test", scored) + rows
-        tables[2] = {"rows": rows, "markdown": inverse_model.table2_markdown(rows)}
+    for number, markdown in ((1, goal_generator.table1_markdown),
+                             (2, inverse_model.table2_markdown)):  # fmt: skip
+        key, floors, rows = str(number), {}, []
+        for m in model_rows:
+            for r in m["floors"][key]:
+                floors.setdefault(r["method"], r)
+            rows += m["rows"][key]
+            notes[number] += m["notes"][key]
+        if floors:
+            rows = list(floors.values()) + rows
+            tables[number] = {"rows": rows, "markdown": markdown(rows)}
     if evals_rows:
         tables[4] = {"rows": evals_rows, "markdown": table4_markdown(evals_rows)}
     for number, table in tables.items():
@@ -691,13 +784,17 @@ def run_pipeline(
             say(f"{m} has no recipe on {t}: its rows are left out")
     learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
 
-    # 1. data: every file a recipe reads (and the clean file nearest-neighbour replays)
+    units = [(r, s) for s in profile.seeds for r in learned if s in (r.seeds or profile.seeds)]
+    restored = load_units(out, units, profile, say)
+    fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
+
+    # 1. data: every file an unfinished unit reads (and the file nearest-neighbour replays)
     tick = time.perf_counter()
     wanted = [
         f
         for t in tasks
         for f in rc.DATA[t]
-        if any(f in r.files() for r in learned) or "nearest" in methods and f is rc.DATA[t][0]
+        if any(f in r.files() for r, _ in fresh) or "nearest" in methods and f is rc.DATA[t][0]
     ]
     files = {
         f.name: ensure_data(f, data_path(data_dir, f, profile), profile, workers, say)
@@ -705,8 +802,9 @@ def run_pipeline(
     }
     stage_wall["data"] = time.perf_counter() - tick
 
-    runs, evals, trained, selected = [], [], {}, {}
+    runs, evals, trained, selected, unit_rows = [], [], {}, {}, {}
     table3 = None  # task transfer's table, when run
+    pour_test = files[rc.DATA["pour"][0].name]["path"] if rc.DATA["pour"][0].name in files else None
 
     def data_sha(task: str, recipe=None) -> list[str]:
         chosen = recipe.files() if recipe else rc.DATA[task][:1]
@@ -716,6 +814,7 @@ def run_pipeline(
         result = evaluation(out, label, settings, workers, say, videos)
         runs.append(run_record(method, trained_on, seed, settings, result, data, wall))
         evals.append(report.EvalEntry(f"{method} ({label})", settings.task, Path(result["out"])))
+        return runs[-1]
 
     def timed(stage: str, since: float) -> None:
         stage_wall[stage] = stage_wall.get(stage, 0.0) + time.perf_counter() - since
@@ -723,20 +822,9 @@ def run_pipeline(
     # 5. tables, plots and report (after every round: a partial summary says so)
     def write_outputs(partial: str | None) -> dict:
         tick = time.perf_counter()
-        models = [
-            {
-                "method": r.method,
-                "task": r.task,
-                "seed": s,
-                "checkpoints": selected[(r.name, s)]["checkpoints"],
-            }
-            for r in learned
-            for s in profile.seeds
-            if (r.name, s) in selected
-        ]
-        pour_test = files[rc.DATA["pour"][0].name]["path"] if "pour" in tasks and files else None
         rows = table4_rows(runs)
-        tables = build_tables(models, rows, pour_test, profile)
+        tables = build_tables([unit_rows[(r.name, s)] for r, s in units if (r.name, s) in
+                               unit_rows], rows)  # fmt: skip
         if table3 is not None:
             tables[3] = table3
         figure = report.plot_seed_rates(
@@ -767,10 +855,10 @@ def run_pipeline(
             "recipes": {r.name: dataclasses.asdict(r) for r in learned},
             "trainings": [
                 {**trained[(r.name, s)], "selection": selected[(r.name, s)]}
-                for r in learned
-                for s in profile.seeds
+                for r, s in units
                 if (r.name, s) in selected
             ],
+            "restored_units": sorted(f"{name}-seed{s}" for name, s in restored),
             "runs": runs,
             "tables": {str(k): v for k, v in sorted(tables.items())},
             "stage_wall_s": dict(stage_wall),
@@ -785,10 +873,9 @@ def run_pipeline(
             title=f"baxter-imitate: the paper's comparison ({profile.name} run)",
             tables=[(t["title"], t["markdown"], t["notes"]) for _, t in sorted(tables.items())],
             evals=evals,
-            runs=[
+            runs=[  # a restored unit's run folders are on the machine that trained it
                 report.RunEntry(f"{r.name} seed {s}: {st}", Path(v["out"]))
-                for r in learned
-                for s in profile.seeds
+                for r, s in fresh
                 if (r.name, s) in trained
                 for st, v in trained[(r.name, s)]["stages"].items()
             ],
@@ -806,26 +893,50 @@ def run_pipeline(
     # 2-4, one round per training seed, so that a long run has every method's first seed
     # (and a summary of it) long before its last: train, select on val, report on test
     for round_number, seed in enumerate(profile.seeds):
+        this_round = [r for r, s in units if s == seed]
+        for r in (r for r in this_round if (r.name, seed) in restored):
+            record, key = restored[(r.name, seed)], (r.name, seed)
+            trained[key], selected[key] = record["training"], record["selection"]
+            runs.extend(record["runs"])
+            unit_rows[key] = record["tables"]
+        todo = [r for r in this_round if (r.name, seed) not in restored]
         tick = time.perf_counter()
-        this_round = [r for r in learned if seed in (r.seeds or profile.seeds)]
-        trained.update(train_all([(r, seed) for r in this_round], files, out, profile, say))
+        trained.update(train_all([(r, seed) for r in todo], files, out, profile, say))
         timed("train", tick)
         tick = time.perf_counter()
-        for r in this_round:
+        for r in todo:
             choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
             selected[(r.name, seed)] = choice
             (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
         timed("select", tick)
         tick = time.perf_counter()
-        for r in (r for r in this_round if r.policy is not None):
+        for r in todo:
+            key = (r.name, seed)
+            chosen, wall = selected[key], trained[key]["train_wall_s"]
+            mine = []  # the unit's test records
             scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
-            chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
             for scored, help_name in ((t, h) for t in scored_on for h in r.report_help):
+                if r.policy is None:
+                    break
                 settings = settings_for(r.policy, scored, chosen["checkpoints"], profile, "test",
                                         help_name, options=r.policy_options)  # fmt: skip
                 label = f"{r.name}-seed{seed}-help-{help_name}"
-                test_row(r.method, r.task, seed, settings, label, data_sha(r.task, r), wall,
-                         videos=profile.videos if round_number == 0 else 0)  # fmt: skip
+                videos = profile.videos if round_number == 0 else 0
+                mine.append(test_row(r.method, r.task, seed, settings, label,
+                                     data_sha(r.task, r), wall, videos))  # fmt: skip
+            if r.policy is not None:  # the novel demonstrator, own task, the help it chose with
+                settings = settings_for(r.policy, r.task, chosen["checkpoints"], profile, "test",
+                                        r.select_help, "novel", r.policy_options)  # fmt: skip
+                mine.append(test_row(r.method, r.task, seed, settings,
+                                     f"{r.name}-seed{seed}-novel-person", data_sha(r.task, r),
+                                     wall))  # fmt: skip
+            model = {"method": r.method, "task": r.task, "seed": seed,
+                     "checkpoints": chosen["checkpoints"]}  # fmt: skip
+            unit_rows[key] = model_table_rows(model, pour_test, profile)
+            path = save_unit(out, r, seed, profile, {
+                "training": trained[key], "selection": chosen, "runs": mine,
+                "tables": unit_rows[key], "versions": run_header(profile)["versions"]})  # fmt: skip
+            say(f"finished {r.name} seed {seed}: {path}")
         if round_number == 0:  # the rows beside them: the expert, the floor, nearest neighbour
             for task in tasks:
                 for method in (m for m in UNTRAINED if m in methods):
@@ -841,45 +952,6 @@ def run_pipeline(
         if round_number < len(profile.seeds) - 1:  # where a multi-session run stands
             write_outputs(partial=f"{round_number + 1} of {len(profile.seeds)} seeds done")
 
-    tick = time.perf_counter()
-    # the novel demonstrator: the hierarchy and the baseline best on val, own task, the help
-    # they were chosen with
-    for task in tasks:
-        val_rate = {
-            m: [selected[(rc.recipe(m, task).name, s)]["candidates"] for s in profile.seeds]
-            for m in methods
-            if m in LEARNED and (m, task) in rc.RECIPES
-        }
-        baselines = [m for m in val_rate if m != "hierarchy"]
-        best = max(
-            baselines,
-            key=lambda m: sum(max(c["val_success"] for c in cands) for cands in val_rate[m]),
-            default=None,
-        )
-        for method in [m for m in ("hierarchy", best) if m in val_rate]:
-            r = rc.recipe(method, task)
-            for seed in profile.seeds:
-                chosen, wall = selected[(r.name, seed)], trained[(r.name, seed)]["train_wall_s"]
-                settings = settings_for(
-                    r.policy,
-                    task,
-                    chosen["checkpoints"],
-                    profile,
-                    "test",
-                    r.select_help,
-                    "novel",
-                    r.policy_options,
-                )
-                test_row(
-                    method,
-                    task,
-                    seed,
-                    settings,
-                    f"{r.name}-seed{seed}-novel-person",
-                    data_sha(task, r),
-                    wall,
-                )
-    timed("test", tick)
     if transfer:  # Table 3, in its own folder: its summary stays readable alone
         import task_transfer
 
@@ -960,6 +1032,13 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             return (chosen["val_success"], chosen["val_reached"], -t["seed"])
 
         best = max(trainings, key=val_key)
+        missing = [c for c in best["selection"]["checkpoints"] if not Path(c).exists()]
+        if missing:  # a unit restored from its record: its files stayed where it trained
+            log(
+                f"not shipping hierarchy-{task}-cpu: seed {best['seed']}'s checkpoints are not "
+                f"here ({missing[0]}); rerun that unit here (delete its record in units/)"
+            )
+            continue
         flag = FLAGS[task][1]
         own = [
             r

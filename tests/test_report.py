@@ -11,6 +11,7 @@ import csv
 import dataclasses
 import json
 import math
+import shutil
 import sys
 import types
 from pathlib import Path
@@ -220,11 +221,11 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
             assert "/evals/val/" in c["out"]
             info = json.loads((Path(c["out"]) / "eval_info.json").read_text())
             assert info["split"] == "val"
-    # the novel demonstrator: the hierarchy and one baseline (the best on val) per task
+    # the novel demonstrator: every learned method, each seed, on its own task
     for task in pt.PAPER_TASKS:
-        novel = {r["method"] for r in learned
+        novel = {(r["method"], r["seed"]) for r in learned
                  if (r["person_set"], r["scored_on"]) == ("novel", task)}  # fmt: skip
-        assert "hierarchy" in novel and len(novel) == 2, task
+        assert novel == {(m, s) for m in pt.LEARNED for s in (0, 1)}, task
     assert all(len(r["data_sha256"]) >= 2 and r["train_wall_s"] > 0 for r in learned)
     rows = summary["tables"]["4"]["rows"]
     hierarchy = next(r for r in rows if r["method"] == "hierarchy" and r["task"] == "pour")
@@ -251,6 +252,49 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
         assert provenance["command"] == "python benchmarks/paper_tables.py"
         assert provenance["recipe_mean_test_rate"]["seeds"] == [0, 1]
         assert "mean over seeds" in (weights / f"hierarchy-{task}-cpu" / "README.md").read_text()
+
+    # a fresh machine with the committed records: every unit restored, nothing retrained
+    units = sorted(p.name for p in (out / "units").iterdir())
+    assert len(units) == 2 * 2 * len(pt.LEARNED) + len(pt.TABLE1_ONLY)
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    shutil.copytree(out / "units", fresh / "units")
+    lines = []
+    again = pt.run_pipeline(pt.QUICK, fresh, pt.select_methods(None), list(pt.PAPER_TASKS),
+                            fresh / "data", log=lines.append)  # fmt: skip
+    assert f"restored {len(units)} finished unit(s) from {fresh / 'units'}" in lines
+    assert not (fresh / "runs").exists() and len(again["restored_units"]) == len(units)
+    assert set(again["data"]) == {"pour64", "place64"}  # only what nearest neighbour replays
+
+    def rows(summary):
+        return sorted(
+            json.dumps(
+                {k: v for k, v in r.items() if k not in ("out", "train_wall_s")}, sort_keys=True
+            )
+            for r in summary["runs"]
+            if r["seed"] is not None
+        )
+
+    assert rows(again) == rows(summary)
+    for number in ("1", "2", "4"):
+        assert again["tables"][number]["markdown"] == summary["tables"][number]["markdown"]
+    # shipping needs the files: a restored unit's stayed where it was trained
+    shutil.rmtree(out / "runs")
+    shipped = []
+    assert pt.export_shipped(again, tmp_path / "none", log=shipped.append) == []
+    assert all("rerun that unit here" in line for line in shipped) and len(shipped) == 2
+    # a record of another recipe is redone; a damaged one is refused, naming it
+    record = fresh / "units" / "daml-pour-seed0.json"
+    body = json.loads(record.read_text())
+    record.write_text(json.dumps({**body, "recipe": {**body["recipe"], "stages": []}}))
+    daml = pt.rc.recipe("daml", "pour")
+    said = []
+    assert pt.load_units(fresh, [(daml, 0), (daml, 1)], pt.QUICK, said.append).keys() == {
+        ("daml-pour", 1)}  # fmt: skip
+    assert "was made with another recipe or profile: daml-pour seed 0 is redone" in said[0]
+    record.write_text("{")
+    with pytest.raises(SystemExit, match="daml-pour-seed0.json is damaged.*delete it to redo"):
+        pt.load_units(fresh, [(daml, 0)], pt.QUICK, print)
 
 
 def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):
