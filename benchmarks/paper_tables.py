@@ -383,62 +383,149 @@ def _plain(value):
     return json.loads(json.dumps(value, default=str))
 
 
-def _unit_key(recipe: rc.Recipe, profile: Profile) -> dict:
+def _unit_key(what: dict, profile: Profile) -> dict:
     profile_fields = {
         k: v for k, v in dataclasses.asdict(profile).items() if k not in _UNIT_NEUTRAL
     }
-    return _plain({"recipe": dataclasses.asdict(recipe), "profile": profile_fields})
+    return _plain({"recipe": what, "profile": profile_fields})
 
 
-def unit_path(out: Path, recipe: rc.Recipe, seed: int) -> Path:
-    """Where a finished (recipe, seed) is recorded: ``<out>/units/<recipe>-seed<k>.json``."""
-    return out / UNITS / f"{recipe.name}-seed{seed}.json"
+def unit_path(out: Path, name: str) -> Path:
+    """Where a finished unit is recorded: ``<out>/units/<name>.json``.
+
+    A learned unit is named ``<recipe>-seed<k>``, an untrained row's ``<method>-<task>``.
+    """
+    return out / UNITS / f"{name}.json"
 
 
-def save_unit(out: Path, recipe: rc.Recipe, seed: int, profile: Profile, record: dict) -> Path:
-    """Write one finished unit's record atomically (its recipe and profile beside it)."""
-    path = unit_path(out, recipe, seed)
+def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) -> Path:
+    """Write one finished unit's record atomically, what made it (``what``, the profile) beside."""
+    path = unit_path(out, name)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    body = {"seed": seed, **_unit_key(recipe, profile), **_plain(record)}
-    tmp.write_text(json.dumps(body, indent=1))
+    tmp.write_text(json.dumps({**_unit_key(what, profile), **_plain(record)}, indent=1))
     tmp.replace(path)
     return path
+
+
+def load_unit(out: Path, name: str, what: dict, profile: Profile, log, keys=("runs",)):
+    """A finished unit's record, or ``None`` when there is none or it was made otherwise.
+
+    ``what`` (a recipe's fields, or an untrained row's method and task) and the profile's
+    result-changing fields must be those the record was made with; else it is redone.
+
+    Raises:
+        SystemExit: for a damaged record, or one without ``keys`` (it names the file and
+            what to do).
+
+    """
+    path = unit_path(out, name)
+    if not path.exists():
+        return None
+    try:
+        record = json.loads(path.read_text())
+        stored = {k: record[k] for k in ("recipe", "profile")}
+        for key in keys:
+            record[key]  # noqa: B018
+    except (ValueError, KeyError, TypeError) as err:
+        raise SystemExit(
+            f"{path} is damaged ({type(err).__name__}: {err}): delete it to redo {name}, or "
+            "restore it from git"
+        ) from err
+    if stored != _unit_key(what, profile):
+        log(f"{path} was made with another recipe or profile: {name} is redone")
+        return None
+    return record
 
 
 def load_units(out: Path, units, profile: Profile, log) -> dict:
     """The finished ``units`` (``(recipe, seed)`` pairs) recorded in ``<out>/units/``.
 
-    Keyed by (recipe name, seed). A record of another recipe or profile (the recipe changed
-    since) is left to be redone.
-
-    Raises:
-        SystemExit: for a damaged record (it names the file and what to do).
-
+    Keyed by (recipe name, seed); see :func:`load_unit`.
     """
     restored = {}
     for recipe, seed in units:
-        path = unit_path(out, recipe, seed)
-        if not path.exists():
-            continue
-        try:
-            record = json.loads(path.read_text())
-            stored = {k: record[k] for k in ("recipe", "profile")}
-            for key in ("training", "selection", "runs", "tables"):
-                record[key]  # noqa: B018
-        except (ValueError, KeyError, TypeError) as err:
-            raise SystemExit(
-                f"{path} is damaged ({type(err).__name__}: {err}): delete it to redo "
-                f"{recipe.name} seed {seed}, or restore it from git"
-            ) from err
-        if stored != _unit_key(recipe, profile):
-            log(f"{path} was made with another recipe or profile: {recipe.name} seed {seed} "
-                "is redone")  # fmt: skip
-            continue
-        restored[(recipe.name, seed)] = record
+        record = load_unit(out, f"{recipe.name}-seed{seed}", dataclasses.asdict(recipe),
+                           profile, log, ("training", "selection", "runs", "tables"))  # fmt: skip
+        if record is not None:
+            restored[(recipe.name, seed)] = record
     if restored:
         log(f"restored {len(restored)} finished unit(s) from {out / UNITS}")
     return restored
+
+
+def untrained_what(method: str, task: str) -> dict:
+    """What an untrained row's unit depends on: method, task, and the file nearest replays."""
+    what = {"method": method, "task": task}
+    if method == "nearest":
+        what["data"] = dataclasses.asdict(rc.DATA[task][0])
+    return what
+
+
+def _unit_log(out: Path, name: str):
+    """A unit's progress lines, appended to ``<out>/train.log`` (its worker has no console)."""
+
+    def log(message: str) -> None:
+        with open(out / "train.log", "a") as f:
+            f.write(f"{name}: {message}\n")
+
+    return log
+
+
+def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Profile,
+             workers: int, tasks: list[str], videos: int) -> dict:  # fmt: skip
+    """One learned unit from start to record: train, select on val, test, Tables 1 and 2.
+
+    Runs in a worker process when units run side by side (``--jobs``), so that each unit
+    is recorded (:func:`save_unit`) as soon as it is done, whatever the others are doing.
+    """
+    name = f"{recipe.name}-seed{seed}"
+    log = _unit_log(out, name)
+    trained = train_recipe(recipe, seed, files, out, profile)
+    choice = select_on_val(recipe, seed, trained, out, profile, workers, log)
+    (run_folder(out, recipe, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
+    data = [files[f.name]["sha256"] for f in recipe.files() if f.name in files]
+    wall, mine, rows = trained["train_wall_s"], [], []
+    if recipe.policy is not None:
+        on_place = recipe.task == "pour" and "place" in tasks  # the paper's protocol
+        scored_on = [recipe.task] + (["place"] if on_place else [])
+        rows = [(t, h, "train", f"help-{h}") for t in scored_on for h in recipe.report_help]
+        # the novel demonstrator, own task, with the help it was chosen with
+        rows.append((recipe.task, recipe.select_help, "novel", "novel-person"))
+    for scored, help_name, person_set, suffix in rows:
+        settings = settings_for(recipe.policy, scored, choice["checkpoints"], profile, "test",
+                                help_name, person_set, recipe.policy_options)  # fmt: skip
+        result = evaluation(out, f"{name}-{suffix}", settings, workers, log,
+                            videos if person_set == "train" else 0)  # fmt: skip
+        mine.append(run_record(recipe.method, recipe.task, seed, settings, result, data, wall))
+    model = {"method": recipe.method, "task": recipe.task, "seed": seed,
+             "checkpoints": choice["checkpoints"]}  # fmt: skip
+    pour_test = files.get(rc.DATA["pour"][0].name, {}).get("path")
+    record = {"training": trained, "selection": choice, "runs": mine,
+              "tables": model_table_rows(model, pour_test, profile),
+              "versions": run_header(profile)["versions"]}  # fmt: skip
+    path = save_unit(out, name, dataclasses.asdict(recipe), profile, record)
+    log(f"finished: {path}")
+    return record
+
+
+def run_beside(method: str, task: str, files: dict, out: Path, profile: Profile,
+               workers: int) -> dict:  # fmt: skip
+    """One untrained row's unit (the expert, hold-still, nearest neighbour on a task)."""
+    nearest, mine = method == "nearest", []
+    clean = rc.DATA[task][0]
+    checkpoints = [files[clean.name]["path"]] if nearest else []
+    data = [files[clean.name]["sha256"]] if nearest else []
+    log = _unit_log(out, f"{method}-{task}")
+    for person_set in ("train", "novel"):
+        settings = settings_for(method, task, checkpoints, profile, "test", person_set=person_set)
+        label = method + ("" if person_set == "train" else "-novel-person")
+        result = evaluation(out, label, settings, workers, log)
+        mine.append(run_record(method, task if nearest else "-", None, settings, result, data,
+                               None))  # fmt: skip
+    record = {"runs": mine, "versions": run_header(profile)["versions"]}
+    save_unit(out, f"{method}-{task}", untrained_what(method, task), profile, record)
+    return record
 
 
 def policy_checkpoints(recipe: rc.Recipe, trained: dict, candidate: str) -> list[str]:
@@ -787,6 +874,12 @@ def run_pipeline(
     units = [(r, s) for s in profile.seeds for r in learned if s in (r.seeds or profile.seeds)]
     restored = load_units(out, units, profile, say)
     fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
+    beside = {  # the untrained rows' records: (method, task) -> record or None
+        (m, t): load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, say)
+        for t in tasks
+        for m in UNTRAINED
+        if m in methods
+    }
 
     # 1. data: every file an unfinished unit reads (and the file nearest-neighbour replays)
     tick = time.perf_counter()
@@ -794,7 +887,10 @@ def run_pipeline(
         f
         for t in tasks
         for f in rc.DATA[t]
-        if any(f in r.files() for r, _ in fresh) or "nearest" in methods and f is rc.DATA[t][0]
+        if any(f in r.files() for r, _ in fresh)
+        or f is rc.DATA[t][0]
+        and ("nearest", t) in beside
+        and beside[("nearest", t)] is None
     ]
     files = {
         f.name: ensure_data(f, data_path(data_dir, f, profile), profile, workers, say)
@@ -804,20 +900,20 @@ def run_pipeline(
 
     runs, evals, trained, selected, unit_rows = [], [], {}, {}, {}
     table3 = None  # task transfer's table, when run
-    pour_test = files[rc.DATA["pour"][0].name]["path"] if rc.DATA["pour"][0].name in files else None
-
-    def data_sha(task: str, recipe=None) -> list[str]:
-        chosen = recipe.files() if recipe else rc.DATA[task][:1]
-        return [files[f.name]["sha256"] for f in chosen if f.name in files]
-
-    def test_row(method, trained_on, seed, settings, label, data, wall, videos=0):
-        result = evaluation(out, label, settings, workers, say, videos)
-        runs.append(run_record(method, trained_on, seed, settings, result, data, wall))
-        evals.append(report.EvalEntry(f"{method} ({label})", settings.task, Path(result["out"])))
-        return runs[-1]
 
     def timed(stage: str, since: float) -> None:
         stage_wall[stage] = stage_wall.get(stage, 0.0) + time.perf_counter() - since
+
+    def take(record: dict, key=None) -> None:  # a finished unit's record into the tables
+        runs.extend(record["runs"])
+        if key is not None:
+            trained[key], selected[key] = record["training"], record["selection"]
+            unit_rows[key] = record["tables"]
+
+    def show(record: dict, label: str) -> None:  # a unit run here: its evaluations' pages
+        for r in record["runs"]:
+            evals.append(report.EvalEntry(f"{r['method']} ({label})", r["scored_on"],
+                                          Path(r["out"])))  # fmt: skip
 
     # 5. tables, plots and report (after every round: a partial summary says so)
     def write_outputs(partial: str | None) -> dict:
@@ -890,67 +986,54 @@ def run_pipeline(
         )
         return summary
 
-    # 2-4, one round per training seed, so that a long run has every method's first seed
-    # (and a summary of it) long before its last: train, select on val, report on test
-    for round_number, seed in enumerate(profile.seeds):
-        this_round = [r for r, s in units if s == seed]
-        for r in (r for r in this_round if (r.name, seed) in restored):
-            record, key = restored[(r.name, seed)], (r.name, seed)
-            trained[key], selected[key] = record["training"], record["selection"]
-            runs.extend(record["runs"])
-            unit_rows[key] = record["tables"]
-        todo = [r for r in this_round if (r.name, seed) not in restored]
-        tick = time.perf_counter()
-        trained.update(train_all([(r, seed) for r in todo], files, out, profile, say))
-        timed("train", tick)
-        tick = time.perf_counter()
-        for r in todo:
-            choice = select_on_val(r, seed, trained[(r.name, seed)], out, profile, workers, say)
-            selected[(r.name, seed)] = choice
-            (run_folder(out, r, seed) / "selection.json").write_text(json.dumps(choice, indent=1))
-        timed("select", tick)
-        tick = time.perf_counter()
-        for r in todo:
-            key = (r.name, seed)
-            chosen, wall = selected[key], trained[key]["train_wall_s"]
-            mine = []  # the unit's test records
-            scored_on = [r.task] + (["place"] if r.task == "pour" and "place" in tasks else [])
-            for scored, help_name in ((t, h) for t in scored_on for h in r.report_help):
-                if r.policy is None:
-                    break
-                settings = settings_for(r.policy, scored, chosen["checkpoints"], profile, "test",
-                                        help_name, options=r.policy_options)  # fmt: skip
-                label = f"{r.name}-seed{seed}-help-{help_name}"
-                videos = profile.videos if round_number == 0 else 0
-                mine.append(test_row(r.method, r.task, seed, settings, label,
-                                     data_sha(r.task, r), wall, videos))  # fmt: skip
-            if r.policy is not None:  # the novel demonstrator, own task, the help it chose with
-                settings = settings_for(r.policy, r.task, chosen["checkpoints"], profile, "test",
-                                        r.select_help, "novel", r.policy_options)  # fmt: skip
-                mine.append(test_row(r.method, r.task, seed, settings,
-                                     f"{r.name}-seed{seed}-novel-person", data_sha(r.task, r),
-                                     wall))  # fmt: skip
-            model = {"method": r.method, "task": r.task, "seed": seed,
-                     "checkpoints": chosen["checkpoints"]}  # fmt: skip
-            unit_rows[key] = model_table_rows(model, pour_test, profile)
-            path = save_unit(out, r, seed, profile, {
-                "training": trained[key], "selection": chosen, "runs": mine,
-                "tables": unit_rows[key], "versions": run_header(profile)["versions"]})  # fmt: skip
-            say(f"finished {r.name} seed {seed}: {path}")
-        if round_number == 0:  # the rows beside them: the expert, the floor, nearest neighbour
-            for task in tasks:
-                for method in (m for m in UNTRAINED if m in methods):
-                    nearest = method == "nearest"
-                    checkpoints = [files[rc.DATA[task][0].name]["path"]] if nearest else []
-                    for person_set in ("train", "novel"):
-                        settings = settings_for(method, task, checkpoints, profile, "test",
-                                                person_set=person_set)  # fmt: skip
-                        label = method + ("" if person_set == "train" else "-novel-person")
-                        test_row(method, task if nearest else "-", None, settings, label,
-                                 data_sha(task) if nearest else [], None)  # fmt: skip
-        timed("test", tick)
-        if round_number < len(profile.seeds) - 1:  # where a multi-session run stands
-            write_outputs(partial=f"{round_number + 1} of {len(profile.seeds)} seeds done")
+    # 2-4: every unit not yet recorded, ``profile.jobs`` side by side, each from training to
+    # its record in one worker (so a session that ends keeps every unit it finished): the
+    # untrained rows first, then the learned units a seed at a time (every method's first
+    # seed long before its last); a summary after each
+    for key in restored:
+        take(restored[key], key)
+    for record in beside.values():
+        if record is not None:
+            take(record)
+    jobs = [("beside", m, t) for (m, t), record in beside.items() if record is None]
+    jobs += [("unit", r, s) for r, s in fresh]
+    inner = workers if profile.jobs <= 1 else 1  # evaluation processes within a unit
+    first = profile.seeds[0] if profile.seeds else None
+    tick = time.perf_counter()
+
+    def submit(call, job):
+        kind, a, b = job
+        if kind == "beside":
+            return call(run_beside, a, b, files, out, profile, inner)
+        videos = profile.videos if b == first else 0
+        return call(run_unit, a, b, files, out, profile, inner, list(tasks), videos)
+
+    def finished(job, record, done: int) -> None:
+        kind, a, b = job
+        if kind == "beside":
+            take(record)
+            show(record, a)
+        else:
+            take(record, (a.name, b))
+            show(record, f"{a.name} seed {b}")
+            say(f"finished {a.name} seed {b} ({record['training']['train_wall_s']:.0f} s of "
+                "training)")  # fmt: skip
+        if done < len(jobs):
+            write_outputs(partial=f"{done} of {len(jobs)} units done this run")
+
+    if profile.jobs <= 1:
+        for done, job in enumerate(jobs, 1):
+            finished(job, submit(lambda f, *a: f(*a), job), done)
+    else:
+        context = multiprocessing.get_context("spawn")  # torch and fork do not mix
+        pool = concurrent.futures.ProcessPoolExecutor(
+            profile.jobs, mp_context=context, initializer=exit_with_parent
+        )
+        with pool:
+            futures = {submit(pool.submit, job): job for job in jobs}
+            for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+                finished(futures[future], future.result(), done)
+    timed("units", tick)
 
     if transfer:  # Table 3, in its own folder: its summary stays readable alone
         import task_transfer

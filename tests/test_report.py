@@ -178,13 +178,15 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     page = out / "report.html"
     assert page.read_text().count("<video ") == 0  # videos are the learned rows' first seed
 
-    # a rerun reuses the data file and the finished episodes
+    # a rerun restores the finished rows from their records: nothing generated or rerun
     journal = Path(runs[0]["out"]) / "episodes.jsonl"
     before = journal.read_text()
     again = pt.run_pipeline(
         profile, out, methods, ["pour"], tmp_path / "data", workers=1, log=lambda _m: None
     )
-    assert [d["status"] for d in again["data"].values()] == ["exists"]
+    assert again["data"] == {} and sorted((out / "units").iterdir()) == sorted(
+        out / "units" / f"{m}-pour.json" for m in methods
+    )
     assert journal.read_text() == before and again["runs"] == runs
     # each invocation records the machine's speed floor beside the budget
     floors = again["budget"]["speed_floor"]
@@ -231,7 +233,7 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     hierarchy = next(r for r in rows if r["method"] == "hierarchy" and r["task"] == "pour")
     assert hierarchy["seeds"] == [0, 1] and len(hierarchy["rates"]) == 2
     assert hierarchy["rliable"]["iqm_ci95"][0] <= hierarchy["rliable"]["iqm_ci95"][1]
-    assert set(summary["stage_wall_s"]) == {"data", "train", "select", "test", "tables"}
+    assert set(summary["stage_wall_s"]) == {"data", "units", "tables"}
     # Table 1's ablations: trained once, scored offline, never in closed loop
     ablations = {(t["recipe"], t["seed"]) for t in summary["trainings"]} - {
         (f"{m}-{task}", s) for m in pt.LEARNED for task in pt.PAPER_TASKS
@@ -253,9 +255,11 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
         assert provenance["recipe_mean_test_rate"]["seeds"] == [0, 1]
         assert "mean over seeds" in (weights / f"hierarchy-{task}-cpu" / "README.md").read_text()
 
-    # a fresh machine with the committed records: every unit restored, nothing retrained
-    units = sorted(p.name for p in (out / "units").iterdir())
+    # a fresh machine with the committed records: every unit restored, nothing rerun
+    units = sorted(p.name for p in (out / "units").glob("*-seed*.json"))
     assert len(units) == 2 * 2 * len(pt.LEARNED) + len(pt.TABLE1_ONLY)
+    beside = {p.name for p in (out / "units").iterdir()} - set(units)
+    assert beside == {f"{m}-{t}.json" for m in pt.UNTRAINED for t in pt.PAPER_TASKS}
     fresh = tmp_path / "fresh"
     fresh.mkdir()
     shutil.copytree(out / "units", fresh / "units")
@@ -264,7 +268,7 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
                             fresh / "data", log=lines.append)  # fmt: skip
     assert f"restored {len(units)} finished unit(s) from {fresh / 'units'}" in lines
     assert not (fresh / "runs").exists() and len(again["restored_units"]) == len(units)
-    assert set(again["data"]) == {"pour64", "place64"}  # only what nearest neighbour replays
+    assert not (fresh / "evals").exists() and again["data"] == {}  # nothing to generate
 
     def rows(summary):
         return sorted(
@@ -272,7 +276,6 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
                 {k: v for k, v in r.items() if k not in ("out", "train_wall_s")}, sort_keys=True
             )
             for r in summary["runs"]
-            if r["seed"] is not None
         )
 
     assert rows(again) == rows(summary)
@@ -291,7 +294,7 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     said = []
     assert pt.load_units(fresh, [(daml, 0), (daml, 1)], pt.QUICK, said.append).keys() == {
         ("daml-pour", 1)}  # fmt: skip
-    assert "was made with another recipe or profile: daml-pour seed 0 is redone" in said[0]
+    assert "was made with another recipe or profile: daml-pour-seed0 is redone" in said[0]
     record.write_text("{")
     with pytest.raises(SystemExit, match="daml-pour-seed0.json is damaged.*delete it to redo"):
         pt.load_units(fresh, [(daml, 0)], pt.QUICK, print)

@@ -122,6 +122,10 @@ class Recipe:
         policy_options: keyword options of the policy.
         select_help: the help its val episodes run with.
         seeds: its training seeds (``None``: :data:`SEEDS`).
+        select_epochs: the last stage's epochs that compete on val (``None``: every one;
+            those that did not run are skipped, and with none left the last epoch is
+            the model): a model of many short epochs (DAML's 50) would otherwise spend
+            more on its selection than on its training.
 
     """
 
@@ -133,6 +137,7 @@ class Recipe:
     policy_options: tuple[tuple[str, object], ...] = ()
     select_help: str = "task"
     seeds: tuple[int, ...] | None = None
+    select_epochs: tuple[int, ...] | None = None
 
     @property
     def name(self) -> str:
@@ -213,9 +218,10 @@ def _hierarchy(
 
 
 def _baseline(
-    method: str, policy: str, trainable: str, task: str, fields=(), epochs=None
+    method: str, policy: str, trainable: str, task: str, fields=(), epochs=None, select=None
 ) -> Recipe:
-    return Recipe(method, policy, task, (Stage(method, trainable, fields, epochs=epochs),))
+    stage = Stage(method, trainable, fields, epochs=epochs)
+    return Recipe(method, policy, task, (stage,), select_epochs=select)
 
 
 # Table 1's ablations of the goal generator (the paper's inputs, one loss term; CycleGAN's
@@ -240,7 +246,9 @@ for _task in PAPER_TASKS:
         # the inverse model's horizon and inputs, which the comparison offers every method
         # the inverse model's 2 epochs over the same files: the same optimisation steps
         _baseline("end-to-end", "end_to_end", "end-to-end", _task, _INVERSE, epochs=2),
-        _baseline("daml", "daml", "daml", _task),
+        # DAML's 50 short epochs: every tenth competes (50 x 50 val episodes would cost more
+        # than its training)
+        _baseline("daml", "daml", "daml", _task, select=(10, 20, 30, 40, 50)),
     ):
         RECIPES[(_recipe.method, _task)] = _recipe
 
