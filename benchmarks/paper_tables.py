@@ -27,17 +27,19 @@ real-robot figures (MIME, as printed):
    seed, split, object set, person set, action help, episodes, each flag's rate,
    ``beads_in_target``, the data's sha256, the training's wall time).
 
-Steps 2-4 run one training seed at a time (every recipe's seed 0, then seed 1, ...), and
-after each seed the summary and report are written with ``"partial"`` saying how far the
-run got. Each finished **unit** (a recipe's seed: trained, selected on val, scored on test
-with and without the novel demonstrator, its Table 1 and 2 rows) is written to
-``<out>/units/<recipe>-seed<k>.json``; a later run restores a unit from its record rather
-than redoing it, on this machine or on a fresh one, so a run longer than a session goes on
-where the last session stopped once its units are kept (``results/comparison/units/`` is
-committed for that: each session finishes what units it can and commits their records). A
-record made with another recipe or profile is redone; a damaged one is refused, naming it.
-A restored unit's checkpoints stay on the machine that trained it: ``--export-shipped``
-ships a hierarchy only from a run whose files are here.
+Steps 2-4 are cut into **units**: one recipe's seed (trained, selected on val, scored on
+test with and without the novel demonstrator, its Table 1 and 2 rows) or one untrained row
+(the expert, hold-still or nearest neighbour on a task). ``--jobs`` (2) units run side by
+side, each in one worker from its start to its record, ``<out>/units/<recipe>-seed<k>.json``
+(or ``<method>-<task>.json``), written the moment it is done; the untrained rows go first,
+then every recipe's seed 0, then seed 1, ..., and after each unit the summary and report are
+written with ``"partial"`` saying how far the run got. A later run restores a unit from its
+record rather than redoing it, on this machine or on a fresh one, so a run longer than a
+session goes on where the last session stopped (``results/comparison/units/`` is committed
+for that: each session finishes what units it can and commits their records). A record
+made with another recipe or profile is redone; a damaged one is refused, naming it. A
+restored unit's checkpoints stay on the machine that trained it: ``--export-shipped`` ships
+a hierarchy only from a run whose files are here.
 
 Every step keeps what it finished (trainings resume, evaluations keep their episodes), and
 worker processes end with the run
@@ -574,7 +576,7 @@ def select_on_val(
     """Score each kept epoch on the val episodes; the best is the seed's model.
 
     Ranked by successes, then the task's first flag (reached; pick's grasped), then the later
-    epoch. No test episode is run. A
+    epoch; a recipe's ``select_epochs`` limits which epochs compete. No test episode is run. A
     recipe without a policy (Table 1's ablations) is not run in closed loop: its ``best.pt``
     (the lowest loss on the dataset's val split) is its model.
     """
@@ -583,6 +585,10 @@ def select_on_val(
         best = trained["stages"][last]["best"]
         return {"chosen": best, "checkpoints": [best], "candidates": []}
     candidates = trained["stages"][last]["kept"] or [trained["stages"][last]["best"]]
+    if recipe.select_epochs is not None and trained["stages"][last]["kept"]:
+        # epoch_<n>.pt: only the recipe's epochs compete (the last one if none of them ran)
+        chosen = [c for c in candidates if int(Path(c).stem.split("_")[1]) in recipe.select_epochs]
+        candidates = chosen or candidates[-1:]
     scored = []
     for candidate in candidates:
         checkpoints = policy_checkpoints(recipe, trained, candidate)

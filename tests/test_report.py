@@ -322,6 +322,32 @@ def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path)
     assert "| pick | hierarchy" in summary["tables"]["4"]["markdown"]
 
 
+def test_only_a_recipes_select_epochs_compete_on_val(tmp_path, monkeypatch):
+    pt = paper_tables()
+    daml = pt.rc.recipe("daml", "pour")
+    assert daml.select_epochs == (10, 20, 30, 40, 50)
+    scored = []
+
+    def fake_evaluation(out, label, settings, workers, log, videos=0):
+        scored.append(settings.checkpoints[-1])
+        wins = {"epoch_020.pt": 7, "epoch_040.pt": 7}.get(Path(settings.checkpoints[-1]).name, 1)
+        counts = {f: {"count": wins} for f in ("is_success", "reached")}
+        return {"out": str(tmp_path / label), "aggregate": counts}
+
+    monkeypatch.setattr(pt, "evaluation", fake_evaluation)
+
+    def trained(epochs):
+        kept = [str(tmp_path / f"epoch_{e:03d}.pt") for e in range(1, epochs + 1)]
+        return {"stages": {"daml": {"kept": kept, "best": str(tmp_path / "best.pt")}}}
+
+    choice = pt.select_on_val(daml, 0, trained(50), tmp_path, pt.QUICK, 1, print)
+    assert [Path(c).name for c in scored] == [f"epoch_{e:03d}.pt" for e in (10, 20, 30, 40, 50)]
+    assert Path(choice["chosen"]).name == "epoch_040.pt"  # a tie goes to the later epoch
+    scored.clear()  # a short run (quick) has none of them: its last epoch is the model
+    choice = pt.select_on_val(daml, 0, trained(3), tmp_path, pt.QUICK, 1, print)
+    assert [Path(c).name for c in scored] == ["epoch_003.pt"] == [Path(choice["chosen"]).name]
+
+
 def test_transfer_adds_table_3_from_task_transfers_own_run(tmp_path, monkeypatch):
     """``paper_tables.py --transfer`` runs task_transfer in OUT/transfer; its table is Table 3."""
     pt = paper_tables()
