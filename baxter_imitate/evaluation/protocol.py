@@ -30,20 +30,9 @@ place  train       3599141380, 2243820091, 3186297706, ...
 place  novel       1166260805, 279593848, 969891100, ...
 =====  ==========  ==========================================
 
-The protocol also fixes the **task split** of task transfer (the paper's Table 3: an inverse
-model trained on some tasks, scored on tasks it never saw), so every user holds out the same
-tasks. :data:`TASK_SPLIT` puts every registered task in exactly one group (a test checks it,
-so a new task must be placed); the held-out tasks differ in kind from each other and each
-needs something the train tasks only partly show:
-
-===========  ===============================================================================
-group        tasks
-===========  ===============================================================================
-train        pour, place, pick, push, pull, rotate, drop, press
-held_out     stack (a grasp, then a placing onto a block), close_book (a hinged cover: the
-             train tasks' only articulated object is press's button), push_two_hands (both
-             arms: every train task uses one)
-===========  ===============================================================================
+The **task split** of task transfer (:data:`TASK_SPLIT`: train on eight tasks, score on
+stack, close_book and push_two_hands unseen) is published here too, so every user holds out
+the same tasks; a test checks it covers every registered task once.
 
 ``python -m baxter_imitate.evaluation.protocol`` prints more.
 """
@@ -63,7 +52,11 @@ SPLITS = tuple(SPLIT_KEY)
 # episodes per group: the test groups are v0's 100; validation needs fewer to rank choices
 SPLIT_EPISODES = {"test": 100, "val": 50}
 EPISODES_PER_GROUP = SPLIT_EPISODES["test"]
-# task transfer: the tasks a multi-task model trains on, and the ones it is scored on unseen
+# task transfer: the tasks a multi-task model trains on, and the ones it is scored on unseen.
+# The held-out tasks differ in kind, and each needs what the train tasks only partly show:
+# stack a grasp then a placing onto a block, close_book a hinged cover (press's button is
+# the train tasks' only articulated object), push_two_hands both arms (every train task
+# uses one)
 TASK_SPLIT = {
     "train": ("pour", "place", "pick", "push", "pull", "rotate", "drop", "press"),
     "held_out": ("stack", "close_book", "push_two_hands"),
