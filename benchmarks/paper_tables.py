@@ -916,12 +916,12 @@ def run_pipeline(
             trained[key], selected[key] = record["training"], record["selection"]
             unit_rows[key] = record["tables"]
 
-    def show(record: dict, label: str) -> None:  # a unit run here: its evaluations' pages
+    def show(record: dict) -> None:  # a unit run here: its evaluations' pages
         for r in record["runs"]:
-            evals.append(report.EvalEntry(f"{r['method']} ({label})", r["scored_on"],
-                                          Path(r["out"])))  # fmt: skip
+            label = f"{r['method']} ({Path(r['out']).name})"  # e.g. hierarchy-pour-seed0-help-task
+            evals.append(report.EvalEntry(label, r["scored_on"], Path(r["out"])))
 
-    # 5. tables, plots and report (after every round: a partial summary says so)
+    # 5. tables, plots and report (after every unit: a partial summary says so)
     def write_outputs(partial: str | None) -> dict:
         tick = time.perf_counter()
         rows = table4_rows(runs)
@@ -1018,10 +1018,10 @@ def run_pipeline(
         kind, a, b = job
         if kind == "beside":
             take(record)
-            show(record, a)
+            show(record)
         else:
             take(record, (a.name, b))
-            show(record, f"{a.name} seed {b}")
+            show(record)
             say(f"finished {a.name} seed {b} ({record['training']['train_wall_s']:.0f} s of "
                 "training)")  # fmt: skip
         if done < len(jobs):
