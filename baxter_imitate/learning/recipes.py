@@ -6,7 +6,8 @@ module is that place: :data:`RECIPES` holds, as data, each learned method's reci
 (the hierarchy, end-to-end, DAML on the paper's pour and place; the hierarchy alone on pick,
 the first of the new tasks, with pouring's recipe), and ``benchmarks/paper_tables.py`` runs
 them (data, training for every seed, selection on the protocol's ``val`` episodes, report on
-``test``).
+``test``). :data:`TRANSFER_RECIPES` are task transfer's (the paper's Table 3:
+``benchmarks/task_transfer.py``), trained on the protocol's train tasks.
 The shipped weights' manifests name the recipe and seed that produced them.
 
 What every recipe of a task shares:
