@@ -157,16 +157,18 @@ def recipes_page() -> None:
         "| file | task | seed | train / val / test | action noise | command |",
         "|---|---|---|---|---|---|",
     ]
-    for files in rc.DATA.values():
-        for d in files:
-            lines.append(
-                f"| `{d.name}.h5` | {d.task} | {d.seed} | {' / '.join(map(str, d.counts))} | "
-                f"{d.action_noise:g} deg | `{d.command()}` |"
-            )
+    for d in rc.DATA_FILES.values():  # the recipes' files, then task transfer's
+        lines.append(
+            f"| `{d.name}.h5` | {d.task} | {d.seed} | {' / '.join(map(str, d.counts))} | "
+            f"{d.action_noise:g} deg | `{d.command()}` |"
+        )
     lines += ["", "## Recipes", ""]
-    for r in rc.RECIPES.values():
+    for r in [*rc.RECIPES.values(), *rc.TRANSFER_RECIPES.values()]:
         seeds = ", ".join(map(str, r.seeds or rc.SEEDS))
-        scored = f"policy `{r.policy}`" if r.policy else "scored offline only (Table 1)"
+        table = "Table 3: `benchmarks/task_transfer.py`" if r.task == rc.TRANSFER else "Table 1"
+        scored = f"policy `{r.policy}`" if r.policy else f"scored offline only ({table})"
+        if r.select_epochs:
+            scored += f"; epochs {', '.join(map(str, r.select_epochs))} compete on val"
         lines += [
             f"### `{r.name}`",
             "",
@@ -174,14 +176,16 @@ def recipes_page() -> None:
             f"{', '.join(f'`{h}`' for h in r.report_help)}, selected with "
             f"`{r.select_help}`; data {', '.join(f'`{d.name}`' for d in r.files())}.",
             "",
-            "| stage | model | fields over `cpu` | epochs | steps per epoch | reads |",
-            "|---|---|---|---|---|---|",
+            "| stage | model | fields over `cpu` | epochs | steps per epoch | tasks' shares "
+            "| reads |",
+            "|---|---|---|---|---|---|---|",
         ]
         for s in r.stages:
             reads = ", ".join(f"`{field}` = {stage}'s best" for field, stage in s.reads) or "-"
+            shares = "even" if s.balance_tasks else "by samples"
             lines.append(
                 f"| {s.name} | `{s.trainable}` | {_fields(s.fields)} | "
-                f"{s.epochs or 'preset'} | {s.steps_per_epoch or 'all'} | {reads} |"
+                f"{s.epochs or 'preset'} | {s.steps_per_epoch or 'all'} | {shares} | {reads} |"
             )
         if r.policy_options:
             lines += ["", f"Policy options: {_fields(r.policy_options)}."]

@@ -56,6 +56,8 @@ def test_every_section_and_every_task_has_its_page(site):
         assert env_id in page and "Version History" in page, f"envs/{task}.html"
     recipes = (site / "recipes.html").read_text()
     assert "hierarchy-pour" in recipes and "pour64_noise6.h5" in recipes
+    # task transfer's recipes and the held-out tasks' files are on the page too
+    assert "inverse-model-transfer" in recipes and "push_two_hands64.h5" in recipes
 
 
 def test_the_api_reference_has_every_module(site):
