@@ -353,25 +353,24 @@ def record_speed_floor(out: Path, log) -> list[dict]:
     return [json.loads(line) for line in (out / "speed_floor.jsonl").read_text().splitlines()]
 
 
-def train_all(jobs: list, files: dict, out: Path, profile: Profile, log) -> dict:
-    """Every (recipe, seed) training, ``profile.jobs`` at a time; keyed by (name, seed)."""
-    done = {}
-    if profile.jobs <= 1:
-        for recipe, seed in jobs:
-            log(f"training {recipe.name} seed {seed}")
-            done[(recipe.name, seed)] = train_recipe(recipe, seed, files, out, profile)
-        return done
+def side_by_side(calls: list[tuple], jobs: int, done) -> None:
+    """Run ``(function, *args)`` calls, ``jobs`` at a time, ``done(index, result)`` as each ends.
+
+    With ``jobs`` > 1 each call runs in a spawned worker that ends with this process
+    (:func:`~baxter_imitate.parallel.exit_with_parent`); with 1, here, in order.
+    """
+    if jobs <= 1:
+        for i, (function, *args) in enumerate(calls):
+            done(i, function(*args))
+        return
     context = multiprocessing.get_context("spawn")  # torch and fork do not mix
     pool = concurrent.futures.ProcessPoolExecutor(
-        profile.jobs, mp_context=context, initializer=exit_with_parent
+        jobs, mp_context=context, initializer=exit_with_parent
     )
     with pool:
-        futures = {pool.submit(train_recipe, r, s, files, out, profile): (r, s) for r, s in jobs}
+        futures = {pool.submit(function, *args): i for i, (function, *args) in enumerate(calls)}
         for future in concurrent.futures.as_completed(futures):
-            recipe, seed = futures[future]
-            record = done[(recipe.name, seed)] = future.result()
-            log(f"trained {recipe.name} seed {seed} ({record['train_wall_s']:.0f} s)")
-    return done
+            done(futures[future], future.result())
 
 
 # ---------------------------------------------------------------------------- units
@@ -1007,15 +1006,19 @@ def run_pipeline(
     first = profile.seeds[0] if profile.seeds else None
     tick = time.perf_counter()
 
-    def submit(call, job):
+    def call(job) -> tuple:
         kind, a, b = job
         if kind == "beside":
-            return call(run_beside, a, b, files, out, profile, inner)
+            return (run_beside, a, b, files, out, profile, inner)
         videos = profile.videos if b == first else 0
-        return call(run_unit, a, b, files, out, profile, inner, list(tasks), videos)
+        return (run_unit, a, b, files, out, profile, inner, list(tasks), videos)
 
-    def finished(job, record, done: int) -> None:
-        kind, a, b = job
+    finished_count = 0
+
+    def finished(index: int, record: dict) -> None:
+        nonlocal finished_count
+        finished_count += 1
+        kind, a, b = jobs[index]
         if kind == "beside":
             take(record)
             show(record)
@@ -1024,21 +1027,10 @@ def run_pipeline(
             show(record)
             say(f"finished {a.name} seed {b} ({record['training']['train_wall_s']:.0f} s of "
                 "training)")  # fmt: skip
-        if done < len(jobs):
-            write_outputs(partial=f"{done} of {len(jobs)} units done this run")
+        if finished_count < len(jobs):
+            write_outputs(partial=f"{finished_count} of {len(jobs)} units done this run")
 
-    if profile.jobs <= 1:
-        for done, job in enumerate(jobs, 1):
-            finished(job, submit(lambda f, *a: f(*a), job), done)
-    else:
-        context = multiprocessing.get_context("spawn")  # torch and fork do not mix
-        pool = concurrent.futures.ProcessPoolExecutor(
-            profile.jobs, mp_context=context, initializer=exit_with_parent
-        )
-        with pool:
-            futures = {submit(pool.submit, job): job for job in jobs}
-            for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
-                finished(futures[future], future.result(), done)
+    side_by_side([call(job) for job in jobs], profile.jobs, finished)
     timed("units", tick)
 
     if transfer:  # Table 3, in its own folder: its summary stays readable alone

@@ -11,8 +11,9 @@ that the inverse model is task-agnostic. Here, with the protocol's published tas
 2. **Training**: :data:`~baxter_imitate.learning.recipes.TRANSFER_RECIPES` (the inverse
    model, end-to-end, DAML: the same files, the train tasks', each task an even share of
    every epoch, each method the optimisation steps of its pour recipe) for every training
-   seed, ``--jobs`` (2) at a time at one torch thread; a finished run is reused, an
-   interrupted one resumed.
+   seed, ``--jobs`` (2) at a time at one torch thread; an interrupted training resumes.
+   Each (method, seed) is a unit, recorded with its scores in ``<out>/units/`` when done
+   and restored by a later run on any machine (as ``paper_tables.py``'s).
 3. **Scores**: each seed's ``best.pt`` (the lowest loss on the train tasks' val demos: no
    test demo chooses anything) on every task's test demos: the joint RMSE of the 14 arm
    joints per demo, pooled over the train tasks (seen) and over the held-out tasks
@@ -152,41 +153,71 @@ def per_task_markdown(rows: list[dict], train: tuple, held_out: tuple) -> str:
     return "\n".join(lines)
 
 
+def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dict) -> dict:
+    """One (method, seed): train it, score it and its floor on every task, record it.
+
+    Runs in a worker when units run side by side; the record
+    (``<out>/units/<recipe>-seed<k>.json``, :func:`paper_tables.save_unit`) lets a later
+    session restore the unit without its checkpoint or any data.
+    """
+    trained = paper_tables.train_recipe(recipe, seed, files, out, profile)
+    best = trained["stages"][recipe.stages[-1].name]["best"]
+    k = inverse_model._horizon(best)
+    record = {"training": trained, "scores": score(best, tests), "horizon": k,
+              "floors": floor_scores(tests, k),
+              "versions": paper_tables.run_header(profile)["versions"]}  # fmt: skip
+    paper_tables.save_unit(out, f"{recipe.name}-seed{seed}", dataclasses.asdict(recipe),
+                           profile, record)  # fmt: skip
+    return record
+
+
 def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None, log=print):
-    """Data, training, scores and tables of task transfer; the summary (see the module doc)."""
+    """Data, training, scores and tables of task transfer; the summary (see the module doc).
+
+    Each (method, seed) is a unit recorded when done and restored by a later run, as in
+    ``paper_tables.py``; data is made only for units not yet recorded.
+    """
     started = time.perf_counter()
     workers = profile.workers if workers is None else workers
     train, held_out = split_tasks("train"), split_tasks("held_out")
     out.mkdir(parents=True, exist_ok=True)
     paper_tables._check_profile(out, profile)
     speed_floor = paper_tables.record_speed_floor(out, log)
+    recipes = [rc.TRANSFER_RECIPES[m] for m in methods]
+    units = [(r, s) for s in profile.seeds for r in recipes]
+    records = {
+        (r.name, s): paper_tables.load_unit(out, f"{r.name}-seed{s}", dataclasses.asdict(r),
+                                            profile, log, ("training", "scores", "floors"))
+        for r, s in units
+    }  # fmt: skip
+    fresh = [(r, s) for r, s in units if records[(r.name, s)] is None]
 
     tick = time.perf_counter()
     files = {}
-    for task in TASKS:  # every task's clean file: the train tasks' and the held-out ones'
+    for task in TASKS if fresh else ():  # every task's clean file: train and held out
         f = rc.task_file(task)
         path = paper_tables.data_path(data_dir, f, profile)
         files[f.name] = paper_tables.ensure_data(f, path, profile, workers, log)
-    test_files = {t: files[rc.task_file(t).name]["path"] for t in (*train, *held_out)}
+    tests = {t: files[rc.task_file(t).name]["path"] for t in (*train, *held_out)} if fresh else {}
     wall = {"data": time.perf_counter() - tick}
 
     tick = time.perf_counter()
-    recipes = [rc.TRANSFER_RECIPES[m] for m in methods]
-    jobs = [(r, s) for s in profile.seeds for r in recipes]
-    trained = paper_tables.train_all(jobs, files, out, profile, log)
-    wall["train"] = time.perf_counter() - tick
 
-    tick = time.perf_counter()
+    def done(index: int, record: dict) -> None:
+        recipe, seed = fresh[index]
+        records[(recipe.name, seed)] = record
+        log(f"finished {recipe.name} seed {seed}")
+
+    calls = [(transfer_unit, r, s, files, out, profile, tests) for r, s in fresh]
+    paper_tables.side_by_side(calls, profile.jobs, done)
+    wall["units"] = time.perf_counter() - tick
     scores: dict = {}
-    for r, seed in jobs:
-        best = trained[(r.name, seed)]["stages"][r.stages[-1].name]["best"]
-        log(f"scoring {r.name} seed {seed} on {len(test_files)} tasks' test demos")
-        scores.setdefault(r.method, {})[seed] = score(best, test_files)
-    horizons = sorted({inverse_model._horizon(t["stages"][n]["best"])
-                       for t in trained.values() for n in t["stages"]})  # fmt: skip
-    floors = {k: floor_scores(test_files, k) for k in horizons}
+    floors: dict = {}
+    for r, seed in units:
+        record = records[(r.name, seed)]
+        scores.setdefault(r.method, {})[seed] = record["scores"]
+        floors.setdefault(record["horizon"], record["floors"])
     rows = table3_rows(scores, floors, train, held_out)
-    wall["score"] = time.perf_counter() - tick
 
     markdown = table3_markdown(rows)
     per_task = per_task_markdown(rows, train, held_out)
@@ -206,7 +237,8 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         },
         "data": files,
         "recipes": {r.name: dataclasses.asdict(r) for r in recipes},
-        "trainings": [trained[(r.name, s)] for r, s in jobs],
+        "trainings": [records[(r.name, s)]["training"] for r, s in units],
+        "restored_units": [f"{r.name}-seed{s}" for r, s in units if (r, s) not in fresh],
         "scores": scores,
         "rows": rows,
         "markdown": markdown,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -83,3 +84,11 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(tr
             assert (seed["seen"]["demos"], seed["unseen"]["demos"]) == (len(train), len(held_out))
         assert np.isfinite([rows[method]["seen_deg"], rows[method]["unseen_deg"]]).all()
     assert "push_two_hands (held out)" in (out / "table3.md").read_text()
+    # a fresh machine with the unit records: nothing trained or generated, the same table
+    fresh = tmp_path / "fresh"
+    shutil.copytree(out / "units", fresh / "units")
+    assert transfer.main(["--quick", "--out", str(fresh)]) == 0
+    again = json.loads((fresh / "summary.json").read_text())
+    assert again["data"] == {} and not (fresh / "runs").exists()
+    assert len(again["restored_units"]) == 2 * len(transfer.METHODS)
+    assert again["markdown"] == summary["markdown"]
