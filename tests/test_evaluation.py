@@ -74,6 +74,12 @@ def test_wilson_interval():
     assert lo == 0.0 and 0.27 < hi < 0.29
     lo, hi = wilson_interval(10, 10)
     assert 0.71 < lo < 0.73 and hi == 1.0
+    # the interval holds the rate itself for every count (a bar's error never goes negative)
+    for n in range(1, 201):
+        for k in range(n + 1):
+            lo, hi = wilson_interval(k, n)
+            assert 0.0 <= lo <= k / n <= hi <= 1.0, (k, n)
+    assert wilson_interval(100, 100)[1] == 1.0 and wilson_interval(0, 100)[0] == 0.0
 
 
 def test_policies_by_name_and_clear_refusals():
