@@ -65,7 +65,8 @@ LABELS = {
     "end-to-end": "end-to-end (MIME's baseline)",
     "daml": "DAML (Yu et al. 2018)",
 }
-QUICK_OUT, FULL_OUT = Path("results/transfer-quick"), Path("results/transfer")
+# the full run's folder is paper_tables --transfer's, whose units/ is committed
+QUICK_OUT, FULL_OUT = Path("results/transfer-quick"), Path("results/comparison/transfer")
 
 
 def pooled(rows_by_task: dict[str, dict], tasks) -> dict:
