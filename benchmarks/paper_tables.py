@@ -504,7 +504,7 @@ def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Prof
     pour_test = files.get(rc.DATA["pour"][0].name, {}).get("path")
     record = {"training": trained, "selection": choice, "runs": mine,
               "tables": model_table_rows(model, pour_test, profile),
-              "versions": run_header(profile)["versions"]}  # fmt: skip
+              "versions": main_versions()}  # fmt: skip
     path = save_unit(out, name, dataclasses.asdict(recipe), profile, record)
     log(f"finished: {path}")
     return record
@@ -524,7 +524,7 @@ def run_beside(method: str, task: str, files: dict, out: Path, profile: Profile,
         result = evaluation(out, label, settings, workers, log)
         mine.append(run_record(method, task if nearest else "-", None, settings, result, data,
                                None))  # fmt: skip
-    record = {"runs": mine, "versions": run_header(profile)["versions"]}
+    record = {"runs": mine, "versions": main_versions()}
     save_unit(out, f"{method}-{task}", untrained_what(method, task), profile, record)
     return record
 
@@ -1019,12 +1019,9 @@ def run_pipeline(
         nonlocal finished_count
         finished_count += 1
         kind, a, b = jobs[index]
-        if kind == "beside":
-            take(record)
-            show(record)
-        else:
-            take(record, (a.name, b))
-            show(record)
+        take(record, None if kind == "beside" else (a.name, b))
+        show(record)
+        if kind == "unit":
             say(f"finished {a.name} seed {b} ({record['training']['train_wall_s']:.0f} s of "
                 "training)")  # fmt: skip
         if finished_count < len(jobs):
@@ -1046,22 +1043,28 @@ def run_pipeline(
     return write_outputs(partial=None)
 
 
-def run_header(profile: Profile) -> dict:
-    """What every summary starts with: the profile, the command and the versions."""
+def main_versions() -> dict:
+    """The package, MuJoCo and torch versions every result file records."""
     import mujoco
     import torch
 
     import baxter_imitate
+
+    return {
+        "baxter_imitate": baxter_imitate.__version__,
+        "mujoco": mujoco.__version__,
+        "torch": torch.__version__,
+    }
+
+
+def run_header(profile: Profile) -> dict:
+    """What every summary starts with: the profile, the command and the versions."""
     from baxter_imitate.doctor import versions
 
     return {
         "profile": dataclasses.asdict(profile),
         "command": " ".join(sys.argv),
-        "versions": {
-            "baxter_imitate": baxter_imitate.__version__,
-            "mujoco": mujoco.__version__,
-            "torch": torch.__version__,
-        },
+        "versions": main_versions(),
         "all_versions": versions(),
     }
 

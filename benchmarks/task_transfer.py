@@ -166,7 +166,7 @@ def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dic
     k = inverse_model._horizon(best)
     record = {"training": trained, "scores": score(best, tests), "horizon": k,
               "floors": floor_scores(tests, k),
-              "versions": paper_tables.run_header(profile)["versions"]}  # fmt: skip
+              "versions": paper_tables.main_versions()}  # fmt: skip
     paper_tables.save_unit(out, f"{recipe.name}-seed{seed}", dataclasses.asdict(recipe),
                            profile, record)  # fmt: skip
     return record

@@ -292,7 +292,8 @@ def evaluate(
     if missing:
         raise ValueError(f"no checkpoint at {', '.join(missing)}")
     resolve_policy(settings.policy)  # a wrong name fails before anything is written
-    seen = [t for t in map(trained_on, checkpoint_files) if t is not None]
+    tasks_of = {c: trained_on(c) for c in checkpoint_files}  # each file read once
+    seen = [t for t in tasks_of.values() if t is not None]
     unseen = any(settings.task not in t.split("+") for t in seen) if seen else None
     if unseen:
         say(f"{settings.task} is a task the checkpoints did not all train on (trained on "
@@ -372,7 +373,7 @@ def evaluate(
             "torch": torch.__version__,
         },
         "checkpoints": [
-            {"path": c, "sha256": file_sha256(c), "trained_on": trained_on(c)}
+            {"path": c, "sha256": file_sha256(c), "trained_on": tasks_of[c]}
             for c in checkpoint_files
         ],
         "unseen_task": unseen,

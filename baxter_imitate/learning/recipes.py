@@ -264,26 +264,27 @@ for _task in PAPER_TASKS:
 TRANSFER = "transfer"  # the multi-task recipes' task name in manifests and summaries
 TRANSFER_STEPS = {"inverse-model": 1365, "end-to-end": 1365, "daml": 57}
 _TRAIN_TASK_FILES = tuple(task_file(t).name for t in split_tasks("train"))
-_TRANSFER_FIELDS = {"inverse-model": _INVERSE, "end-to-end": _INVERSE, "daml": ()}
-_TRANSFER_EPOCHS = {"inverse-model": 2, "end-to-end": 2, "daml": None}  # the pour recipes'
+# each method's pour stage (its fields and epochs), capped, on the train tasks' files
+_POUR_STAGES = {
+    "inverse-model": RECIPES[("hierarchy", "pour")].stages[0],
+    "end-to-end": RECIPES[("end-to-end", "pour")].stages[0],
+    "daml": RECIPES[("daml", "pour")].stages[0],
+}
 TRANSFER_RECIPES = {
     method: Recipe(
         method,
         None,  # scored offline: its best.pt (the lowest val loss over the train tasks)
         TRANSFER,
         (
-            Stage(
-                method,
-                method,
-                _TRANSFER_FIELDS[method],
-                epochs=_TRANSFER_EPOCHS[method],
+            dataclasses.replace(
+                stage,
                 steps_per_epoch=TRANSFER_STEPS[method],
                 data=_TRAIN_TASK_FILES,
                 balance_tasks=True,
             ),
         ),
     )
-    for method in ("inverse-model", "end-to-end", "daml")
+    for method, stage in _POUR_STAGES.items()
 }
 
 
