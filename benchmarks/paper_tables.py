@@ -915,8 +915,10 @@ def run_pipeline(
             trained[key], selected[key] = record["training"], record["selection"]
             unit_rows[key] = record["tables"]
 
-    def show(record: dict) -> None:  # a unit run here: its evaluations' pages
+    def show(record: dict) -> None:  # a unit's evaluation pages, where its folders are here
         for r in record["runs"]:
+            if not (Path(r["out"]) / "eval_info.json").exists():
+                continue  # restored from a record made on another machine
             label = f"{r['method']} ({Path(r['out']).name})"  # e.g. hierarchy-pour-seed0-help-task
             evals.append(report.EvalEntry(label, r["scored_on"], Path(r["out"])))
 
@@ -997,9 +999,11 @@ def run_pipeline(
     # seed long before its last); a summary after each
     for key in restored:
         take(restored[key], key)
+        show(restored[key])
     for record in beside.values():
         if record is not None:
             take(record)
+            show(record)
     jobs = [("beside", m, t) for (m, t), record in beside.items() if record is None]
     jobs += [("unit", r, s) for r, s in fresh]
     inner = workers if profile.jobs <= 1 else 1  # evaluation processes within a unit

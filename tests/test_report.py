@@ -192,6 +192,8 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     floors = again["budget"]["speed_floor"]
     assert len(floors) == 2 and floors[0] == summary["budget"]["speed_floor"][0]
     assert all(f["pour_v1_env_steps_per_s"] > 0 and f["bare_steps_per_s"] > 0 for f in floors)
+    # the restored rows' evaluations are still here, so the rerun's page still shows them
+    assert 'src="report_files/success.png"' in page.read_text()
     if CHROMIUM is not None:
         check_media(report.browser_check(page), videos=0, images=2)
 
