@@ -474,11 +474,14 @@ def _unit_log(out: Path, name: str):
 
 
 def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Profile,
-             workers: int, tasks: list[str], videos: int) -> dict:  # fmt: skip
+             workers: int, videos: int) -> dict:  # fmt: skip
     """One learned unit from start to record: train, select on val, test, Tables 1 and 2.
 
     Runs in a worker process when units run side by side (``--jobs``), so that each unit
     is recorded (:func:`save_unit`) as soon as it is done, whatever the others are doing.
+    What it runs depends on its recipe and the profile only (a recipe trained on pour is
+    also scored on place, the paper's protocol, whatever ``--tasks`` says), so its record
+    serves every later run.
     """
     name = f"{recipe.name}-seed{seed}"
     log = _unit_log(out, name)
@@ -488,8 +491,7 @@ def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Prof
     data = [files[f.name]["sha256"] for f in recipe.files() if f.name in files]
     wall, mine, rows = trained["train_wall_s"], [], []
     if recipe.policy is not None:
-        on_place = recipe.task == "pour" and "place" in tasks  # the paper's protocol
-        scored_on = [recipe.task] + (["place"] if on_place else [])
+        scored_on = [recipe.task] + (["place"] if recipe.task == "pour" else [])
         rows = [(t, h, "train", f"help-{h}") for t in scored_on for h in recipe.report_help]
         # the novel demonstrator, own task, with the help it was chosen with
         rows.append((recipe.task, recipe.select_help, "novel", "novel-person"))
@@ -701,6 +703,7 @@ def table4_rows(runs: list[dict]) -> list[dict]:
                 "action_help": help_label,
                 "person_set": person_set,
                 "seeds": [r["seed"] for r in records],
+                "flag": flag,  # poured, dropped (pick: lifted; stack: stacked ...)
                 "rates": [r["rates"][flag] for r in records],
                 "first_flag": first,
                 "reached_rates": [r["rates"][first] for r in records],
@@ -744,12 +747,13 @@ def table4_rows(runs: list[dict]) -> list[dict]:
 def table4_markdown(rows: list[dict]) -> str:
     """Table 4 as Markdown: per-seed rates, mean, pooled Wilson interval, IQM, the paper's."""
     lines = [
-        "| task | method | trained on | person | action help | seeds: poured / dropped "
+        "| task | method | trained on | person | action help | seeds: poured / dropped / ... "
         "| mean [pooled Wilson 95%] | IQM [bootstrap 95%] | reached (mean) | beads | paper |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        seeds = ", ".join(f"{v:.0%}" for v in r["rates"])
+        lead = "" if r["flag"] in ("poured", "dropped") else f"{r['flag']}: "
+        seeds = lead + ", ".join(f"{v:.0%}" for v in r["rates"])
         lo, hi = r["pooled_wilson95"]
         iqm = "-"
         if r["rliable"]:
@@ -1015,7 +1019,7 @@ def run_pipeline(
         if kind == "beside":
             return (run_beside, a, b, files, out, profile, inner)
         videos = profile.videos if b == first else 0
-        return (run_unit, a, b, files, out, profile, inner, list(tasks), videos)
+        return (run_unit, a, b, files, out, profile, inner, videos)
 
     finished_count = 0
 
