@@ -23,8 +23,20 @@ that the inverse model is task-agnostic. Here, with the protocol's published tas
    each seed's figures, and unseen / seen (the paper's claim: about 1 for the inverse
    model); then every task's RMSE. ``<out>/summary.json`` and ``<out>/table3.md``.
 
+**Beyond the paper, the closed loop on unseen tasks** (``--closed-loop``): the whole
+hierarchy trained on the train tasks only
+(:data:`~baxter_imitate.learning.recipes.TRANSFER_HIERARCHY`: Table 3's inverse model, a
+gripper cue and a goal generator, each stage's ``best.pt``), run on each held-out task's
+100 test episodes (novel objects, no action help), beside that task's expert and its own
+hierarchy (``RECIPES[("hierarchy", task)]``, pick's recipe on the task's files, chosen on
+its val episodes as in ``paper_tables.py``: the ceiling of transfer), each seed's rate,
+the mean and the pooled Wilson interval (``paper_tables.py``'s Table 4 code); and the
+multi-task inverse model and cue given perfect goals on each held-out task's test demos,
+which says whether the goals or the low level fail. Every one of them is a unit as well.
+
     python benchmarks/task_transfer.py                        # hours: see docs/results.md
     python benchmarks/task_transfer.py --seeds 0 --methods inverse-model
+    python benchmarks/task_transfer.py --closed-loop --methods --seeds 0   # the loop only
     python benchmarks/task_transfer.py --quick                # minutes: a check it runs
 
 ``--quick`` runs the same steps at toy size (4 demos a file at 32 px, one epoch of two steps
@@ -54,6 +66,7 @@ import inverse_model  # noqa: E402
 import paper_tables  # noqa: E402
 
 from baxter_imitate.evaluation.protocol import split_tasks  # noqa: E402
+from baxter_imitate.evaluation.runner import FLAGS, wilson_interval  # noqa: E402
 from baxter_imitate.learning import recipes as rc  # noqa: E402
 from baxter_imitate.tasks.registry import TASKS  # noqa: E402
 
@@ -172,11 +185,100 @@ def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dic
     return record
 
 
-def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None, log=print):
+# ---------------------------------------------------------------------------- closed loop
+def _loop_key(kind: str, what, seed) -> tuple:
+    """A closed-loop unit's key: its kind, its recipe's name (or the expert's task), seed."""
+    return (kind, getattr(what, "name", what), seed)
+
+
+def _unit_name(kind: str, what, seed) -> str:
+    """A closed-loop unit's record name in ``<out>/units/``."""
+    return f"expert-{what}" if kind == "expert" else f"{what.name}-seed{seed}"
+
+
+def closed_loop_unit(recipe, seed: int, files: dict, out: Path, profile, workers: int,
+                     held_out: tuple) -> dict:  # fmt: skip
+    """One seed of the multi-task hierarchy: train it, run it on every held-out task, record it.
+
+    Each held-out task's test episodes (novel objects, no action help), and its inverse
+    model and cue given perfect goals on the task's test demos
+    (:func:`closed_loop.oracle_goals`), which tells the goals' failures from the low level's.
+    Every stage's ``best.pt`` is the model: nothing is chosen on a held-out task.
+    """
+    import closed_loop
+
+    name = f"{recipe.name}-seed{seed}"
+    log = paper_tables._unit_log(out, name)
+    trained = paper_tables.train_recipe(recipe, seed, files, out, profile)
+    best = {s.trainable: trained["stages"][s.name]["best"] for s in recipe.stages}
+    checkpoints = [trained["stages"][s.name]["best"] for s in recipe.stages]
+    data = [files[f.name]["sha256"] for f in recipe.files()]
+    runs, perfect = [], {}
+    for task in held_out:
+        settings = paper_tables.settings_for(
+            recipe.policy, task, checkpoints, profile, "test", recipe.select_help,
+            options=recipe.policy_options,
+        )  # fmt: skip
+        result = paper_tables.evaluation(out, f"{name}-{task}", settings, workers, log)
+        runs.append(paper_tables.run_record(recipe.method, rc.TRANSFER, seed, settings, result,
+                                            data, trained["train_wall_s"]))  # fmt: skip
+        oracle = closed_loop.oracle_goals(files[rc.task_file(task).name]["path"],
+                                          best["inverse-model"], profile.test_episodes,
+                                          gripper_cue=best.get("gripper-cue"))  # fmt: skip
+        agg = oracle["aggregate"]
+        perfect[task] = {"episodes": agg["episodes"],
+                         "counts": {f: agg[f]["count"] for f in FLAGS[task]}}  # fmt: skip
+        log(f"{task}: {result['aggregate']['is_success']['count']} successes; perfect goals "
+            f"{perfect[task]['counts']['is_success']} of {agg['episodes']}")  # fmt: skip
+    record = {"training": trained, "runs": runs, "perfect_goals": perfect,
+              "versions": paper_tables.main_versions()}  # fmt: skip
+    paper_tables.save_unit(out, name, dataclasses.asdict(recipe), profile, record)
+    return record
+
+
+def perfect_goals_rows(records: dict, held_out: tuple) -> list[dict]:
+    """Per held-out task: the multi-task low level given perfect goals, each seed and pooled.
+
+    ``records`` are :func:`closed_loop_unit`'s, by seed.
+    """
+    rows = []
+    for task in held_out:
+        seeds = sorted(records)
+        counts = [records[s]["perfect_goals"][task] for s in seeds]
+        k = sum(c["counts"]["is_success"] for c in counts)
+        n = sum(c["episodes"] for c in counts)
+        first = FLAGS[task][0]
+        rows.append({
+            "task": task, "seeds": seeds, "first_flag": first,
+            "per_seed": [(c["counts"]["is_success"], c["counts"][first], c["episodes"])
+                         for c in counts],
+            "mean": k / n if n else 0.0, "pooled_wilson95": list(wilson_interval(k, n)),
+        })  # fmt: skip
+    return rows
+
+
+def perfect_goals_markdown(rows: list[dict]) -> str:
+    """The perfect-goals rows as Markdown: each seed's successes (and first flag) of n."""
+    lines = ["| held-out task | each seed: successes (first flag) / demos | mean [pooled Wilson "
+             "95%] |", "|---|---|---|"]  # fmt: skip
+    for r in rows:
+        seeds = "; ".join(
+            f"{s}: {k} ({f} {r['first_flag']}) / {n}"
+            for s, (k, f, n) in zip(r["seeds"], r["per_seed"], strict=True)
+        )
+        lo, hi = r["pooled_wilson95"]
+        lines.append(f"| {r['task']} | {seeds} | {r['mean']:.0%} [{lo:.2f}, {hi:.2f}] |")
+    return "\n".join(lines)
+
+
+def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None, log=print,
+        closed: bool = False):  # fmt: skip
     """Data, training, scores and tables of task transfer; the summary (see the module doc).
 
     Each (method, seed) is a unit recorded when done and restored by a later run, as in
-    ``paper_tables.py``; data is made only for units not yet recorded.
+    ``paper_tables.py``; data is made only for units not yet recorded. With ``closed``, the
+    closed loop on the held-out tasks too: the multi-task hierarchy's units, and on each
+    held-out task the expert's and the single-task hierarchy's (the ceiling).
     """
     started = time.perf_counter()
     workers = profile.workers if workers is None else workers
@@ -192,25 +294,67 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         for r, s in units
     }  # fmt: skip
     fresh = [(r, s) for r, s in units if records[(r.name, s)] is None]
+    # the closed loop's units: "multi" (the hierarchy on the train tasks), "ceiling" (a
+    # held-out task's own hierarchy), "expert" (its expert): (kind, recipe or task, seed)
+    loop_units = []
+    if closed:
+        loop_units += [("multi", rc.TRANSFER_HIERARCHY, s) for s in profile.seeds]
+        loop_units += [("expert", t, None) for t in held_out]
+        loop_units += [("ceiling", rc.RECIPES[("hierarchy", t)], s)
+                       for s in profile.seeds for t in held_out]  # fmt: skip
+    loop_records = {}
+    for kind, what, seed in loop_units:
+        if kind == "expert":
+            record = paper_tables.load_unit(out, _unit_name(kind, what, seed),
+                                            paper_tables.untrained_what("expert", what),
+                                            profile, log)  # fmt: skip
+        else:
+            record = paper_tables.load_unit(
+                out,
+                _unit_name(kind, what, seed),
+                dataclasses.asdict(what),
+                profile,
+                log,
+                ("training", "runs") + (("perfect_goals",) if kind == "multi" else ()),
+            )
+        loop_records[_loop_key(kind, what, seed)] = record
+    loop_fresh = [u for u in loop_units if loop_records[_loop_key(*u)] is None]
 
     tick = time.perf_counter()
+    # every task's clean file, then the off-path files of the ceilings to train
+    wanted = {rc.task_file(t).name: rc.task_file(t) for t in TASKS} if fresh or loop_fresh else {}
+    wanted.update({f.name: f for kind, what, _ in loop_fresh if kind == "ceiling"
+                   for f in what.files()})  # fmt: skip
     files = {}
-    for task in TASKS if fresh else ():  # every task's clean file: train and held out
-        f = rc.task_file(task)
+    for f in wanted.values():
         path = paper_tables.data_path(data_dir, f, profile)
         files[f.name] = paper_tables.ensure_data(f, path, profile, workers, log)
     tests = {t: files[rc.task_file(t).name]["path"] for t in (*train, *held_out)} if fresh else {}
     wall = {"data": time.perf_counter() - tick}
 
     tick = time.perf_counter()
+    jobs = [("table3", r, s) for r, s in fresh] + loop_fresh
+    inner = workers if profile.jobs <= 1 else 1  # evaluation processes within a unit
+
+    def call(job) -> tuple:
+        kind, what, seed = job
+        if kind == "table3":
+            return (transfer_unit, what, seed, files, out, profile, tests)
+        if kind == "multi":
+            return (closed_loop_unit, what, seed, files, out, profile, inner, held_out)
+        if kind == "expert":
+            return (paper_tables.run_beside, "expert", what, files, out, profile, inner)
+        return (paper_tables.run_unit, what, seed, files, out, profile, inner, 0)
 
     def done(index: int, record: dict) -> None:
-        recipe, seed = fresh[index]
-        records[(recipe.name, seed)] = record
-        log(f"finished {recipe.name} seed {seed}")
+        kind, what, seed = jobs[index]
+        if kind == "table3":
+            records[(what.name, seed)] = record
+        else:
+            loop_records[_loop_key(kind, what, seed)] = record
+        log(f"finished {getattr(what, 'name', what)}" + ("" if seed is None else f" seed {seed}"))
 
-    calls = [(transfer_unit, r, s, files, out, profile, tests) for r, s in fresh]
-    paper_tables.side_by_side(calls, profile.jobs, done)
+    paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done)
     wall["units"] = time.perf_counter() - tick
     scores: dict = {}
     floors: dict = {}
@@ -222,11 +366,34 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
 
     markdown = table3_markdown(rows)
     per_task = per_task_markdown(rows, train, held_out)
+    loop = None
+    if closed:
+        multi = {s: loop_records[("multi", rc.TRANSFER_HIERARCHY.name, s)] for s in profile.seeds}
+        loop_rows = paper_tables.table4_rows(
+            [r for record in loop_records.values() for r in record["runs"]]
+        )
+        perfect = perfect_goals_rows(multi, held_out)
+        loop = {
+            "recipes": {r.name: dataclasses.asdict(r) for k, r, _ in loop_units if k != "expert"},
+            "trainings": [rec["training"] for (k, *_), rec in loop_records.items()
+                          if k != "expert"],
+            "runs": [r for record in loop_records.values() for r in record["runs"]],
+            "rows": loop_rows,
+            "markdown": paper_tables.table4_markdown(loop_rows),
+            "perfect_goals": perfect,
+            "perfect_goals_markdown": perfect_goals_markdown(perfect),
+        }  # fmt: skip
     (out / "table3.md").write_text(
         f"# Table 3: task transfer ({profile.name} run)\n\nTrained on {', '.join(train)}; "
         f"held out: {', '.join(held_out)}. Joint RMSE per demo, degrees.\n\n{markdown}\n\n"
         f"## Per task\n\n{per_task}\n"
-    )
+        + ("" if loop is None else
+           "\n## Closed loop on the held-out tasks\n\nTest episodes, novel objects: the "
+           "hierarchy trained on the train tasks (trained on `transfer`), each task's own "
+           "hierarchy (the ceiling) and the expert.\n\n"
+           f"{loop['markdown']}\n\nThe multi-task inverse model and cue given perfect goals "
+           f"(each held-out task's test demos):\n\n{loop['perfect_goals_markdown']}\n")
+    )  # fmt: skip
     summary = {
         **paper_tables.run_header(profile),
         "task_split": {"train": list(train), "held_out": list(held_out)},
@@ -239,11 +406,13 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         "data": files,
         "recipes": {r.name: dataclasses.asdict(r) for r in recipes},
         "trainings": [records[(r.name, s)]["training"] for r, s in units],
-        "restored_units": [f"{r.name}-seed{s}" for r, s in units if (r, s) not in fresh],
+        "restored_units": [f"{r.name}-seed{s}" for r, s in units if (r, s) not in fresh]
+        + [_unit_name(*u) for u in loop_units if u not in loop_fresh],
         "scores": scores,
         "rows": rows,
         "markdown": markdown,
         "per_task_markdown": per_task,
+        "closed_loop": loop,
         "stage_wall_s": wall,
         "wall_s": time.perf_counter() - started,
     }
@@ -262,7 +431,19 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--data-dir", type=Path, help="where data files are found or generated (default OUT/data)"
     )
-    parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
+    parser.add_argument(
+        "--methods",
+        nargs="*",
+        default=list(METHODS),
+        choices=METHODS,
+        help="Table 3's models (default all; none: with --closed-loop, the closed loop only)",
+    )
+    parser.add_argument(
+        "--closed-loop",
+        action="store_true",
+        help="also the hierarchy trained on the train tasks, in closed loop on the held-out "
+        "tasks, beside each one's own hierarchy and the expert",
+    )
     parser.add_argument("--seeds", nargs="+", type=int, default=None, help="training seeds")
     parser.add_argument("--workers", type=int, default=None, help="generation processes")
     parser.add_argument("--jobs", type=int, default=None, help="trainings side by side (2)")
@@ -273,9 +454,13 @@ def main(argv=None) -> int:
     if args.jobs is not None:
         profile = dataclasses.replace(profile, jobs=args.jobs)
     out = args.out or (QUICK_OUT if args.quick else FULL_OUT)
-    summary = run(profile, out, args.methods, args.data_dir or out / "data", args.workers)
+    summary = run(profile, out, args.methods, args.data_dir or out / "data", args.workers,
+                  closed=args.closed_loop)  # fmt: skip
     print(summary["markdown"])
     print(f"\n{summary['per_task_markdown']}")
+    if summary["closed_loop"] is not None:
+        loop = summary["closed_loop"]
+        print(f"\n{loop['markdown']}\n\n{loop['perfect_goals_markdown']}")
     print(f"\nwrote {out / 'table3.md'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")
     return 0
 

@@ -163,10 +163,15 @@ def recipes_page() -> None:
             f"{d.action_noise:g} deg | `{d.command()}` |"
         )
     lines += ["", "## Recipes", ""]
-    for r in [*rc.RECIPES.values(), *rc.TRANSFER_RECIPES.values()]:
+    for r in [*rc.RECIPES.values(), *rc.TRANSFER_RECIPES.values(), rc.TRANSFER_HIERARCHY]:
         seeds = ", ".join(map(str, r.seeds or rc.SEEDS))
         table = "Table 3: `benchmarks/task_transfer.py`" if r.task == rc.TRANSFER else "Table 1"
         scored = f"policy `{r.policy}`" if r.policy else f"scored offline only ({table})"
+        if r is rc.TRANSFER_HIERARCHY:
+            scored += (
+                " in closed loop on the held-out tasks (`benchmarks/task_transfer.py "
+                "--closed-loop`), each stage's `best.pt`: nothing competes on val"
+            )
         if r.select_epochs:
             scored += f"; epochs {', '.join(map(str, r.select_epochs))} compete on val"
         lines += [

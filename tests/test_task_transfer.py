@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +23,12 @@ def transfer():
     return load_benchmark("task_transfer")
 
 
+@pytest.fixture(scope="module")
+def quick_data(tmp_path_factory):
+    """One data folder for the module's quick runs: every task's toy files, made once."""
+    return str(tmp_path_factory.mktemp("quick-data"))
+
+
 def test_every_method_trains_on_the_same_files_the_train_tasks_evenly():
     files = {r.method: r.files() for r in rc.TRANSFER_RECIPES.values()}
     assert set(files) == {"inverse-model", "end-to-end", "daml"}
@@ -35,6 +42,25 @@ def test_every_method_trains_on_the_same_files_the_train_tasks_evenly():
     assert {rc.task_file(t).task for t in TASKS} == set(TASKS)
     assert rc.task_file("pour") is rc.DATA["pour"][0]
     assert rc.task_file("stack") == rc.DataFile("stack64", "stack", 0, (230, 29, 30))
+
+
+def test_the_closed_loops_hierarchies_train_on_the_train_tasks_or_on_the_held_out_one():
+    multi = rc.TRANSFER_HIERARCHY
+    assert multi.policy == "hierarchy" and multi.task == rc.TRANSFER
+    assert multi.stages[0] == rc.TRANSFER_RECIPES["inverse-model"].stages[0]  # Table 3's
+    assert [s.trainable for s in multi.stages] == ["inverse-model", "gripper-cue", "goal-generator"]
+    for stage in multi.stages:  # no file of a held-out task, every task an even share
+        assert stage.balance_tasks and {rc.DATA_FILES[n].task for n in stage.data} == set(
+            split_tasks("train")
+        )
+    assert dict(multi.stages[2].reads) == {"inverse_model": "inverse-model"}
+    pick = rc.recipe("hierarchy", "pick")
+    for task in split_tasks("held_out"):  # the ceiling: pick's recipe on the task's own files
+        own = rc.recipe("hierarchy", task)
+        assert [f.task for f in own.files()] == [task, task] and own.report_help == ("none",)
+        assert [(s.trainable, s.fields, s.epochs) for s in own.stages] == [
+            (s.trainable, s.fields, s.epochs) for s in pick.stages
+        ]
 
 
 def test_the_table_pools_demos_per_group_and_averages_seeds(transfer):
@@ -60,9 +86,11 @@ def test_the_table_pools_demos_per_group_and_averages_seeds(transfer):
     assert "c (held out)" in transfer.per_task_markdown([model], ("a", "b"), ("c",))
 
 
-def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(transfer, tmp_path):
+def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
+    transfer, quick_data, tmp_path
+):
     out = tmp_path / "transfer"
-    assert transfer.main(["--quick", "--out", str(out)]) == 0
+    assert transfer.main(["--quick", "--out", str(out), "--data-dir", quick_data]) == 0
     summary = json.loads((out / "summary.json").read_text())
     train, held_out = split_tasks("train"), split_tasks("held_out")
     assert summary["task_split"] == {"train": list(train), "held_out": list(held_out)}
@@ -92,3 +120,46 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(tr
     assert again["data"] == {} and not (fresh / "runs").exists()
     assert len(again["restored_units"]) == 2 * len(transfer.METHODS)
     assert again["markdown"] == summary["markdown"]
+
+
+def test_quick_closed_loop_runs_the_multi_task_hierarchy_on_tasks_it_never_saw(
+    transfer, quick_data, tmp_path
+):
+    out = tmp_path / "loop"
+    args = ["--quick", "--closed-loop", "--methods", "--seeds", "0", "--data-dir", quick_data]
+    args += ["--out", str(out)]
+    assert transfer.main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    train, held_out = split_tasks("train"), split_tasks("held_out")
+    loop = summary["closed_loop"]
+    assert summary["trainings"] == [] and set(loop["recipes"]) == {
+        "hierarchy-transfer",
+        *(f"hierarchy-{t}" for t in held_out),
+    }
+    multi = next(t for t in loop["trainings"] if t["recipe"] == "hierarchy-transfer")
+    assert list(multi["stages"]) == ["inverse-model", "gripper-cue", "goal-generator"]
+    for stage in multi["stages"].values():  # every model of it saw the train tasks only
+        assert load_checkpoint(stage["best"]).dataset["task"] == "+".join(train)
+    # each held-out task: the expert, the multi-task and the task's own hierarchy
+    rows = {(r["task"], r["method"], r["trained_on"], r["person_set"]) for r in loop["rows"]}
+    for task in held_out:
+        assert {(task, "expert", "-", "train"), (task, "hierarchy", "transfer", "train"),
+                (task, "hierarchy", task, "train")} <= rows  # fmt: skip
+    runs = [r for r in loop["runs"] if r["trained_on"] == "transfer"]
+    assert sorted(r["scored_on"] for r in runs) == sorted(held_out)
+    for r in runs:  # the harness's own record says the task was never seen
+        info = json.loads((Path(r["out"]) / "eval_info.json").read_text())
+        assert info["unseen_task"] and r["split"] == "test" and r["action_help"] == "none"
+    perfect = {r["task"]: r for r in loop["perfect_goals"]}
+    assert set(perfect) == set(held_out)
+    assert all(r["seeds"] == [0] and r["per_seed"][0][2] == 1 for r in perfect.values())
+    table = (out / "table3.md").read_text()
+    assert "## Closed loop on the held-out tasks" in table and "| close_book |" in table
+    # a fresh machine with the unit records: the same tables, nothing trained or generated
+    fresh = tmp_path / "fresh"
+    shutil.copytree(out / "units", fresh / "units")
+    assert transfer.main([*args[:-1], str(fresh)]) == 0
+    again = json.loads((fresh / "summary.json").read_text())
+    assert again["data"] == {} and not (fresh / "runs").exists()
+    assert again["closed_loop"]["markdown"] == loop["markdown"]
+    assert len(again["restored_units"]) == 1 + 2 * len(held_out)

@@ -162,12 +162,14 @@ DATA: dict[str, tuple[DataFile, ...]] = {
         DataFile("place64_noise6", "place", 1, (150, 15, 0), action_noise=6.0),
         DataFile("place64_noise6b", "place", 2, (230, 15, 0), action_noise=6.0),
     ),
-    # the first new task: the pour recipe's files, the same sizes and seeds
-    "pick": (
-        DataFile("pick64", "pick", 0, (230, 29, 30)),
-        DataFile("pick64_noise6", "pick", 1, (230, 29, 0), action_noise=6.0),
-    ),
 }
+# the first new task and the held-out tasks (whose single-task hierarchies are the ceiling
+# of closed-loop transfer): the pour recipe's files, the same sizes and seeds
+for _task in ("pick", *split_tasks("held_out")):
+    DATA[_task] = (
+        DataFile(f"{_task}64", _task, 0, (230, 29, 30)),
+        DataFile(f"{_task}64_noise6", _task, 1, (230, 29, 0), action_noise=6.0),
+    )
 
 
 def task_file(task: str) -> DataFile:
@@ -240,7 +242,8 @@ RECIPES: dict[tuple[str, str], Recipe] = {(r.method, r.task): r for r in ABLATIO
 # phase), with the gripper cue its closing gripper needs and pouring's does not, and no
 # action help (none is tuned for it: a held wrist would keep the hand from turning down to
 # its top grasp)
-RECIPES[("hierarchy", "pick")] = _hierarchy("pick", None, True, True, help_name="none")
+for _task in ("pick", *split_tasks("held_out")):
+    RECIPES[("hierarchy", _task)] = _hierarchy(_task, None, True, True, help_name="none")
 for _task in PAPER_TASKS:
     for _recipe in (
         _hierarchy(_task, None if _task == "pour" else 1200, _task == "pour", _task == "place"),
@@ -260,9 +263,10 @@ for _task in PAPER_TASKS:
 # Every method trains on the same files, the train tasks' clean files, each task an even
 # share of every epoch, and is given the optimisation steps of its pour recipe: an epoch of
 # the inverse model and end-to-end is the 2 pour files' 460 train demos x 190 samples (the
-# 10-step target) in batches of 64, of DAML their 460 demos in meta-batches of 8.
+# 10-step target) in batches of 64, of DAML their 460 demos in meta-batches of 8; the
+# gripper cue's is pick's 460 demos x 199 samples.
 TRANSFER = "transfer"  # the multi-task recipes' task name in manifests and summaries
-TRANSFER_STEPS = {"inverse-model": 1365, "end-to-end": 1365, "daml": 57}
+TRANSFER_STEPS = {"inverse-model": 1365, "end-to-end": 1365, "daml": 57, "gripper-cue": 1430}
 _TRAIN_TASK_FILES = tuple(task_file(t).name for t in split_tasks("train"))
 # each method's pour stage (its fields and epochs), capped, on the train tasks' files
 _POUR_STAGES = {
@@ -286,6 +290,27 @@ TRANSFER_RECIPES = {
     )
     for method, stage in _POUR_STAGES.items()
 }
+# Beyond the paper: the whole hierarchy on tasks it never saw. Pick's recipe (inverse model,
+# gripper cue, goal generator from the first view paired by phase) on the train tasks'
+# files, each task an even share: its inverse model is Table 3's, its cue and generator
+# pick's stages at pick's optimisation steps. Scored in closed loop on the held-out tasks, with each
+# stage's best.pt (the lowest loss on the train tasks' val demos): no held-out task's
+# episode or demo chooses anything.
+_PICK_STAGES = {s.name: s for s in RECIPES[("hierarchy", "pick")].stages}
+TRANSFER_HIERARCHY = Recipe(
+    "hierarchy",
+    "hierarchy",
+    TRANSFER,
+    (
+        TRANSFER_RECIPES["inverse-model"].stages[0],
+        dataclasses.replace(_PICK_STAGES["gripper-cue"], data=_TRAIN_TASK_FILES,
+                            steps_per_epoch=TRANSFER_STEPS["gripper-cue"], balance_tasks=True),
+        dataclasses.replace(_PICK_STAGES["goal-generator"], data=_TRAIN_TASK_FILES,
+                            balance_tasks=True),
+    ),
+    report_help=("none",),
+    select_help="none",
+)  # fmt: skip
 
 
 def recipe(method: str, task: str) -> Recipe:
