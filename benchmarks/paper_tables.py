@@ -839,6 +839,44 @@ def _try_row(rows: list, notes: list, what: str, build) -> None:
         notes.append(f"{what}: not scored ({type(err).__name__}: {err})")
 
 
+def plan_units(profile: Profile, methods: list[str], tasks: list[str], log) -> tuple:
+    """The recipes a run trains and its learned units, ``(recipe, seed)``, seed by seed."""
+    learned = []
+    for m, t in ((m, t) for m in methods if m in LEARNED for t in tasks):
+        if (m, t) in rc.RECIPES:
+            learned.append(rc.RECIPES[(m, t)])
+        else:
+            log(f"{m} has no recipe on {t}: its rows are left out")
+    learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
+    units = [(r, s) for s in profile.seeds for r in learned if s in (r.seeds or profile.seeds)]
+    return learned, units
+
+
+def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str]) -> list[dict]:
+    """Every unit of a run, in the order it runs, and whether ``<out>/units/`` records it.
+
+    What ``--status`` prints: a long run's progress across sessions, and the data files
+    the units still to run will read. Nothing is run or written.
+    """
+    quiet = lambda _m: None  # noqa: E731
+    rows = []
+    for m, t in ((m, t) for t in tasks for m in UNTRAINED if m in methods):
+        record = load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, quiet)
+        files = [rc.DATA[t][0].name] if m == "nearest" else []
+        rows.append({"unit": f"{m}-{t}", "done": record is not None, "train_wall_s": None,
+                     "files": files})  # fmt: skip
+    _, units = plan_units(profile, methods, tasks, quiet)
+    restored = load_units(out, units, profile, quiet)
+    for r, seed in units:
+        record = restored.get((r.name, seed))
+        rows.append({
+            "unit": f"{r.name}-seed{seed}", "done": record is not None,
+            "train_wall_s": record["training"]["train_wall_s"] if record else None,
+            "files": [f.name for f in r.files()],
+        })  # fmt: skip
+    return rows
+
+
 def run_pipeline(
     profile: Profile,
     out: Path,
@@ -872,15 +910,7 @@ def run_pipeline(
     _check_profile(out, profile)
     speed_floor = record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
-    learned = []
-    for m, t in ((m, t) for m in methods if m in LEARNED for t in tasks):
-        if (m, t) in rc.RECIPES:
-            learned.append(rc.RECIPES[(m, t)])
-        else:
-            say(f"{m} has no recipe on {t}: its rows are left out")
-    learned += [rc.recipe(m, "pour") for m in methods if m in TABLE1_ONLY and "pour" in tasks]
-
-    units = [(r, s) for s in profile.seeds for r in learned if s in (r.seeds or profile.seeds)]
+    learned, units = plan_units(profile, methods, tasks, say)
     restored = load_units(out, units, profile, say)
     fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
     beside = {  # the untrained rows' records: (method, task) -> record or None
@@ -1262,6 +1292,11 @@ def main(argv=None) -> int:
     )
     parser.add_argument("--json", type=Path, help="also write the summary here")
     parser.add_argument(
+        "--status",
+        action="store_true",
+        help="only list the run's units, which OUT/units/ records and which are to do, and stop",
+    )
+    parser.add_argument(
         "--export-shipped",
         type=Path,
         metavar="DIR",
@@ -1289,6 +1324,16 @@ def main(argv=None) -> int:
     if args.jobs is not None:
         profile = dataclasses.replace(profile, jobs=args.jobs)
     out = args.out or Path("results/quick" if args.quick else "results/comparison")
+    if args.status:
+        rows = unit_status(out, profile, select_methods(args.methods), args.tasks)
+        for r in rows:
+            wall = "" if r["train_wall_s"] is None else f" ({r['train_wall_s']:.0f} s training)"
+            print(f"{'done ' if r['done'] else 'to do'}  {r['unit']}{wall}")
+        todo = [r for r in rows if not r["done"]]
+        files = sorted({f for r in todo for f in r["files"]})
+        print(f"{len(rows) - len(todo)} of {len(rows)} units recorded in {out / UNITS}; "
+              f"the rest read {', '.join(files) or 'no data file'}")  # fmt: skip
+        return 0
     data_dir = args.data_dir or out / "data"
     summary = run_pipeline(
         profile,

@@ -192,6 +192,14 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     floors = again["budget"]["speed_floor"]
     assert len(floors) == 2 and floors[0] == summary["budget"]["speed_floor"][0]
     assert all(f["pour_v1_env_steps_per_s"] > 0 and f["bare_steps_per_s"] > 0 for f in floors)
+    status = pt.unit_status(out, profile, methods, ["pour"])  # what --status prints
+    assert [(r["unit"], r["done"]) for r in status] == [(f"{m}-pour", True) for m in methods]
+    assert pt.unit_status(tmp_path / "elsewhere", profile, methods, ["pour"])[2] == {
+        "unit": "nearest-pour",
+        "done": False,
+        "train_wall_s": None,
+        "files": ["pour64"],
+    }
     # the restored rows' evaluations are still here, so the rerun's page still shows them
     assert 'src="report_files/success.png"' in page.read_text()
     if CHROMIUM is not None:
