@@ -41,6 +41,11 @@ made with another recipe or profile is redone; a damaged one is refused, naming 
 restored unit's checkpoints stay on the machine that trained it: ``--export-shipped`` ships
 a hierarchy only from a run whose files are here.
 
+The units score the same protocol episodes again and again (every seed of every method),
+so the person's video of each is recorded once and kept in ``<out>/demo_cache/`` (the same
+bytes: :mod:`baxter_imitate.data.demo_cache`; a ``BAXTER_IMITATE_DEMO_CACHE`` the user set
+is used instead). ``--status`` lists which units are recorded and which are still to do.
+
 Every step keeps what it finished (trainings resume, evaluations keep their episodes), and
 worker processes end with the run
 (:func:`baxter_imitate.parallel.exit_with_parent`), so the same command continues where a
@@ -71,7 +76,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import argparse
 import concurrent.futures
+import contextlib
 import dataclasses
+import functools
 import json
 import multiprocessing
 import sys
@@ -877,6 +884,42 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
     return rows
 
 
+DEMO_CACHE = "demo_cache"  # <out>/demo_cache/: the person's videos of the protocol episodes
+
+
+@contextlib.contextmanager
+def demo_cache_in(folder: Path):
+    """Within it, every env this process and its workers make keep the person's videos there.
+
+    Every unit scores the same protocol episodes (each seed of each method the same 100
+    test and 50 val episodes), and recording the person's video is most of a reset's cost;
+    a cached video is the same bytes (:mod:`baxter_imitate.data.demo_cache`). A cache the
+    user named (``BAXTER_IMITATE_DEMO_CACHE``) is kept; yields the folder in use.
+    """
+    from baxter_imitate.data.demo_cache import ENV_VAR
+
+    if os.environ.get(ENV_VAR):
+        yield os.environ[ENV_VAR]
+        return
+    os.environ[ENV_VAR] = str(folder.resolve())
+    try:
+        yield os.environ[ENV_VAR]
+    finally:
+        os.environ.pop(ENV_VAR, None)
+
+
+def keeps_demos(run):
+    """``run(profile, out, ...)`` with the person's videos kept in ``<out>/demo_cache``."""
+
+    @functools.wraps(run)
+    def wrapped(profile, out: Path, *args, **kwargs):
+        with demo_cache_in(out / DEMO_CACHE):
+            return run(profile, out, *args, **kwargs)
+
+    return wrapped
+
+
+@keeps_demos
 def run_pipeline(
     profile: Profile,
     out: Path,

@@ -125,7 +125,7 @@ def env_rates(env_id: str, seconds: float, resets: int, cache_dir: str) -> dict[
     import baxter_imitate
 
     gym.register_envs(baxter_imitate)
-    env = gym.make(env_id, image_size=128)
+    env = gym.make(env_id, image_size=128, demo_cache=False)  # records, even under a cache
     cached = gym.make(env_id, image_size=128, demo_cache=cache_dir)
     env.reset(seed=0)  # warm-up: GL contexts, imports
     cached.reset(seed=0)

@@ -271,6 +271,7 @@ def perfect_goals_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+@paper_tables.keeps_demos
 def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None, log=print,
         closed: bool = False):  # fmt: skip
     """Data, training, scores and tables of task transfer; the summary (see the module doc).

@@ -107,8 +107,9 @@ class BaxterImitateEnv(gym.Env):
         render_mode: ``None`` or ``"rgb_array"`` (a 480x480 ``pretty`` head view).
         demo_cache: a folder in which to keep the human demo videos across runs (opt-in,
             :mod:`baxter_imitate.data.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``
-            environment variable, else none): a reset of an episode seen before then skips
-            recording the person, with byte-identical videos.
+            environment variable, else none; ``False``: none, whatever the variable says): a
+            reset of an episode seen before then skips recording the person, with
+            byte-identical videos.
 
     """
 
@@ -123,7 +124,7 @@ class BaxterImitateEnv(gym.Env):
         cameras: Sequence[str] = ("head",),
         object_set: str = "train",
         render_mode: str | None = None,
-        demo_cache: str | None = None,
+        demo_cache: str | bool | None = None,
         person_set: str = "train",
     ) -> None:
         task = task or self.task

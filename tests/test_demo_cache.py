@@ -62,6 +62,8 @@ def test_an_entry_whose_bytes_do_not_match_its_checksum_is_refused(tmp_path):
 def test_environment_variable_turns_the_cache_on(tmp_path, monkeypatch):
     monkeypatch.setenv("BAXTER_IMITATE_DEMO_CACHE", str(tmp_path))
     assert DemoCache.from_setting(None).root == tmp_path
+    assert DemoCache.from_setting(False) is None  # told none: a measurement of recording
+    assert DemoCache.from_setting(tmp_path / "mine").root == tmp_path / "mine"
     monkeypatch.delenv("BAXTER_IMITATE_DEMO_CACHE")
     assert DemoCache.from_setting(None) is None
 

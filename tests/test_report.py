@@ -11,6 +11,7 @@ import csv
 import dataclasses
 import json
 import math
+import os
 import shutil
 import sys
 import types
@@ -20,6 +21,7 @@ import numpy as np
 import pytest
 from benchmark_scripts import load_benchmark
 
+from baxter_imitate.data.demo_cache import ENV_VAR as DEMO_CACHE_VAR
 from baxter_imitate.evaluation import report
 from baxter_imitate.evaluation.runner import aggregate
 from baxter_imitate.evaluation.video import write_mp4
@@ -152,8 +154,9 @@ def test_chromium_check_catches_a_broken_video(tmp_path):
     assert broken["error"] is not None and broken["duration"] is None  # NaN: no metadata
 
 
-def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
+def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path, monkeypatch):
     """paper_tables' pipeline at its smallest: one 4-demo file, 1 episode of 3 methods."""
+    monkeypatch.delenv(DEMO_CACHE_VAR, raising=False)
     pt = paper_tables()
     profile = dataclasses.replace(pt.QUICK, name="test", seeds=(0,), videos=1)
     methods = pt.select_methods(["expert", "hold_still", "nearest"])
@@ -174,6 +177,9 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path):
     assert nearest["data_sha256"] == [summary["data"]["pour64"]["sha256"]]  # the recipe's name
     assert summary["data"]["pour64"]["path"].endswith("pour32.h5")  # at the profile's size
     assert "| pour | scripted expert" in summary["tables"]["4"]["markdown"]
+    # the three rows scored the same two episodes: each person's video recorded once, kept
+    assert len(list((out / "demo_cache").rglob("*.npz"))) == 2
+    assert DEMO_CACHE_VAR not in os.environ  # and the setting ends with the run
     assert json.loads((out / "summary.json").read_text())["runs"] == runs
     page = out / "report.html"
     assert page.read_text().count("<video ") == 0  # videos are the learned rows' first seed

@@ -49,8 +49,13 @@ class DemoCache:
         self.root = Path(root)
 
     @classmethod
-    def from_setting(cls, setting: str | Path | None) -> DemoCache | None:
-        """The cache named by an env's ``demo_cache`` argument, else by the environment."""
+    def from_setting(cls, setting: str | Path | bool | None) -> DemoCache | None:
+        """The cache named by an env's ``demo_cache`` argument, else by the environment.
+
+        ``False`` is no cache, whatever the environment names (a measurement of recording).
+        """
+        if setting is False:
+            return None
         value = setting if setting is not None else os.environ.get(ENV_VAR)
         return cls(value) if value else None
 
