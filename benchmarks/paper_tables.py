@@ -470,6 +470,16 @@ def untrained_what(method: str, task: str) -> dict:
     return what
 
 
+def load_beside(out: Path, profile: Profile, methods, tasks, log) -> dict:
+    """The untrained rows of ``methods`` on ``tasks``: ``(method, task)`` -> record or None."""
+    return {
+        (m, t): load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, log)
+        for t in tasks
+        for m in UNTRAINED
+        if m in methods
+    }
+
+
 def _unit_log(out: Path, name: str):
     """A unit's progress lines, appended to ``<out>/train.log`` (its worker has no console)."""
 
@@ -867,8 +877,7 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
     """
     quiet = lambda _m: None  # noqa: E731
     rows = []
-    for m, t in ((m, t) for t in tasks for m in UNTRAINED if m in methods):
-        record = load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, quiet)
+    for (m, t), record in load_beside(out, profile, methods, tasks, quiet).items():
         files = [rc.DATA[t][0].name] if m == "nearest" else []
         rows.append({"unit": f"{m}-{t}", "done": record is not None, "train_wall_s": None,
                      "files": files})  # fmt: skip
@@ -956,12 +965,7 @@ def run_pipeline(
     learned, units = plan_units(profile, methods, tasks, say)
     restored = load_units(out, units, profile, say)
     fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
-    beside = {  # the untrained rows' records: (method, task) -> record or None
-        (m, t): load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, say)
-        for t in tasks
-        for m in UNTRAINED
-        if m in methods
-    }
+    beside = load_beside(out, profile, methods, tasks, say)
 
     # 1. data: every file an unfinished unit reads (and the file nearest-neighbour replays)
     tick = time.perf_counter()

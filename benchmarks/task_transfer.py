@@ -186,16 +186,6 @@ def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dic
 
 
 # ---------------------------------------------------------------------------- closed loop
-def _loop_key(kind: str, what, seed) -> tuple:
-    """A closed-loop unit's key: its kind, its recipe's name (or the expert's task), seed."""
-    return (kind, getattr(what, "name", what), seed)
-
-
-def _unit_name(kind: str, what, seed) -> str:
-    """A closed-loop unit's record name in ``<out>/units/``."""
-    return f"expert-{what}" if kind == "expert" else f"{what.name}-seed{seed}"
-
-
 def closed_loop_unit(recipe, seed: int, files: dict, out: Path, profile, workers: int,
                      held_out: tuple) -> dict:  # fmt: skip
     """One seed of the multi-task hierarchy: train it, run it on every held-out task, record it.
@@ -211,7 +201,7 @@ def closed_loop_unit(recipe, seed: int, files: dict, out: Path, profile, workers
     log = paper_tables._unit_log(out, name)
     trained = paper_tables.train_recipe(recipe, seed, files, out, profile)
     best = {s.trainable: trained["stages"][s.name]["best"] for s in recipe.stages}
-    checkpoints = [trained["stages"][s.name]["best"] for s in recipe.stages]
+    checkpoints = paper_tables.policy_checkpoints(recipe, trained, best["goal-generator"])
     data = [files[f.name]["sha256"] for f in recipe.files()]
     runs, perfect = [], {}
     for task in held_out:
@@ -295,37 +285,25 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         for r, s in units
     }  # fmt: skip
     fresh = [(r, s) for r, s in units if records[(r.name, s)] is None]
-    # the closed loop's units: "multi" (the hierarchy on the train tasks), "ceiling" (a
-    # held-out task's own hierarchy), "expert" (its expert): (kind, recipe or task, seed)
-    loop_units = []
-    if closed:
-        loop_units += [("multi", rc.TRANSFER_HIERARCHY, s) for s in profile.seeds]
-        loop_units += [("expert", t, None) for t in held_out]
-        loop_units += [("ceiling", rc.RECIPES[("hierarchy", t)], s)
-                       for s in profile.seeds for t in held_out]  # fmt: skip
-    loop_records = {}
-    for kind, what, seed in loop_units:
-        if kind == "expert":
-            record = paper_tables.load_unit(out, _unit_name(kind, what, seed),
-                                            paper_tables.untrained_what("expert", what),
-                                            profile, log)  # fmt: skip
-        else:
-            record = paper_tables.load_unit(
-                out,
-                _unit_name(kind, what, seed),
-                dataclasses.asdict(what),
-                profile,
-                log,
-                ("training", "runs") + (("perfect_goals",) if kind == "multi" else ()),
-            )
-        loop_records[_loop_key(kind, what, seed)] = record
-    loop_fresh = [u for u in loop_units if loop_records[_loop_key(*u)] is None]
+    # the closed loop's units: the hierarchy on the train tasks, each held-out task's expert
+    # and own hierarchy (the ceiling)
+    looped = held_out if closed else ()
+    multi = [(rc.TRANSFER_HIERARCHY, s) for s in profile.seeds if closed]
+    ceilings = [(rc.RECIPES[("hierarchy", t)], s) for s in profile.seeds for t in looped]
+    experts = paper_tables.load_beside(out, profile, ["expert"], looped, log)
+    loop_records = {
+        (r.name, s): paper_tables.load_unit(
+            out, f"{r.name}-seed{s}", dataclasses.asdict(r), profile, log,
+            ("training", "runs") + (("perfect_goals",) if r is rc.TRANSFER_HIERARCHY else ()),
+        )
+        for r, s in multi + ceilings
+    }  # fmt: skip
+    loop_fresh = [(r, s) for r, s in multi + ceilings if loop_records[(r.name, s)] is None]
 
     tick = time.perf_counter()
     # every task's clean file, then the off-path files of the ceilings to train
     wanted = {rc.task_file(t).name: rc.task_file(t) for t in TASKS} if fresh or loop_fresh else {}
-    wanted.update({f.name: f for kind, what, _ in loop_fresh if kind == "ceiling"
-                   for f in what.files()})  # fmt: skip
+    wanted.update({f.name: f for r, _ in loop_fresh for f in r.files()})
     files = {}
     for f in wanted.values():
         path = paper_tables.data_path(data_dir, f, profile)
@@ -334,26 +312,30 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
     wall = {"data": time.perf_counter() - tick}
 
     tick = time.perf_counter()
-    jobs = [("table3", r, s) for r, s in fresh] + loop_fresh
+    jobs = [("table3", r, s) for r, s in fresh]
+    jobs += [("loop", r, s) for r, s in loop_fresh if r is rc.TRANSFER_HIERARCHY]
+    jobs += [("expert", t, None) for (_, t), record in experts.items() if record is None]
+    jobs += [("loop", r, s) for r, s in loop_fresh if r is not rc.TRANSFER_HIERARCHY]
     inner = workers if profile.jobs <= 1 else 1  # evaluation processes within a unit
 
     def call(job) -> tuple:
         kind, what, seed = job
         if kind == "table3":
             return (transfer_unit, what, seed, files, out, profile, tests)
-        if kind == "multi":
-            return (closed_loop_unit, what, seed, files, out, profile, inner, held_out)
         if kind == "expert":
             return (paper_tables.run_beside, "expert", what, files, out, profile, inner)
+        if what is rc.TRANSFER_HIERARCHY:
+            return (closed_loop_unit, what, seed, files, out, profile, inner, held_out)
         return (paper_tables.run_unit, what, seed, files, out, profile, inner, 0)
 
     def done(index: int, record: dict) -> None:
         kind, what, seed = jobs[index]
-        if kind == "table3":
-            records[(what.name, seed)] = record
-        else:
-            loop_records[_loop_key(kind, what, seed)] = record
-        log(f"finished {getattr(what, 'name', what)}" + ("" if seed is None else f" seed {seed}"))
+        if kind == "expert":
+            experts[("expert", what)] = record
+            log(f"finished the expert on {what}")
+            return
+        (records if kind == "table3" else loop_records)[(what.name, seed)] = record
+        log(f"finished {what.name} seed {seed}")
 
     paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done)
     wall["units"] = time.perf_counter() - tick
@@ -369,16 +351,14 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
     per_task = per_task_markdown(rows, train, held_out)
     loop = None
     if closed:
-        multi = {s: loop_records[("multi", rc.TRANSFER_HIERARCHY.name, s)] for s in profile.seeds}
-        loop_rows = paper_tables.table4_rows(
-            [r for record in loop_records.values() for r in record["runs"]]
-        )
-        perfect = perfect_goals_rows(multi, held_out)
+        by_seed = {s: loop_records[(r.name, s)] for r, s in multi}
+        loop_runs = [r for rec in [*loop_records.values(), *experts.values()] for r in rec["runs"]]
+        loop_rows = paper_tables.table4_rows(loop_runs)
+        perfect = perfect_goals_rows(by_seed, held_out)
         loop = {
-            "recipes": {r.name: dataclasses.asdict(r) for k, r, _ in loop_units if k != "expert"},
-            "trainings": [rec["training"] for (k, *_), rec in loop_records.items()
-                          if k != "expert"],
-            "runs": [r for record in loop_records.values() for r in record["runs"]],
+            "recipes": {r.name: dataclasses.asdict(r) for r, _ in multi + ceilings},
+            "trainings": [rec["training"] for rec in loop_records.values()],
+            "runs": loop_runs,
             "rows": loop_rows,
             "markdown": paper_tables.table4_markdown(loop_rows),
             "perfect_goals": perfect,
@@ -408,7 +388,8 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         "recipes": {r.name: dataclasses.asdict(r) for r in recipes},
         "trainings": [records[(r.name, s)]["training"] for r, s in units],
         "restored_units": [f"{r.name}-seed{s}" for r, s in units if (r, s) not in fresh]
-        + [_unit_name(*u) for u in loop_units if u not in loop_fresh],
+        + [f"{r.name}-seed{s}" for r, s in multi + ceilings if (r, s) not in loop_fresh]
+        + [f"expert-{t}" for (_, t), _ in experts.items() if ("expert", t, None) not in jobs],
         "scores": scores,
         "rows": rows,
         "markdown": markdown,
