@@ -246,6 +246,23 @@ def test_several_tasks_train_together_each_recorded_and_evenly_sampled_if_asked(
               dataclasses.replace(options, balance_tasks=not balance))  # fmt: skip
 
 
+def test_a_tasks_clean_and_off_path_files_record_the_task_once(data, tmp_path):
+    import json
+
+    off_path = write_synthetic(tmp_path / "noise", {"train": 2, "val": 1, "test": 0}, SIZE, seed=1)
+    run = tmp_path / "run"
+    train(Toy, ToyConfig(epochs=1), _options([data, off_path], run))
+    ckpt = load_checkpoint(run / "last.pt")
+    assert ckpt.dataset["task"] == "pour"
+    assert [f["task"] for f in ckpt.dataset["files"]] == ["pour", "pour"]
+    # a run recorded before (a task named once per file, "pour+pour") still resumes
+    payload = torch.load(run / "last.pt", weights_only=False)
+    payload["dataset"] = json.dumps({**json.loads(payload["dataset"]), "task": "pour+pour"})
+    torch.save(payload, run / "last.pt")
+    summary = train(Toy, ToyConfig(epochs=2), _options([data, off_path], run))
+    assert summary["resumed_from"] == 1 and summary["epochs"] == 2
+
+
 def test_balancing_one_task_is_a_plain_shuffle(data, tmp_path):
     messages = []
     options = dataclasses.replace(

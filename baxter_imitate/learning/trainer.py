@@ -172,13 +172,21 @@ def _datasets_info(paths: list[Path]) -> dict:
         )
     return {
         "path": [i["path"] for i in infos],
-        "task": "+".join(i["task"] for i in infos),
+        "task": tasks_label([i["task"] for i in infos]),
         "image_size": infos[0]["image_size"],
         "files": infos,
         "human_rate": float(np.mean([i["human_rate"] for i in infos])),
         "gripper_changes": max(i["gripper_changes"] for i in infos),
         "gripper_lag": _mean_known([i["gripper_lag"] for i in infos]),
     }
+
+
+def tasks_label(tasks) -> str:
+    """The tasks of a run's files, each once in the order first given, ``+``-joined.
+
+    A task's clean and off-path files are one task: ``["pour", "pour"]`` is ``"pour"``.
+    """
+    return "+".join(dict.fromkeys(str(t) for t in tasks))
 
 
 def _task_sampling(dataset: dict, balance: bool) -> str:
@@ -304,9 +312,13 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
             + ", ".join(f"{k}: run {a!r}, asked {b!r}" for k, (a, b) in diff.items())
             + "); rerun with the same options to resume, or choose another --out"
         )
-    # runs from before task_sampling was recorded drew in proportion to the samples
+    # runs from before task_sampling was recorded drew in proportion to the samples, and
+    # runs from before tasks_label named a task once per file ("pour+pour")
+    recorded = dict(ckpt.dataset)
+    if recorded.get("task") is not None:
+        recorded["task"] = tasks_label(str(recorded["task"]).split("+"))
     for key, before in (("task", None), ("image_size", None), ("task_sampling", "proportional")):
-        if ckpt.dataset.get(key, before) != dataset[key]:
+        if recorded.get(key, before) != dataset[key]:
             raise CheckpointError(
                 f"{ckpt.path} was trained on a {key} {ckpt.dataset.get(key)!r} dataset, "
                 f"{dataset['path']} has {key} {dataset[key]!r}: resume on the same data, "
