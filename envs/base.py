@@ -101,9 +101,10 @@ class BaxterImitateEnv(gym.Env):
         object_set: ``"train"`` or ``"novel"``: where reset draws its objects from.
         person_set: ``"train"`` or ``"novel"``: where reset draws the demonstrator's
             colours and stature from (``"novel"``: palettes and statures ``"train"`` never
-            draws, :data:`baxter_imitate.world.human.PERSON_SETS`). The person's draws are
-            the same calls under either set, so a seed gives the same objects and places
-            under both; only the person differs.
+            draws; ``"novel_colours"`` and ``"novel_stature"``: one of the two alone,
+            :data:`baxter_imitate.world.human.PERSON_SETS`). The person's draws are the
+            same calls under every set, so a seed gives the same objects and places under
+            each; only the person differs.
         render_mode: ``None`` or ``"rgb_array"`` (a 480x480 ``pretty`` head view).
         demo_cache: a folder in which to keep the human demo videos across runs (opt-in,
             :mod:`baxter_imitate.data.demo_cache`; default the ``BAXTER_IMITATE_DEMO_CACHE``

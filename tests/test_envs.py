@@ -194,7 +194,7 @@ def test_person_set_novel_draws_another_person_and_replays_from_its_config():
     assert info2["human_demo"].tobytes() == info["human_demo"].tobytes()
     env.close()
     train.close()
-    with pytest.raises(ValueError, match=r"person_set must be one of \('train', 'novel'\)"):
+    with pytest.raises(ValueError, match=r"person_set must be one of \('train', 'novel', "):
         gym.make("BaxterImitate/Pour-v1", person_set="test")
 
 

@@ -13,6 +13,7 @@ from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.runner import EvalSettings, aggregate, evaluate, wilson_interval
 from baxter_imitate.policy import HoldStill
 from baxter_imitate.tasks.registry import TASKS
+from baxter_imitate.world import human
 
 gym.register_envs(baxter_imitate)
 
@@ -40,14 +41,17 @@ def test_every_protocol_group_is_disjoint_from_every_other():
         assert len(seeds) == len(set(seeds)) == SPLIT_EPISODES[g["split"]]
         for s in seeds:
             assert seen.setdefault(s, key) == key, f"seed {s} is in {seen[s]} and {key}"
-    assert len(groups()) == 8 * len(TASKS) and SPLIT_EPISODES == {"test": 100, "val": 50}
+    # two object sets, two splits, every person set (the factors of "novel" included)
+    assert {g["person_set"] for g in groups()} == set(human.PERSON_SETS)
+    assert len(groups()) == 4 * len(human.PERSON_SETS) * len(TASKS)
+    assert SPLIT_EPISODES == {"test": 100, "val": 50}
     # the validation group's first seeds are published too
     assert episode_seeds("pour", "novel", 2, split="val") == [1265305294, 3644074672]
     with pytest.raises(ValueError, match="50 val episodes"):
         episode_seeds("pour", "novel", 51, split="val")
     with pytest.raises(ValueError, match="split must be one of test, val, got 'train'"):
         episode_seeds("pour", "novel", 5, split="train")
-    with pytest.raises(ValueError, match="person_set must be one of train, novel"):
+    with pytest.raises(ValueError, match="person_set must be one of train, novel, novel_col"):
         episode_seeds("pour", "novel", 5, person_set="odd")
 
 

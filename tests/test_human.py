@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import math
@@ -174,7 +175,7 @@ def test_train_person_set_draws_what_it_always_drew():
         rng = np.random.default_rng(2024)
         human.sample_appearance(rng, person_set)
         after[person_set] = rng.bit_generator.state
-    assert after["train"] == after["novel"]
+    assert all(state == after["train"] for state in after.values())
 
 
 def test_novel_colours_stay_clear_of_train_colours_however_jittered():
@@ -211,9 +212,34 @@ def test_novel_statures_lie_outside_the_train_range_in_both_bands():
     assert 100 < in_short.sum() < 200  # both bands drawn, about equally (same widths)
 
 
+def test_each_factor_of_the_novel_person_alone_keeps_the_other_as_in_train():
+    train_colours = human.PALETTES["train"]
+    lo, hi = human.SAMPLED_STATURE_RANGE
+
+    def from_train_palettes(app):
+        return all(
+            min(np.max(np.abs(np.subtract(getattr(app, f), t))) for t in p.values())
+            <= human.COLOUR_JITTER + 1e-12
+            for f, p in train_colours.items()
+        )
+
+    for seed in range(100):
+        colours = human.sample_appearance(np.random.default_rng(seed), "novel_colours")
+        stature = human.sample_appearance(np.random.default_rng(seed), "novel_stature")
+        novel = human.sample_appearance(np.random.default_rng(seed), "novel")
+        train = human.sample_appearance(np.random.default_rng(seed), "train")
+        # the same draws: each factor's set takes novel's value of its factor and train's
+        # value of the other, for the same generator state
+        assert dataclasses.replace(colours, height=novel.height) == novel
+        assert colours.height == train.height and lo <= colours.height <= hi
+        assert dataclasses.replace(stature, height=train.height) == train
+        assert stature.height == novel.height and not lo <= stature.height <= hi
+        assert from_train_palettes(stature) and not from_train_palettes(colours)
+
+
 def test_unknown_person_set_names_the_allowed_values():
     with pytest.raises(
-        ValueError, match=r"person_set must be one of \('train', 'novel'\), got 'x'"
+        ValueError, match=r"person_set must be one of \('train', 'novel', .*\), got 'x'"
     ):
         human.sample_appearance(np.random.default_rng(0), "x")
 

@@ -13,8 +13,9 @@ object set:
 
 A demonstrator outside the sampled appearances (``person_set="novel"``, see
 :mod:`baxter_imitate.world.human`) has its own ``test`` and ``val`` groups, keyed the same
-way (``[..., SPLIT_KEY[split], PERSON_KEY["novel"]]``). A test checks that every group is
-disjoint from every other. ``--episodes N`` takes a group's first N. An episode is
+way (``[..., SPLIT_KEY[split], PERSON_KEY["novel"]]``), and so have its two factors alone
+(``"novel_colours"``, ``"novel_stature"``). A test checks that every group is disjoint
+from every other. ``--episodes N`` takes a group's first N. An episode is
 ``env.reset(seed=s)`` of the task's env built with that object and person set: the seed
 fixes the objects, their places, the person's appearance and pace (every draw goes through
 the env's seeded generator).
@@ -47,7 +48,7 @@ PROTOCOL_VERSION = 0
 TASK_KEY = {task: key for key, task in enumerate(TASKS)}  # pour 0, place 1, pick 2, ...
 SET_KEY = {"train": 0, "novel": 1}
 SPLIT_KEY = {"test": 0, "val": 1}
-PERSON_KEY = {"train": 0, "novel": 1}
+PERSON_KEY = {"train": 0, "novel": 1, "novel_colours": 2, "novel_stature": 3}
 SPLITS = tuple(SPLIT_KEY)
 # episodes per group: the test groups are v0's 100; validation needs fewer to rank choices
 SPLIT_EPISODES = {"test": 100, "val": 50}
@@ -84,7 +85,7 @@ def episode_seeds(
         episodes: how many of the group's seeds, from its first.
         version: the protocol version (0).
         split: ``"test"`` (reported) or ``"val"`` (where choices are made).
-        person_set: the demonstrator's appearance set, ``"train"`` or ``"novel"``.
+        person_set: the demonstrator's appearance set, one of :data:`PERSON_KEY`.
 
     Raises:
         ValueError: for an unknown task, object set, split, person set or protocol version,

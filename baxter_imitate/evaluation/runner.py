@@ -85,7 +85,8 @@ class EvalSettings:
         image_size: the head camera's side in pixels.
         protocol_version: the protocol's version.
         split: the protocol group, ``"test"`` (reported) or ``"val"`` (choices are made here).
-        person_set: the demonstrator's appearance set, ``"train"`` or ``"novel"``.
+        person_set: the demonstrator's appearance set (``"train"``, ``"novel"``, or one of
+            its factors, ``"novel_colours"`` or ``"novel_stature"``).
         hold_wrist: the action help's wrist hold (``"off"``, ``"orientation"``, ``"approach"``).
         command_lead: the action help's command lead (``None``: the targets as they are).
 

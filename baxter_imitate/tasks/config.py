@@ -62,8 +62,8 @@ class TaskConfig:
         beads: the beads that start in the source cup (pour only, else ``None``).
         human: the demonstrator's appearance.
         actor: who performs the task in the composed scene (``"robot"`` or ``"human"``).
-        person_set: the person set ``human`` was drawn from (``"train"`` or ``"novel"``,
-            :data:`~baxter_imitate.world.human.PERSON_SETS`).
+        person_set: the person set ``human`` was drawn from (``"train"``, ``"novel"`` or
+            one of its factors, :data:`~baxter_imitate.world.human.PERSON_SETS`).
         source_yaw: the source's rotation about the vertical where it rests on the table
             (radians; tasks that start with it on the table, 0 for those that start holding
             it upright).
@@ -240,7 +240,7 @@ def sample_task_config(
     with the source on the table by :func:`_sample_table_config`.
 
     The demonstrator's appearance comes from ``person_set``
-    (:func:`~baxter_imitate.world.human.sample_appearance`); both person sets make the same
+    (:func:`~baxter_imitate.world.human.sample_appearance`); every person set makes the same
     draws, so for one generator state the props and poses do not depend on it.
 
     The target's centre is placed first anywhere in

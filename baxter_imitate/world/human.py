@@ -243,7 +243,11 @@ NOVEL_SHOE_COLOURS = {
 # task); the tallest lean the most, up to about 0.75 rad at 2.00 m (0.55 at 1.90 m).
 NOVEL_STATURE_BANDS = ((1.50, 1.56), (1.94, 2.00))
 
-PERSON_SETS = ("train", "novel")
+# "novel" changes two things at once: the colours and the stature. Its two factors, each
+# alone with the other kept at "train", tell which one a policy that fails on "novel"
+# cannot read through: "novel_colours" (novel palettes, train statures) and
+# "novel_stature" (train palettes, novel statures).
+PERSON_SETS = ("train", "novel", "novel_colours", "novel_stature")
 # The palette each appearance field draws from, per person set.
 PALETTES = {
     "train": {
@@ -261,8 +265,15 @@ PALETTES = {
         "shoes_rgb": NOVEL_SHOE_COLOURS,
     },
 }
+PALETTES["novel_colours"] = PALETTES["novel"]
+PALETTES["novel_stature"] = PALETTES["train"]
 # The stature bands each person set draws from, uniformly over their total length.
-STATURE_BANDS = {"train": (SAMPLED_STATURE_RANGE,), "novel": NOVEL_STATURE_BANDS}
+STATURE_BANDS = {
+    "train": (SAMPLED_STATURE_RANGE,),
+    "novel": NOVEL_STATURE_BANDS,
+    "novel_colours": (SAMPLED_STATURE_RANGE,),
+    "novel_stature": NOVEL_STATURE_BANDS,
+}
 
 _COLOUR_FIELDS = ("skin_rgb", "shirt_rgb", "pants_rgb", "hair_rgb", "shoes_rgb")
 
@@ -348,15 +359,16 @@ def sample_appearance(rng: np.random.Generator, person_set: str = "train") -> Hu
     Each colour is a uniform pick from its palette in :data:`PALETTES` plus a uniform
     jitter of +-:data:`COLOUR_JITTER` per channel (clipped to [0, 1]); the stature is
     uniform over the set's :data:`STATURE_BANDS` (for ``"train"``,
-    :data:`SAMPLED_STATURE_RANGE`). Both sets make the same calls on ``rng`` in the same
+    :data:`SAMPLED_STATURE_RANGE`). Every set makes the same calls on ``rng`` in the same
     order (a pick, then a jitter, per colour; one stature draw), so what a caller draws
     afterwards does not depend on the set (barring numpy's bounded-integer rejection,
     which takes a second draw for fewer than 1 in 10^8 picks).
 
     Args:
         rng: the caller's generator (same state, same appearance).
-        person_set: ``"train"`` or ``"novel"`` (colours and statures ``"train"`` never
-            draws).
+        person_set: one of :data:`PERSON_SETS`: ``"train"``, ``"novel"`` (colours and
+            statures ``"train"`` never draws), or one of its two factors alone,
+            ``"novel_colours"`` or ``"novel_stature"``.
 
     Raises:
         ValueError: for an unknown person set (before any draw).
