@@ -44,7 +44,9 @@ a hierarchy only from a run whose files are here.
 The units score the same protocol episodes again and again (every seed of every method),
 so the person's video of each is recorded once and kept in ``<out>/demo_cache/`` (the same
 bytes: :mod:`baxter_imitate.data.demo_cache`; a ``BAXTER_IMITATE_DEMO_CACHE`` the user set
-is used instead). ``--status`` lists which units are recorded and which are still to do.
+is used instead). ``--status`` lists which units are recorded and which are still to do;
+``--from-records`` writes the summary, tables and report of the units recorded so far,
+running nothing (``"partial"`` names the units still to do): where a long run stands.
 
 Every step keeps what it finished (trainings resume, evaluations keep their episodes), and
 worker processes end with the run
@@ -337,11 +339,14 @@ def record_speed_floor(out: Path, log) -> list[dict]:
     A long run spans sessions and maybe machines, and the budget is stated as wall time on
     2 cores beside the speed benchmark's floor of the same run: each invocation appends the
     floor of the machine it ran on (``benchmarks/speed.py``'s Pour-v1 env step and its bare
-    step + render loop, one second each) to ``<out>/speed_floor.jsonl``.
+    step + render loop, one second each) to ``<out>/speed_floor.jsonl``, with the load
+    average and the process's niceness when it was measured: a floor measured beside other
+    work, or at a lower priority, understates the machine, and is logged as such.
     """
     import platform
     import tempfile
 
+    load_1m, nice = os.getloadavg()[0], os.nice(0)
     with tempfile.TemporaryDirectory() as cache:
         rates = speed.env_rates("BaxterImitate/Pour-v1", seconds=1.0, resets=1, cache_dir=cache)
     cpu = platform.processor() or platform.machine()
@@ -350,11 +355,18 @@ def record_speed_floor(out: Path, log) -> list[dict]:
         "machine": f"{platform.node()}, {os.cpu_count()} CPUs, {cpu}",
         "pour_v1_env_steps_per_s": rates["env_steps_per_s"],
         "bare_steps_per_s": rates["bare_steps_per_s"],
+        "load_1m": load_1m,
+        "nice": nice,
     }
     log(
         f"speed floor: Pour-v1 {entry['pour_v1_env_steps_per_s']:.0f} steps/s, bare "
         f"{entry['bare_steps_per_s']:.0f} steps/s ({entry['machine']})"
     )
+    if load_1m > 0.5 * (os.cpu_count() or 1) or nice > 0:
+        log(
+            f"  measured beside other work (load {load_1m:.1f} on {os.cpu_count()} CPUs, "
+            f"nice {nice}): it understates this machine; compare budgets with an idle floor"
+        )
     with open(out / "speed_floor.jsonl", "a") as f:
         f.write(json.dumps(entry) + "\n")
     return [json.loads(line) for line in (out / "speed_floor.jsonl").read_text().splitlines()]
@@ -407,9 +419,16 @@ def unit_path(out: Path, name: str) -> Path:
 
 
 def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) -> Path:
-    """Write one finished unit's record atomically, what made it (``what``, the profile) beside."""
+    """Write one finished unit's record atomically, what made it (``what``, the profile) beside.
+
+    The record carries the speed floor its invocation measured (the last line of
+    ``<out>/speed_floor.jsonl``), so that its wall times travel with their machine's speed.
+    """
     path = unit_path(out, name)
     path.parent.mkdir(parents=True, exist_ok=True)
+    floors = out / "speed_floor.jsonl"
+    if floors.exists() and floors.read_text().strip():
+        record = {**record, "speed_floor": json.loads(floors.read_text().splitlines()[-1])}
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps({**_unit_key(what, profile), **_plain(record)}, indent=1))
     tmp.replace(path)
@@ -444,6 +463,19 @@ def load_unit(out: Path, name: str, what: dict, profile: Profile, log, keys=("ru
         log(f"{path} was made with another recipe or profile: {name} is redone")
         return None
     return record
+
+
+def records_speed_floor(records, journal: Path) -> list[dict]:
+    """The speed floors that unit records carry and ``journal`` lists, each once, oldest first.
+
+    ``journal`` is a run folder's ``speed_floor.jsonl``, where it has one: the floors of
+    records made before records carried theirs.
+    """
+    found = [r["speed_floor"] for r in records if r is not None and r.get("speed_floor")]
+    if journal.exists():
+        found += [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
+    floors = {json.dumps(f, sort_keys=True): f for f in found}
+    return sorted(floors.values(), key=lambda f: f["time"])
 
 
 def load_units(out: Path, units, profile: Profile, log) -> dict:
@@ -938,6 +970,7 @@ def run_pipeline(
     workers: int | None = None,
     log=print,
     transfer: bool = False,
+    from_records: bool = False,
 ) -> dict:
     """Data, training, val selection, test evaluation, tables and report; the summary.
 
@@ -951,6 +984,10 @@ def run_pipeline(
         log: where progress lines go.
         transfer: also run Table 3 (``benchmarks/task_transfer.py``'s multi-task models,
             in ``<out>/transfer``, with the same profile and data folder).
+        from_records: run nothing: the summary, tables and report of the units that
+            ``<out>/units/`` records, ``"partial"`` naming the rest; the speed floors are
+            those the records carry and ``<out>/speed_floor.jsonl`` lists, and ``data`` is
+            empty (each run keeps its ``data_sha256``).
 
     """
     from baxter_imitate.evaluation import report
@@ -960,12 +997,19 @@ def run_pipeline(
     say = log or (lambda _m: None)
     out.mkdir(parents=True, exist_ok=True)
     _check_profile(out, profile)
-    speed_floor = record_speed_floor(out, say)
+    speed_floor = [] if from_records else record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
     learned, units = plan_units(profile, methods, tasks, say)
     restored = load_units(out, units, profile, say)
     fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
     beside = load_beside(out, profile, methods, tasks, say)
+    if from_records:
+        speed_floor = records_speed_floor(
+            [*restored.values(), *beside.values()], out / "speed_floor.jsonl"
+        )
+        to_do = [f"{m}-{t}" for (m, t), record in beside.items() if record is None]
+        to_do += [f"{r.name}-seed{s}" for r, s in fresh]
+        fresh, beside = [], {key: r for key, r in beside.items() if r is not None}
 
     # 1. data: every file an unfinished unit reads (and the file nearest-neighbour replays)
     tick = time.perf_counter()
@@ -1125,6 +1169,11 @@ def run_pipeline(
         table3 = {"rows": moved["rows"], "markdown": moved["markdown"], "title": TABLE_TITLES[3],
                   "notes": [f"summary: {out / 'transfer' / 'summary.json'}"]}  # fmt: skip
         timed("transfer", tick)
+    if from_records:
+        recorded = len(restored) + len(beside)
+        partial = (f"{recorded} of {recorded + len(to_do)} units recorded; to do: "
+                   f"{', '.join(to_do)}" if to_do else None)  # fmt: skip
+        return write_outputs(partial=partial)
     return write_outputs(partial=None)
 
 
@@ -1344,6 +1393,12 @@ def main(argv=None) -> int:
         help="only list the run's units, which OUT/units/ records and which are to do, and stop",
     )
     parser.add_argument(
+        "--from-records",
+        action="store_true",
+        help="run nothing: write OUT's summary, tables and report from the units OUT/units/ "
+        "records so far (the rest named as to do)",
+    )
+    parser.add_argument(
         "--export-shipped",
         type=Path,
         metavar="DIR",
@@ -1389,7 +1444,8 @@ def main(argv=None) -> int:
         args.tasks,
         data_dir,
         workers=args.workers,
-        transfer=args.transfer,
+        transfer=args.transfer and not args.from_records,
+        from_records=args.from_records,
     )
     print_summary(summary)
     print(f"\nwrote {out / 'report.html'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")

@@ -198,6 +198,7 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path, monkeypatc
     floors = again["budget"]["speed_floor"]
     assert len(floors) == 2 and floors[0] == summary["budget"]["speed_floor"][0]
     assert all(f["pour_v1_env_steps_per_s"] > 0 and f["bare_steps_per_s"] > 0 for f in floors)
+    assert all(f["load_1m"] >= 0 and isinstance(f["nice"], int) for f in floors)
     status = pt.unit_status(out, profile, methods, ["pour"])  # what --status prints
     assert [(r["unit"], r["done"]) for r in status] == [(f"{m}-pour", True) for m in methods]
     assert pt.unit_status(tmp_path / "elsewhere", profile, methods, ["pour"])[2] == {
@@ -210,6 +211,23 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path, monkeypatc
     assert 'src="report_files/success.png"' in page.read_text()
     if CHROMIUM is not None:
         check_media(report.browser_check(page), videos=0, images=2)
+
+    # each record carries its invocation's speed floor, and --from-records writes where a
+    # run stands from the records alone: nothing generated, trained or evaluated
+    record = json.loads((out / "units" / "expert-pour.json").read_text())
+    assert record["speed_floor"] == summary["budget"]["speed_floor"][0]
+    elsewhere = tmp_path / "records"
+    (elsewhere / "units").mkdir(parents=True)
+    for m in ("expert", "hold_still"):
+        shutil.copy(out / "units" / f"{m}-pour.json", elsewhere / "units")
+    standing = pt.run_pipeline(profile, elsewhere, methods, ["pour"], tmp_path / "no-data",
+                               workers=1, log=lambda _m: None, from_records=True)  # fmt: skip
+    assert standing["partial"] == "2 of 3 units recorded; to do: nearest-pour"
+    assert standing["runs"] == [r for r in runs if r["method"] != "nearest"]
+    assert standing["budget"]["speed_floor"] == summary["budget"]["speed_floor"][:1]
+    assert standing["data"] == {}
+    assert "| pour | scripted expert" in standing["tables"]["4"]["markdown"]
+    assert not (tmp_path / "no-data").exists() and not (elsewhere / "evals").exists()
 
 
 def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_path):
