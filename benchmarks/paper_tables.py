@@ -858,7 +858,8 @@ def build_tables(model_rows: list[dict], evals_rows: list[dict]) -> dict:
     """Tables 1, 2 and 4: rows, Markdown, notes.
 
     ``model_rows`` are :func:`model_table_rows` of every selected model (restored units'
-    from their records): Tables 1 and 2 are their floors (once each) and rows.
+    from their records), each with its ``seed``: Tables 1 and 2 are their floors (once each)
+    and rows, each row's method naming its training seed.
     """
     tables, notes = {}, {1: [], 2: [], 4: []}
     for number, markdown in ((1, goal_generator.table1_markdown),
@@ -867,7 +868,7 @@ def build_tables(model_rows: list[dict], evals_rows: list[dict]) -> dict:
         for m in model_rows:
             for r in m["floors"][key]:
                 floors.setdefault(r["method"], r)
-            rows += m["rows"][key]
+            rows += [{**r, "method": f"{r['method']}, seed {m['seed']}"} for r in m["rows"][key]]
             notes[number] += m["notes"][key]
         if floors:
             rows = list(floors.values()) + rows
@@ -1051,8 +1052,8 @@ def run_pipeline(
     def write_outputs(partial: str | None) -> dict:
         tick = time.perf_counter()
         rows = table4_rows(runs)
-        tables = build_tables([unit_rows[(r.name, s)] for r, s in units if (r.name, s) in
-                               unit_rows], rows)  # fmt: skip
+        tables = build_tables([{**unit_rows[(r.name, s)], "seed": s} for r, s in units
+                               if (r.name, s) in unit_rows], rows)  # fmt: skip
         if table3 is not None:
             tables[3] = table3
         figure = report.plot_seed_rates(
@@ -1091,6 +1092,7 @@ def run_pipeline(
             "tables": {str(k): v for k, v in sorted(tables.items())},
             "stage_wall_s": dict(stage_wall),
             "partial": partial,
+            "from_records": from_records,
             "wall_s": time.perf_counter() - started,
         }
         tmp = out / "summary.json.tmp"
@@ -1312,11 +1314,19 @@ def readme_block(summary: dict | None) -> str:
         )
     else:
         versions = summary["versions"]
-        partial = f" Partial: {summary['partial']}." if summary.get("partial") else ""
+        partial = ""
+        if summary.get("partial"):  # the units still to do: --status lists them
+            done = summary["partial"].split("; to do")[0]
+            partial = f" Partial: {done} (`paper_tables.py --status` lists the rest)."
+        if summary.get("from_records"):  # written from records: their trainings' wall time
+            trained = sum(t["train_wall_s"] for t in summary["trainings"]) / 3600
+            wall = f"the recorded units' trainings {trained:.1f} h of wall time"
+        else:
+            wall = f"{summary['wall_s'] / 3600:.1f} h of wall time"
         body = (
             f"From `results/comparison/summary.json` (baxter-imitate "
             f"{versions['baxter_imitate']}, MuJoCo {versions['mujoco']}, torch "
-            f"{versions['torch']}; {summary['wall_s'] / 3600:.1f} h of wall time).{partial} "
+            f"{versions['torch']}; {wall}).{partial} "
             "Every choice was made on the val episodes; these are the test episodes.\n\n"
             + summary["tables"]["4"]["markdown"]
         )

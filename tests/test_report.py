@@ -277,6 +277,9 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     table1 = summary["tables"]["1"]
     assert not table1["notes"]
     assert len(table1["rows"]) == 1 + 2 + len(pt.TABLE1_ONLY)  # the floor, 2 hierarchy seeds
+    # each model's row names its training seed (the floor has none)
+    assert [r["method"].rsplit(", seed ", 1)[-1] for r in table1["rows"][1:]].count("1") == 1
+    assert all(", seed " in r["method"] for r in table1["rows"][1:])
     assert (out / "report_files" / "seeds.png").exists()
     # each task's hierarchy ships from the seed best on val, its card beside the seeds' mean
     for task, kinds in (("pour", {"inverse_model", "goal_generator"}),
@@ -419,7 +422,15 @@ def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
     pt.write_readme(copy, fake)
     text = copy.read_text()
     assert text.startswith("head\n") and text.endswith("\ntail\n") and "| a |" in text
-    assert "2.0 h of wall time). Partial: 1 of 3 seeds done." in text
+    assert "2.0 h of wall time). Partial: 1 of 3 seeds done (`paper_tables.py --status`" in text
+    # a summary written from the records (--from-records): their trainings' wall time, and
+    # the count of units rather than the list of those to do
+    standing = {**fake, "from_records": True, "partial": "2 of 5 units recorded; to do: a, b",
+                "trainings": [{"train_wall_s": 3600.0}, {"train_wall_s": 1800.0}]}  # fmt: skip
+    pt.write_readme(copy, standing)
+    text = copy.read_text()
+    assert "the recorded units' trainings 1.5 h of wall time). Partial: 2 of 5 units" in text
+    assert "to do: a" not in text
     copy.write_text("no markers")
     with pytest.raises(SystemExit, match="has no results block"):
         pt.write_readme(copy, fake)
