@@ -333,6 +333,17 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
     }
 
 
+SPEED_FLOORS = "speed_floor.jsonl"  # <out>/speed_floor.jsonl: every invocation's floor
+
+
+def speed_floors(out: Path) -> list[dict]:
+    """The floors ``<out>/speed_floor.jsonl`` lists, oldest first (none if it has none)."""
+    journal = out / SPEED_FLOORS
+    if not journal.exists():
+        return []
+    return [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
+
+
 def record_speed_floor(out: Path, log) -> list[dict]:
     """Measure this machine's speed floor now; every invocation's, oldest first.
 
@@ -367,9 +378,9 @@ def record_speed_floor(out: Path, log) -> list[dict]:
             f"  measured beside other work (load {load_1m:.1f} on {os.cpu_count()} CPUs, "
             f"nice {nice}): it understates this machine; compare budgets with an idle floor"
         )
-    with open(out / "speed_floor.jsonl", "a") as f:
+    with open(out / SPEED_FLOORS, "a") as f:
         f.write(json.dumps(entry) + "\n")
-    return [json.loads(line) for line in (out / "speed_floor.jsonl").read_text().splitlines()]
+    return speed_floors(out)
 
 
 def side_by_side(calls: list[tuple], jobs: int, done) -> None:
@@ -426,9 +437,9 @@ def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) 
     """
     path = unit_path(out, name)
     path.parent.mkdir(parents=True, exist_ok=True)
-    floors = out / "speed_floor.jsonl"
-    if floors.exists() and floors.read_text().strip():
-        record = {**record, "speed_floor": json.loads(floors.read_text().splitlines()[-1])}
+    floors = speed_floors(out)
+    if floors:
+        record = {**record, "speed_floor": floors[-1]}
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps({**_unit_key(what, profile), **_plain(record)}, indent=1))
     tmp.replace(path)
@@ -465,16 +476,14 @@ def load_unit(out: Path, name: str, what: dict, profile: Profile, log, keys=("ru
     return record
 
 
-def records_speed_floor(records, journal: Path) -> list[dict]:
-    """The speed floors that unit records carry and ``journal`` lists, each once, oldest first.
+def records_speed_floor(records, out: Path) -> list[dict]:
+    """The speed floors that unit records carry and ``out`` lists, each once, oldest first.
 
-    ``journal`` is a run folder's ``speed_floor.jsonl``, where it has one: the floors of
-    records made before records carried theirs.
+    ``out``'s :func:`speed_floors` hold the floors of records made before records carried
+    theirs.
     """
     found = [r["speed_floor"] for r in records if r is not None and r.get("speed_floor")]
-    if journal.exists():
-        found += [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
-    floors = {json.dumps(f, sort_keys=True): f for f in found}
+    floors = {json.dumps(f, sort_keys=True): f for f in found + speed_floors(out)}
     return sorted(floors.values(), key=lambda f: f["time"])
 
 
@@ -998,16 +1007,15 @@ def run_pipeline(
     say = log or (lambda _m: None)
     out.mkdir(parents=True, exist_ok=True)
     _check_profile(out, profile)
-    speed_floor = [] if from_records else record_speed_floor(out, say)
     stage_wall: dict[str, float] = {}
     learned, units = plan_units(profile, methods, tasks, say)
     restored = load_units(out, units, profile, say)
     fresh = [(r, s) for r, s in units if (r.name, s) not in restored]
     beside = load_beside(out, profile, methods, tasks, say)
-    if from_records:
-        speed_floor = records_speed_floor(
-            [*restored.values(), *beside.values()], out / "speed_floor.jsonl"
-        )
+    if not from_records:
+        speed_floor = record_speed_floor(out, say)
+    else:
+        speed_floor = records_speed_floor([*restored.values(), *beside.values()], out)
         to_do = [f"{m}-{t}" for (m, t), record in beside.items() if record is None]
         to_do += [f"{r.name}-seed{s}" for r, s in fresh]
         fresh, beside = [], {key: r for key, r in beside.items() if r is not None}
