@@ -243,12 +243,7 @@ NOVEL_SHOE_COLOURS = {
 # task); the tallest lean the most, up to about 0.75 rad at 2.00 m (0.55 at 1.90 m).
 NOVEL_STATURE_BANDS = ((1.50, 1.56), (1.94, 2.00))
 
-# "novel" changes two things at once: the colours and the stature. Its two factors, each
-# alone with the other kept at "train", tell which one a policy that fails on "novel"
-# cannot read through: "novel_colours" (novel palettes, train statures) and
-# "novel_stature" (train palettes, novel statures).
-PERSON_SETS = ("train", "novel", "novel_colours", "novel_stature")
-# The palette each appearance field draws from, per person set.
+# The palette each appearance field draws from: the sampled palettes and the novel ones.
 PALETTES = {
     "train": {
         "skin_rgb": SKIN_TONES,
@@ -265,15 +260,20 @@ PALETTES = {
         "shoes_rgb": NOVEL_SHOE_COLOURS,
     },
 }
-PALETTES["novel_colours"] = PALETTES["novel"]
-PALETTES["novel_stature"] = PALETTES["train"]
-# The stature bands each person set draws from, uniformly over their total length.
-STATURE_BANDS = {
-    "train": (SAMPLED_STATURE_RANGE,),
-    "novel": NOVEL_STATURE_BANDS,
-    "novel_colours": (SAMPLED_STATURE_RANGE,),
-    "novel_stature": NOVEL_STATURE_BANDS,
+# The stature bands drawn from, uniformly over their total length: the sampled range and
+# the novel bands.
+STATURE_BANDS = {"train": (SAMPLED_STATURE_RANGE,), "novel": NOVEL_STATURE_BANDS}
+
+# Each person set as its (colours, statures): the key of its PALETTES and of its
+# STATURE_BANDS. "novel" changes two things at once; its two factors, each alone with the
+# other kept at "train", tell which one a policy that fails on "novel" cannot read through.
+PERSON_SET_FACTORS = {
+    "train": ("train", "train"),
+    "novel": ("novel", "novel"),
+    "novel_colours": ("novel", "train"),
+    "novel_stature": ("train", "novel"),
 }
+PERSON_SETS = tuple(PERSON_SET_FACTORS)
 
 _COLOUR_FIELDS = ("skin_rgb", "shirt_rgb", "pants_rgb", "hair_rgb", "shoes_rgb")
 
@@ -358,11 +358,12 @@ def sample_appearance(rng: np.random.Generator, person_set: str = "train") -> Hu
 
     Each colour is a uniform pick from its palette in :data:`PALETTES` plus a uniform
     jitter of +-:data:`COLOUR_JITTER` per channel (clipped to [0, 1]); the stature is
-    uniform over the set's :data:`STATURE_BANDS` (for ``"train"``,
-    :data:`SAMPLED_STATURE_RANGE`). Every set makes the same calls on ``rng`` in the same
-    order (a pick, then a jitter, per colour; one stature draw), so what a caller draws
-    afterwards does not depend on the set (barring numpy's bounded-integer rejection,
-    which takes a second draw for fewer than 1 in 10^8 picks).
+    uniform over its :data:`STATURE_BANDS` (for ``"train"``, :data:`SAMPLED_STATURE_RANGE`).
+    Which palettes and bands a set draws from is its :data:`PERSON_SET_FACTORS` entry.
+    Every set makes the same calls on ``rng`` in the same order (a pick, then a jitter, per
+    colour; one stature draw), so what a caller draws afterwards does not depend on the set
+    (barring numpy's bounded-integer rejection, which takes a second draw for fewer than 1
+    in 10^8 picks).
 
     Args:
         rng: the caller's generator (same state, same appearance).
@@ -374,7 +375,8 @@ def sample_appearance(rng: np.random.Generator, person_set: str = "train") -> Hu
         ValueError: for an unknown person set (before any draw).
 
     """
-    palettes = PALETTES[check_person_set(person_set)]
+    colour_set, stature_set = PERSON_SET_FACTORS[check_person_set(person_set)]
+    palettes = PALETTES[colour_set]
 
     def pick(palette: Mapping[str, tuple[float, float, float]]) -> tuple[float, ...]:
         names = sorted(palette)
@@ -384,7 +386,7 @@ def sample_appearance(rng: np.random.Generator, person_set: str = "train") -> Hu
 
     # Colours in the order the fields are declared (what "train" has always drawn).
     colours = {field: pick(palettes[field]) for field in _COLOUR_FIELDS}
-    return HumanAppearance(**colours, height=_sample_stature(rng, STATURE_BANDS[person_set]))
+    return HumanAppearance(**colours, height=_sample_stature(rng, STATURE_BANDS[stature_set]))
 
 
 def _sample_stature(rng: np.random.Generator, bands: Sequence[tuple[float, float]]) -> float:
