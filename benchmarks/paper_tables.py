@@ -1057,7 +1057,7 @@ def run_pipeline(
             evals.append(report.EvalEntry(label, r["scored_on"], Path(r["out"])))
 
     # 5. tables, plots and report (after every unit: a partial summary says so)
-    def write_outputs(partial: str | None) -> dict:
+    def write_outputs(partial: str | None, standing: dict | None = None) -> dict:
         tick = time.perf_counter()
         rows = table4_rows(runs)
         tables = build_tables([{**unit_rows[(r.name, s)], "seed": s} for r, s in units
@@ -1101,6 +1101,8 @@ def run_pipeline(
             "stage_wall_s": dict(stage_wall),
             "partial": partial,
             "from_records": from_records,
+            # written from records: how many units they hold and which are still to do
+            **({"units": standing} if standing is not None else {}),
             "wall_s": time.perf_counter() - started,
         }
         tmp = out / "summary.json.tmp"
@@ -1183,7 +1185,7 @@ def run_pipeline(
         recorded = len(restored) + len(beside)
         partial = (f"{recorded} of {recorded + len(to_do)} units recorded; to do: "
                    f"{', '.join(to_do)}" if to_do else None)  # fmt: skip
-        return write_outputs(partial=partial)
+        return write_outputs(partial, {"recorded": recorded, "to_do": to_do})
     return write_outputs(partial=None)
 
 
@@ -1323,9 +1325,14 @@ def readme_block(summary: dict | None) -> str:
     else:
         versions = summary["versions"]
         partial = ""
-        if summary.get("partial"):  # the units still to do: --status lists them
-            done = summary["partial"].split("; to do")[0]
+        if summary.get("units", {}).get("to_do"):  # from records: their count, not the list
+            units = summary["units"]
+            done = (
+                f"{units['recorded']} of {units['recorded'] + len(units['to_do'])} units recorded"
+            )
             partial = f" Partial: {done} (`paper_tables.py --status` lists the rest)."
+        elif summary.get("partial"):
+            partial = f" Partial: {summary['partial']}."
         if summary.get("from_records"):  # written from records: their trainings' wall time
             trained = sum(t["train_wall_s"] for t in summary["trainings"]) / 3600
             wall = f"the recorded units' trainings {trained:.1f} h of wall time"

@@ -223,6 +223,7 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path, monkeypatc
     standing = pt.run_pipeline(profile, elsewhere, methods, ["pour"], tmp_path / "no-data",
                                workers=1, log=lambda _m: None, from_records=True)  # fmt: skip
     assert standing["partial"] == "2 of 3 units recorded; to do: nearest-pour"
+    assert standing["units"] == {"recorded": 2, "to_do": ["nearest-pour"]}
     assert standing["runs"] == [r for r in runs if r["method"] != "nearest"]
     assert standing["budget"]["speed_floor"] == summary["budget"]["speed_floor"][:1]
     assert standing["data"] == {}
@@ -422,14 +423,16 @@ def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
     pt.write_readme(copy, fake)
     text = copy.read_text()
     assert text.startswith("head\n") and text.endswith("\ntail\n") and "| a |" in text
-    assert "2.0 h of wall time). Partial: 1 of 3 seeds done (`paper_tables.py --status`" in text
+    assert "2.0 h of wall time). Partial: 1 of 3 seeds done. Every" in text
     # a summary written from the records (--from-records): their trainings' wall time, and
     # the count of units rather than the list of those to do
     standing = {**fake, "from_records": True, "partial": "2 of 5 units recorded; to do: a, b",
+                "units": {"recorded": 2, "to_do": ["a", "b", "c"]},
                 "trainings": [{"train_wall_s": 3600.0}, {"train_wall_s": 1800.0}]}  # fmt: skip
     pt.write_readme(copy, standing)
     text = copy.read_text()
     assert "the recorded units' trainings 1.5 h of wall time). Partial: 2 of 5 units" in text
+    assert "(`paper_tables.py --status` lists the rest)" in text
     assert "to do: a" not in text
     copy.write_text("no markers")
     with pytest.raises(SystemExit, match="has no results block"):
