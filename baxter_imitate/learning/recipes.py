@@ -27,10 +27,17 @@ What every recipe of a task shares:
 * **Action help** (:mod:`baxter_imitate.evaluation.action_help`): offered to every method;
   each is reported with the helps of its ``report_help``.
 
-Reproducibility: a data file is the same bytes for the same seed on any machine with the
-same MuJoCo build (a test checks it on one); a training is the same bytes for the same
-seed, data and thread count on one machine (:data:`THREADS` is fixed for that reason: the
-thread count changes the reduction order), not across CPUs whose kernels differ.
+Reproducibility: a data file is the same bytes for the same seed on one machine (a test
+checks it), not across CPUs: ``place64.h5``'s sha256 differed between two 2-core machines.
+Two causes are measured, each by forcing on one machine what another CPU would choose:
+numpy's OpenBLAS picks its kernels by the CPU (``OPENBLAS_CORETYPE=SkylakeX`` changed the
+robot's actions and joints and a person's frames in two demos; ``Haswell`` and ``Zen`` did
+not), and numpy's float64 ``sin``/``exp``, through which the person's pace is computed, by
+the instruction set (``NPY_DISABLE_CPU_FEATURES`` of AVX-512 changed ``human/time_warp``'s
+last bits). A training is the same bytes for the same seed, data and thread count on one
+machine (:data:`THREADS` is fixed for that reason: the thread count changes the reduction
+order), not across CPUs whose kernels differ. Every record therefore carries the sha256 of
+the files it trained on.
 """
 
 from __future__ import annotations
