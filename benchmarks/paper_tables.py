@@ -1064,8 +1064,9 @@ def run_pipeline(
                                if (r.name, s) in unit_rows], rows)  # fmt: skip
         if table3 is not None:
             tables[3] = table3
-        figure = report.plot_seed_rates(
-            [
+        figures = []  # a run of Table 1's ablations alone has no closed-loop rate to draw
+        if rows:
+            seed_rates = [
                 {
                     "label": f"{r['method']} ({r['action_help']}, {r['trained_on']}, "
                     f"{r['person_set']})",
@@ -1073,9 +1074,11 @@ def run_pipeline(
                     "rates": r["rates"],
                 }
                 for r in rows
-            ],
-            out / "report_files" / "seeds.png",
-        )
+            ]
+            figures.append((
+                "Success per training seed (test episodes)",
+                report.plot_seed_rates(seed_rates, out / "report_files" / "seeds.png"),
+            ))  # fmt: skip
         timed("tables", tick)
 
         summary = {
@@ -1126,7 +1129,7 @@ def run_pipeline(
                 "wall time": f"{summary['wall_s']:.0f} s",
                 **({"partial run": partial} if partial else {}),
             },
-            figures=[("Success per training seed (test episodes)", figure)],
+            figures=figures,
         )
         return summary
 

@@ -409,6 +409,25 @@ def test_transfer_adds_table_3_from_task_transfers_own_run(tmp_path, monkeypatch
     assert "Table 3: task transfer" in (out / "report.html").read_text()
 
 
+def test_a_run_of_table_1s_ablations_alone_writes_its_table_and_report(tmp_path):
+    """An ablation is scored offline only: no closed-loop row, so no per-seed figure."""
+    pt = paper_tables()
+    record = ROOT / "results" / "comparison" / "units" / "goal-generator-l1-pour-seed0.json"
+    out = tmp_path / "ablation"
+    (out / "units").mkdir(parents=True)
+    shutil.copy(record, out / "units")
+    args = ["--from-records", "--out", str(out), "--methods", "goal-generator-l1",
+            "--tasks", "pour", "--seeds", "0"]  # fmt: skip
+    assert pt.main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["runs"] == [] and "goal generator, l1, seed 0" in summary["tables"]["1"][
+        "markdown"]  # fmt: skip
+    assert not (out / "report_files" / "seeds.png").exists()
+    assert "Table 1" in (out / "report.html").read_text()
+    with pytest.raises(ValueError, match="no rows to draw"):
+        report.plot_seed_rates([], tmp_path / "seeds.png")
+
+
 def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
     pt = paper_tables()
     committed = ROOT / "results" / "comparison" / "summary.json"

@@ -138,6 +138,8 @@ def plot_seed_rates(rows: list[dict], path: Path) -> Path:
     A row is ``{"label", "task", "rates"}`` (one rate in [0, 1] per seed); one panel per
     task. A mean over three seeds hides a spread that the points show.
     """
+    if not rows:
+        raise ValueError(f"no rows to draw in {path}: plot_seed_rates needs one rate list a row")
     plt = _pyplot()
     tasks = list(dict.fromkeys(r["task"] for r in rows))
     fig, axes = plt.subplots(1, len(tasks), figsize=(6 * len(tasks), 0.5 + 0.45 * max(
