@@ -39,7 +39,7 @@ session goes on where the last session stopped (``results/comparison/units/`` is
 for that: each session finishes what units it can and commits their records). A record
 made with another recipe or profile is redone; a damaged one is refused, naming it. A
 restored unit's checkpoints stay on the machine that trained it: ``--export-shipped`` ships
-a hierarchy only from a run whose files are here.
+each task's hierarchy from the seed best on val among those whose files are here.
 
 The units score the same protocol episodes again and again (every seed of every method),
 so the person's video of each is recorded once and kept in ``<out>/demo_cache/`` (the same
@@ -106,6 +106,7 @@ from baxter_imitate.evaluation.runner import (  # noqa: E402
     wilson_interval,
 )
 from baxter_imitate.learning import recipes as rc  # noqa: E402
+from baxter_imitate.learning.checkpoint import file_sha256  # noqa: E402
 from baxter_imitate.parallel import exit_with_parent  # noqa: E402
 
 PAPER_TASKS = rc.PAPER_TASKS  # the paper's tables: the default --tasks
@@ -231,8 +232,6 @@ def data_path(data_dir: Path, f: rc.DataFile, profile: Profile) -> Path:
 
 def ensure_data(f: rc.DataFile, path: Path, profile: Profile, workers: int, log) -> dict:
     """Generate (or finish, or confirm) one data file; its record with its sha256."""
-    from baxter_imitate.learning.checkpoint import file_sha256
-
     n_train, n_val, n_test = profile.counts or f.counts
     started = time.perf_counter()
     summary = ds.generate(
@@ -666,9 +665,12 @@ def select_on_val(
         key = (agg["is_success"]["count"], agg[FLAGS[recipe.task][0]]["count"], len(scored))
         scored.append({"checkpoint": candidate, "key": key, "val": agg, "out": result["out"]})
     best = max(scored, key=lambda c: c["key"])
+    checkpoints = policy_checkpoints(recipe, trained, best["checkpoint"])
     return {
         "chosen": best["checkpoint"],
-        "checkpoints": policy_checkpoints(recipe, trained, best["checkpoint"]),
+        "checkpoints": checkpoints,
+        # what --export-shipped checks: the files at these paths are the ones scored here
+        "sha256": {c: file_sha256(c) for c in checkpoints},
         "candidates": [
             {k: c[k] for k in ("checkpoint", "out")}
             | {"val_success": c["key"][0], "val_reached": c["key"][1]}
@@ -1243,9 +1245,27 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
     The set ``<folder>/hierarchy-<task>-cpu`` holds that seed's selected checkpoints; its
     manifest's ``provenance`` names the recipe, the seed, the selection and the pipeline's
     command, and gives the seed's own test figure beside the mean over seeds; its
-    ``README.md`` (the card) says the same in words. The seed is chosen on val episodes.
+    ``README.md`` (the card) says the same in words. The seed is chosen on val episodes,
+    among the seeds whose selected checkpoints are on this machine (a unit restored from a
+    record made elsewhere left its files there; where a record holds the files' sha256, the
+    files here must match it): the provenance and the card name the seeds that could not
+    compete.
     """
     from baxter_imitate.learning.shipped import export_set
+
+    def here(training) -> bool:  # the training's selected files, the very ones it scored
+        selection = training["selection"]
+        paths = selection["checkpoints"]
+        if not all(Path(c).exists() for c in paths):
+            return False
+        recorded = selection.get("sha256")  # records before 0.8.0 hold none
+        return recorded is None or all(file_sha256(c) == recorded[c] for c in paths)
+
+    def val_key(t):
+        chosen = next(
+            c for c in t["selection"]["candidates"] if c["checkpoint"] == t["selection"]["chosen"]
+        )
+        return (chosen["val_success"], chosen["val_reached"], -t["seed"])
 
     written = []
     by_recipe: dict[str, list[dict]] = {}
@@ -1255,23 +1275,22 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
         if not name.startswith("hierarchy-"):
             continue
         task = name.split("-", 1)[1]
-
-        def val_key(t):
-            chosen = next(
-                c
-                for c in t["selection"]["candidates"]
-                if c["checkpoint"] == t["selection"]["chosen"]
-            )
-            return (chosen["val_success"], chosen["val_reached"], -t["seed"])
-
-        best = max(trainings, key=val_key)
-        missing = [c for c in best["selection"]["checkpoints"] if not Path(c).exists()]
-        if missing:  # a unit restored from its record: its files stayed where it trained
+        present = [t for t in trainings if here(t)]
+        absent = sorted(t["seed"] for t in trainings if t not in present)
+        if not present:
             log(
-                f"not shipping hierarchy-{task}-cpu: seed {best['seed']}'s checkpoints are not "
-                f"here ({missing[0]}); rerun that unit here (delete its record in units/)"
+                f"not shipping hierarchy-{task}-cpu: no seed's checkpoints are here (seeds "
+                f"{absent} were trained elsewhere); rerun a unit here (delete its record in "
+                "units/)"
             )
             continue
+        best = max(present, key=val_key)
+        if absent:
+            log(
+                f"hierarchy-{task}-cpu: seeds {absent} were trained elsewhere (their files are "
+                f"not here), so seed {best['seed']} is the best on val of seeds "
+                f"{sorted(t['seed'] for t in present)} only"
+            )
         flag = FLAGS[task][1]
         own = [
             r
@@ -1286,30 +1305,102 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             "seed": best["seed"],
             "command": "python benchmarks/paper_tables.py",
             "selection": best["selection"],
-            "chosen_by": "the seed with the most val successes (then reaches, then the lower seed)",
+            "chosen_by": "the seed with the most val successes (then reaches, then the lower "
+            "seed) of those whose files were here",
+            "competed": sorted(t["seed"] for t in present),
+            "trained_elsewhere": absent,
             "action_help": mine["action_help"],
             "test": {"episodes": mine["episodes"], "rates": mine["rates"]},
             "recipe_mean_test_rate": {flag: mean, "seeds": [r["seed"] for r in own]},
-            "versions": summary["versions"],
+            "exported_with": summary["versions"],  # each file's entry has its training's
             "data_sha256": mine["data_sha256"],
         }
         out = folder / f"hierarchy-{task}-cpu"
-        export_set(best["selection"]["checkpoints"], out, provenance=provenance)
-        (out / "README.md").write_text(
-            f"# `hierarchy-{task}-cpu`: the hierarchy's {task} recipe, seed {best['seed']}\n\n"
-            f"Made by `python benchmarks/paper_tables.py` (recipe `{name}` in "
-            "`baxter_imitate.learning.recipes`): the seed whose selected model had the most "
-            "successes on the protocol's val episodes; its epoch was chosen on val too.\n\n"
-            f"On the {mine['episodes']} test episodes of the novel objects, with the action "
-            f"help `{mine['action_help']}` (`--action-help task`): {flag} "
-            f"{mine['rates'][flag]:.0%}, {FLAGS[task][0]} {mine['rates'][FLAGS[task][0]]:.0%}; "
-            "the recipe's "
-            f"mean over seeds {provenance['recipe_mean_test_rate']['seeds']}: {mean:.0%}. "
-            "`manifest.json` holds every figure, the data's sha256 and the versions.\n"
-        )
+        manifest = export_set(best["selection"]["checkpoints"], out, provenance=provenance)
+        novel = next(
+            (r for r in summary["runs"]
+             if (r["method"], r["trained_on"], r["scored_on"], r["split"], r["person_set"],
+                 r["seed"]) == ("hierarchy", task, task, "test", "novel", best["seed"])),
+            None,
+        )  # fmt: skip
+        trained_with = manifest["files"][0]["versions"]
+        card = shipped_card(name, task, best, mine, novel, own, trained_with, absent)
+        (out / "README.md").write_text(card)
         log(f"shipped {out} (seed {best['seed']})")
         written.append(out)
     return written
+
+
+def shipped_card(
+    name: str, task: str, best: dict, mine: dict, novel, own: list, versions: dict, elsewhere=()
+) -> str:
+    """A shipped set's ``README.md``: what it is, how to use it, how it was made, its figures.
+
+    ``best`` is the shipped seed's training (its selection), ``mine`` / ``novel`` its test
+    rows with the normal and the novel demonstrator, ``own`` every seed's normal test row,
+    ``versions`` the package, MuJoCo and torch versions it was trained with, ``elsewhere``
+    the seeds whose files were not here to compete.
+    """
+    reached, flag = FLAGS[task][:2]
+    seeds = ", ".join(
+        f"{r['seed']}: {r['rates'][flag]:.0%}" for r in sorted(own, key=lambda r: r["seed"])
+    )
+    mean = sum(r["rates"][flag] for r in own) / len(own)
+    kinds = {"inverse-model": "inverse model", "gripper-cue": "gripper cue",
+             "goal-generator": "goal generator"}  # fmt: skip
+    files = "\n".join(
+        f"| {kinds.get(Path(c).parent.name, Path(c).parent.name)} | "
+        f"`{Path(c).parent.name}/{Path(c).name}` of the run |"
+        for c in best["selection"]["checkpoints"]
+    )
+    candidates = ", ".join(
+        f"{Path(c['checkpoint']).stem} {c['val_success']}" for c in best["selection"]["candidates"]
+    )
+    novel_line = (
+        f"- with the novel demonstrator (`person_set=\"novel\"`): {flag} "
+        f"{novel['rates'][flag]:.0%}, {reached} {novel['rates'][reached]:.0%};\n"
+        if novel is not None else ""
+    )  # fmt: skip
+    return (
+        f"# `{name}-cpu`: the hierarchy's {task} recipe, training seed {best['seed']}\n\n"
+        f"The paper's method (goal generator + inverse model"
+        f"{' + gripper cue' if 'gripper-cue' in best['stages'] else ''}) trained on {task} by "
+        f"`python benchmarks/paper_tables.py` with the recipe `{name}` "
+        "(`baxter_imitate.learning.recipes.RECIPES`), so that it runs with no training. "
+        "Use it wherever a checkpoint is taken:\n\n"
+        f"    baxter-imitate eval --policy hierarchy --checkpoint shipped:{name}-cpu \\\n"
+        f"        --task {task} --object-set novel --image-size 64 --action-help task \\\n"
+        f"        --episodes 5 --out results/shipped-{task}\n\n"
+        "| model | checkpoint |\n|---|---|\n"
+        f"{files}\n\n"
+        "## How it was chosen\n\n"
+        f"Each of the recipe's training seeds kept every goal-generator epoch; each epoch was "
+        f"scored on the protocol's {rc.VAL_EPISODES} val episodes and the one with the most "
+        f"successes is that seed's model (seed {best['seed']}, episodes {flag} of "
+        f"{rc.VAL_EPISODES}: {candidates}). The set ships the seed whose model had the most val "
+        "successes"
+        + (
+            f" of those trained on the exporting machine (seeds {list(elsewhere)} were trained "
+            "on another, whose files could not be shipped)"
+            if elsewhere
+            else ""
+        )
+        + ": no test episode chose anything, so its test figure below is an honest one, and "
+        "the recipe's mean over seeds is what a retraining should expect.\n\n"
+        "## Figures\n\n"
+        f"On the protocol's {mine['episodes']} test episodes of the novel objects, with the "
+        f"action help `{mine['action_help']}` (`--action-help task`):\n\n"
+        f"- this set: {flag} {mine['rates'][flag]:.0%}, {reached} "
+        f"{mine['rates'][reached]:.0%};\n"
+        f"{novel_line}"
+        f"- the recipe's mean over seeds ({seeds}): {mean:.0%}.\n\n"
+        "`manifest.json` holds every figure, each file's sha256, the data files' sha256, the "
+        "`baxter-imitate train` command of each model and the versions it was trained with "
+        "(baxter-imitate "
+        f"{versions['baxter_imitate']}, MuJoCo {versions['mujoco']}, torch {versions['torch']}). "
+        "The same seed retrained on another CPU gives other bytes "
+        "(the Recipes page of the manual says why).\n"
+    )
 
 
 README_START = "<!-- comparison:start (written by benchmarks/paper_tables.py --readme) -->"

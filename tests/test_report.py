@@ -25,6 +25,7 @@ from baxter_imitate.data.demo_cache import ENV_VAR as DEMO_CACHE_VAR
 from baxter_imitate.evaluation import report
 from baxter_imitate.evaluation.runner import aggregate
 from baxter_imitate.evaluation.video import write_mp4
+from baxter_imitate.learning.checkpoint import file_sha256
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = report.find_chromium()
@@ -319,11 +320,24 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
     assert rows(again) == rows(summary)
     for number in ("1", "2", "4"):
         assert again["tables"][number]["markdown"] == summary["tables"][number]["markdown"]
+    # a seed whose files here are not the ones it scored (another run wrote over them) does
+    # not compete: the other seed ships, and its card says why
+    tampered = json.loads(json.dumps(summary))
+    for t in tampered["trainings"]:
+        if (t["recipe"], t["seed"]) == ("hierarchy-pour", 0):
+            t["selection"]["sha256"] = dict.fromkeys(t["selection"]["checkpoints"], "0" * 64)
+    said = []
+    pt.export_shipped(tampered, tmp_path / "partial", log=said.append)
+    partial = tmp_path / "partial" / "hierarchy-pour-cpu"
+    provenance = json.loads((partial / "manifest.json").read_text())["provenance"]
+    assert provenance["seed"] == 1 and provenance["trained_elsewhere"] == [0]
+    assert "seeds [0] were trained on another" in (partial / "README.md").read_text()
+    assert any("seeds [0] were trained elsewhere" in line for line in said)
     # shipping needs the files: a restored unit's stayed where it was trained
     shutil.rmtree(out / "runs")
     shipped = []
     assert pt.export_shipped(again, tmp_path / "none", log=shipped.append) == []
-    assert all("rerun that unit here" in line for line in shipped) and len(shipped) == 2
+    assert all("rerun a unit here" in line for line in shipped) and len(shipped) == 2
     # a record of another recipe is redone; a damaged one is refused, naming it
     record = fresh / "units" / "daml-pour-seed0.json"
     body = json.loads(record.read_text())
@@ -376,11 +390,14 @@ def test_only_a_recipes_select_epochs_compete_on_val(tmp_path, monkeypatch):
 
     def trained(epochs):
         kept = [str(tmp_path / f"epoch_{e:03d}.pt") for e in range(1, epochs + 1)]
+        for path in kept:  # the selection records the chosen files' sha256
+            Path(path).write_bytes(path.encode())
         return {"stages": {"daml": {"kept": kept, "best": str(tmp_path / "best.pt")}}}
 
     choice = pt.select_on_val(daml, 0, trained(50), tmp_path, pt.QUICK, 1, print)
     assert [Path(c).name for c in scored] == [f"epoch_{e:03d}.pt" for e in (10, 20, 30, 40, 50)]
     assert Path(choice["chosen"]).name == "epoch_040.pt"  # a tie goes to the later epoch
+    assert choice["sha256"] == {choice["chosen"]: file_sha256(choice["chosen"])}
     scored.clear()  # a short run (quick) has none of them: its last epoch is the model
     choice = pt.select_on_val(daml, 0, trained(3), tmp_path, pt.QUICK, 1, print)
     assert [Path(c).name for c in scored] == ["epoch_003.pt"] == [Path(choice["chosen"]).name]
