@@ -22,9 +22,7 @@ controller a fixed 100 steps per goal):
 The modes are read from the checkpoints: a ``gripper_cue`` checkpoint replaces the inverse
 model's gripper commands by a schedule fitted over the whole human video at ``reset``
 (at most as many switches per gripper as its training demos made, sent as far ahead as
-the person lagged the robot in them: :func:`default_gripper_lead`); several
-goal generators make an ensemble that commands the mean of the inverse model's targets for
-their goals (they must agree on the image size and the schedule); ``perfect_goals`` uses a
+the person lagged the robot in them: :func:`default_gripper_lead`); ``perfect_goals`` uses a
 dataset demo's true frames (the paper's "perfect information" row). Images of another size
 than the models' are resized; :attr:`HierarchicalPolicy.subgoal` exposes the goal so rollout
 videos show human demo | robot view | imagined goal (the paper's Figure 4). Why each mode
@@ -152,20 +150,14 @@ def goal_generator_of(ckpt):
     )
 
 
-# what a goal generator's configuration says about the goal schedule: an ensemble's members
-# must agree on it (a CycleGAN's configuration has none of them: the defaults)
-SCHEDULE_FIELDS = {"k": 10, "from_start": False, "human_align": "index", "human_context": 0}
-
-
-def _check_members(members) -> None:
-    """Refuse an ensemble whose members would ask for goals on different schedules."""
-    for field, default in SCHEDULE_FIELDS.items():
-        values = [getattr(m.config, field, default) for m in members]
-        if len(set(values)) > 1:
-            raise ValueError(
-                f"the ensemble's goal generators differ in {field} ({', '.join(map(repr, values))}"
-                "): its members must share the goal schedule; train them with one value"
-            )
+# an ensemble of goal generators (the mean of the inverse model's targets for their goals)
+# was removed: no recipe used it, and on pouring it was within noise of its better member
+# (docs/results.md, "Two goal generators")
+NO_ENSEMBLE = (
+    "the hierarchy takes one goal generator; ensembles of several were removed in 0.8.0 (no "
+    'recipe used them and they did not beat their better member: docs/results.md, "Two goal '
+    'generators"). Pass one goal-generator checkpoint'
+)
 
 
 class HierarchicalPolicy(Policy):
@@ -173,9 +165,8 @@ class HierarchicalPolicy(Policy):
 
     Args:
         goal_generator: a trained :class:`~baxter_imitate.policies.goal_generator.GoalGenerator`
-            or :class:`~baxter_imitate.policies.cycle_gan.CycleGAN`, a sequence of them (an
-            ensemble, see the module docstring), or ``None`` with ``perfect_goals`` given at
-            every reset.
+            or :class:`~baxter_imitate.policies.cycle_gan.CycleGAN`, or ``None`` with
+            ``perfect_goals`` given at every reset.
         inverse_model: a trained :class:`~baxter_imitate.policies.inverse_model.InverseModel`.
         task: ``"pour"`` or ``"place"``: sets the default ``human_rate``.
         human_rate: dataset steps of the human video per env step (default: the task's
@@ -205,10 +196,8 @@ class HierarchicalPolicy(Policy):
         device: where the networks run.
 
     Attributes:
-        subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first;
-            an ensemble's first member's).
-        goal_generators: the ensemble's members (one for a single generator; none for
-            perfect goals); ``goal_generator`` is the first.
+        subgoal: the sub-goal being pursued, ``(S, S, 3)`` uint8 (``None`` before the first).
+        goal_generator: the goal generator (``None`` for perfect goals).
         human_index: the human frame the policy is at.
         target_horizon: env steps ahead the joint targets lie, ``k_inv / human_rate`` (what
             a command lead is measured against, :mod:`baxter_imitate.evaluation.action_help`).
@@ -245,19 +234,12 @@ class HierarchicalPolicy(Policy):
         crop_offsets(0, int(inverse_crops))  # refuses a number of crops it does not take
         self.inverse_crops = int(inverse_crops)
         self.device = torch.device(device)
-        if goal_generator is None:
-            members = []
-        elif isinstance(goal_generator, list | tuple):
-            members = list(goal_generator)
-        else:
-            members = [goal_generator]
-        if goal_generator is not None and not members:
-            raise ValueError("an ensemble of goal generators needs at least one member")
-        self.goal_generators = [g.eval().to(self.device) for g in members]
-        self.goal_generator = self.goal_generators[0] if members else None
-        _check_members(self.goal_generators)
+        if isinstance(goal_generator, list | tuple):
+            raise ValueError(NO_ENSEMBLE)
+        if goal_generator is not None:
+            goal_generator = goal_generator.eval().to(self.device)
+        self.goal_generator = goal_generator
         self.inverse_model = inverse_model.eval().to(self.device)
-        goal_generator = self.goal_generator
         config = getattr(goal_generator, "config", None)  # a CycleGAN's has no from_start
         by_phase = getattr(config, "human_align", "index") == "phase"
         if human_rate is None:
@@ -266,8 +248,7 @@ class HierarchicalPolicy(Policy):
         self.human_rate = float(human_rate)
         self.replan_every = int(replan_every)
         self.image_size = inverse_model.config.image_size
-        checked = [("goal generator", g) for g in self.goal_generators]
-        for label, model in checked + [("gripper cue", gripper_cue)]:
+        for label, model in (("goal generator", goal_generator), ("gripper cue", gripper_cue)):
             if model is not None and model.config.image_size != self.image_size:
                 raise ValueError(
                     f"the {label} works on {model.config.image_size} px images and the "
@@ -299,19 +280,16 @@ class HierarchicalPolicy(Policy):
     ):
         """Build the policy from checkpoint files (see :func:`load_goal_generator`).
 
-        ``goal_generator`` is a file or a list of files (an ensemble); ``gripper_cue`` is an
-        optional ``gripper_cue`` checkpoint.
+        ``goal_generator`` is a file (``None``: perfect goals at every reset); ``gripper_cue``
+        is an optional ``gripper_cue`` checkpoint.
         """
         from baxter_imitate.policies.gripper_cue import GripperCue
         from baxter_imitate.policies.inverse_model import InverseModel
 
         # no goal generator: the oracle ablation, whose goals come with each reset
-        if goal_generator is None:
-            gg = None
-        elif isinstance(goal_generator, list | tuple):
-            gg = [load_goal_generator(path) for path in goal_generator]
-        else:
-            gg = load_goal_generator(goal_generator)
+        if isinstance(goal_generator, list | tuple):
+            raise ValueError(NO_ENSEMBLE)
+        gg = None if goal_generator is None else load_goal_generator(goal_generator)
         inv = load_checkpoint(inverse_model, kind=InverseModel.kind).build(InverseModel)
         cue = None
         if gripper_cue is not None:
@@ -364,19 +342,15 @@ class HierarchicalPolicy(Policy):
         return torch.from_numpy(to_array(frames))[None].to(self.device)
 
     def _imagine(self, now: int, robot: torch.Tensor, ahead: int) -> torch.Tensor:
-        """``G(h_now, robot, h_ahead)``: each member's view at human frame ``ahead``.
+        """``G(h_now, robot, h_ahead)``: the robot's view imagined at human frame ``ahead``.
 
-        ``robot`` is one view for every member or one per member (chained goals); the
-        result holds one goal per member, ``(members, 3, S, S)``.
+        ``robot`` is the head view (or, chained, the previous goal), ``(1, 3, S, S)``; so is
+        the result.
         """
         context = self.goal_generator.config.human_context
         now_frames = self._tensor(self._human_frames(now, context))
         ahead_frames = self._tensor(self._human_frames(ahead, context))
-        goals = []
-        for i, member in enumerate(self.goal_generators):
-            view = robot[i : i + 1] if len(robot) > 1 else robot
-            goals.append(member.generate(torch.cat([now_frames, view, ahead_frames], dim=1)))
-        return torch.cat(goals)
+        return self.goal_generator.generate(torch.cat([now_frames, robot, ahead_frames], dim=1))
 
     @torch.no_grad()
     def act(self, observation: dict) -> np.ndarray:
@@ -408,15 +382,10 @@ class HierarchicalPolicy(Policy):
             self._goal_tensor = goal
             self.subgoal = to_images(goal[0])[0]
         state = torch.from_numpy(np.asarray(observation["agent_pos"], np.float32))[None]
-        goals = self._goal_tensor  # one per ensemble member: their targets are averaged
-        n = len(goals)
         targets = self.inverse_model.predict(
-            robot_t.expand(n, -1, -1, -1),
-            goals,
-            state.to(self.device).expand(n, -1),
-            crops=self.inverse_crops,
+            robot_t, self._goal_tensor, state.to(self.device), crops=self.inverse_crops
         )
-        action = targets.mean(dim=0).cpu().numpy().astype(np.float32)
+        action = targets[0].cpu().numpy().astype(np.float32)
         if self.gripper_cue is not None:
             at = min(last, max(0, self.human_index + self.gripper_lead))
             if self.gripper_schedule is not None:

@@ -11,7 +11,7 @@ from baxter_imitate.policies.hierarchy import HierarchicalPolicy
 from baxter_imitate.policies.inverse_model import InverseModel, InverseModelConfig
 
 import baxter_imitate
-from baxter_imitate.data.loaders import to_array, to_images
+from baxter_imitate.data.loaders import to_array
 from baxter_imitate.evaluation.registry import make_policy
 from baxter_imitate.evaluation.rollout import run_episode
 from baxter_imitate.learning.checkpoint import save_checkpoint
@@ -122,14 +122,10 @@ def test_built_by_name_from_checkpoints_in_any_order(tmp_path):
     np.testing.assert_array_equal(policy.act(obs), expected.act(obs))
     with pytest.raises(ValueError, match="needs a goal_generator and an inverse_model"):
         make_policy("hierarchy", env, [tmp_path / "inv.pt"])
-    # several goal generators: an ensemble, in the order given; one inverse model only
-    torch.manual_seed(1)
-    save_checkpoint(tmp_path / "gg2.pt", GoalGenerator(gg.config), {}, 1, 0.0, [], data)
-    ensemble = make_policy("hierarchy", env, [tmp_path / "gg.pt", tmp_path / "inv.pt",
-                                              tmp_path / "gg2.pt"])  # fmt: skip
-    assert len(ensemble.goal_generators) == 2
-    assert torch.equal(ensemble.goal_generator.state_dict()["generator.model.model.0.weight"],
-                       gg.state_dict()["generator.model.model.0.weight"])  # fmt: skip
+    # one model of each kind: several goal generators (an ensemble, removed) are refused
+    with pytest.raises(ValueError, match="takes one goal_generator checkpoint; got 2"):
+        make_policy("hierarchy", env, [tmp_path / "gg.pt", tmp_path / "inv.pt",
+                                       tmp_path / "gg.pt"])  # fmt: skip
     with pytest.raises(ValueError, match="takes one inverse_model checkpoint.*got 2"):
         make_policy("hierarchy", env, [tmp_path / "gg.pt", tmp_path / "inv.pt",
                                        tmp_path / "inv.pt"])  # fmt: skip
@@ -257,45 +253,11 @@ def test_gripper_commands_are_sent_as_the_datasets_zero_or_one():
         HierarchicalPolicy(gg, inv, gripper_threshold=1.0)
 
 
-def test_an_ensemble_commands_the_mean_of_its_members_targets():
-    env = gym.make("BaxterImitate/Pour-v1", image_size=SIZE)
+def test_several_goal_generators_are_refused_with_what_to_do(tmp_path):
+    """Ensembles were removed in 0.8.0: a list of generators says so, and which to pass."""
     gg, inv = _models()
-    torch.manual_seed(1)
-    other = GoalGenerator(gg.config)  # another member: other weights, the same schedule
-    obs, info = env.reset(seed=6)
-    single = HierarchicalPolicy([gg], inv, task="pour", chain_goals=True)
-    alone = HierarchicalPolicy(gg, inv, task="pour", chain_goals=True)
-    ensemble = HierarchicalPolicy([gg, other], inv, task="pour", chain_goals=True)
-    for policy in (single, alone, ensemble):
-        policy.reset(info["human_demo"], obs)
-    np.testing.assert_array_equal(single.act(obs), alone.act(obs))  # a one-member ensemble
-
-    # what each member alone would target from the same view: the ensemble commands the mean
-    def tensor(frames):
-        return torch.from_numpy(to_array(frames))[None]
-
-    head, state = (
-        tensor(np.asarray(obs["pixels"]["head"])[None]),
-        torch.from_numpy(obs["agent_pos"])[None],
-    )
-    h = ensemble.human
-    inputs = torch.cat([tensor(h[[0]]), head, tensor(h[[gg.config.k]])], dim=1)
-    with torch.no_grad():
-        goals = [m.eval().generate(inputs) for m in (gg, other)]
-        targets = torch.cat([inv.predict(head, g, state) for g in goals]).numpy()
-    action = ensemble.act(obs)
-    np.testing.assert_allclose(action[:14], targets.mean(0)[:14], atol=1e-5)
-    assert not np.allclose(targets[0, :14], targets[1, :14], atol=1e-4)  # the members differ
-    assert ensemble._goal_tensor.shape[0] == 2 and ensemble.goal_generator is gg
-    assert np.array_equal(ensemble.subgoal, to_images(goals[0][0])[0])  # the first member's
-    # chained, each member imagines its next goal from its own last goal
-    calls = {id(m): _record_generate(m)[0] for m in (gg, other)}
-    previous = ensemble._goal_tensor.clone()
-    for _ in range(8):
-        obs, *_ = env.step(ensemble.act(obs))
-    env.close()
-    for i, member in enumerate((gg, other)):
-        assert torch.equal(calls[id(member)][0][:, 3:6], previous[i : i + 1])
-    later = GoalGenerator(GoalGeneratorConfig(**{**gg.config.__dict__, "k": 5}))
-    with pytest.raises(ValueError, match="differ in k \\(10, 5\\).*share the goal schedule"):
-        HierarchicalPolicy([gg, later], inv)
+    for generators in ([gg], [gg, gg]):
+        with pytest.raises(ValueError, match="takes one goal generator; ensembles of several"):
+            HierarchicalPolicy(generators, inv)
+    with pytest.raises(ValueError, match="Pass one goal-generator checkpoint"):
+        HierarchicalPolicy.from_checkpoints([tmp_path / "a.pt", tmp_path / "b.pt"], "inv.pt")

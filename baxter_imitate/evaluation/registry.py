@@ -11,9 +11,7 @@ A name is looked up in this order:
    * ``hierarchy``: the paper's goal generator + inverse model, from a ``goal_generator``
      and an ``inverse_model`` checkpoint (given in any order: checkpoints say what they
      are), and optionally a ``gripper_cue`` checkpoint whose commands, read from the human
-     video, replace the inverse model's; several ``goal_generator`` checkpoints make an
-     ensemble (the mean of the inverse model's targets for their goals); options
-     ``human_rate``, ``replan_every``...
+     video, replace the inverse model's; options ``human_rate``, ``replan_every``...
    * each learned policy and baseline, as it lands.
 
 2. An entry point of the group :data:`ENTRY_POINT_GROUP` (``baxter_imitate.policies``)
@@ -67,11 +65,11 @@ def _hierarchy(env, checkpoints, options):
         kind = load_checkpoint(path).kind
         # a CycleGAN translates h_t+k into the sub-goal: it fills the goal generator's slot
         by_kind.setdefault("goal_generator" if kind == "cycle_gan" else kind, []).append(str(path))
-    for kind in ("inverse_model", "gripper_cue"):  # several goal generators: an ensemble
+    for kind in ("goal_generator", "inverse_model", "gripper_cue"):
         if len(by_kind.get(kind, [])) > 1:
             raise ValueError(
-                f"the hierarchy takes one {kind} checkpoint (several goal generators make an "
-                f"ensemble); got {len(by_kind[kind])}: {', '.join(by_kind[kind])}"
+                f"the hierarchy takes one {kind} checkpoint; got {len(by_kind[kind])}: "
+                f"{', '.join(by_kind[kind])}"
             )
     if "oracle" in options:  # perfect goals are a dataset demo's robot video: no env has one
         raise ValueError(
@@ -91,7 +89,7 @@ def _hierarchy(env, checkpoints, options):
         )
     options.setdefault("task", env.unwrapped.task)
     return HierarchicalPolicy.from_checkpoints(
-        by_kind["goal_generator"],  # one member or several: an ensemble
+        by_kind["goal_generator"][0],
         by_kind["inverse_model"][0],
         gripper_cue=by_kind.get("gripper_cue", [None])[0],
         **options,

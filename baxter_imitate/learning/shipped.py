@@ -14,11 +14,9 @@ evaluates the shipped hierarchy without any training. ``baxter-imitate export-we
 writes a set from training run folders (``best.pt`` of each) or kept epochs
 (``RUN/epoch_003.pt``).
 
-A set holds one model of each kind, except goal generators: several are an ensemble
-(``goal_generator.safetensors``, ``goal_generator_2.safetensors``, ...). A set may
-*extend* another (``--extends NAME``, ``"extends"`` in its manifest): its name then stands
-for the other set's files followed by its own, so an ensemble that adds a generator to a
-shipped hierarchy ships only the new file.
+A set holds one model of each kind and every file it stands for. (Until 0.7.0 a set could
+*extend* another with more goal generators, an ensemble; ensembles were removed with the
+ensemble set, and a manifest that extends another set is refused with a message saying so.)
 """
 
 from __future__ import annotations
@@ -104,15 +102,15 @@ def _verify(folder: Path, entry: dict) -> Path:
     return path
 
 
-def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
+def expand_checkpoints(specs) -> list[str]:
     """Checkpoint paths with every ``shipped:<name>`` replaced by the files of that set.
 
     Every shipped file is checked against its manifest's size and sha256.
 
     Raises:
-        CheckpointError: for a shipped name that does not exist (the message lists them),
-            sets that extend each other in a loop, or a shipped file or manifest that is
-            missing, damaged or changed (the message says to reinstall the package).
+        CheckpointError: for a shipped name that does not exist (the message lists them), a
+            set that extends another (removed in 0.8.0), or a shipped file or manifest that
+            is missing, damaged or changed (the message says to reinstall the package).
 
     """
     out: list[str] = []
@@ -128,20 +126,14 @@ def expand_checkpoints(specs, _extending: tuple[str, ...] = ()) -> list[str]:
                 f"no shipped weights {name!r}; the package ships {shipped_sets() or 'none'}"
             )
         manifest = _read_manifest(folder)
-        if manifest.get("extends"):  # the set it extends comes first
-            chain = (*_extending, name)
-            if manifest["extends"] in chain:
-                raise CheckpointError(
-                    f"shipped sets extend each other in a loop: {' -> '.join(chain)} -> "
-                    f'{manifest["extends"]}; fix the "extends" of {name}/{MANIFEST}'
-                )
-            out.extend(expand_checkpoints([PREFIX + manifest["extends"]], chain))
+        if manifest.get("extends"):
+            raise CheckpointError(
+                f"{folder / MANIFEST} extends the set {manifest['extends']!r}: sets that extend "
+                "another (an ensemble's extra goal generators) were removed in 0.8.0; export "
+                "one set with every file (baxter-imitate export-weights RUN... --out DIR)"
+            )
         out.extend(str(_verify(folder, entry)) for entry in manifest["files"])
     return out
-
-
-# the kinds a set may hold more than one of: goal generators, as an ensemble
-ENSEMBLE_KINDS = ("goal_generator",)
 
 
 def train_command(run_config: dict) -> str:
@@ -187,46 +179,35 @@ def train_command(run_config: dict) -> str:
 
 
 def export_set(
-    runs,
-    out: str | Path,
-    max_megabytes: float = 25.0,
-    extends: str | None = None,
-    provenance: dict | None = None,
+    runs, out: str | Path, max_megabytes: float = 25.0, provenance: dict | None = None
 ) -> dict:
     """Write a shipped set from training runs into ``out``.
 
     Each of ``runs`` is a run folder (its ``best.pt`` is shipped) or a checkpoint file in
     one (``RUN/epoch_003.pt`` from ``--keep-epochs``: the epoch chosen in closed loop); the
-    run folder's ``run.json`` gives the training command. With ``extends`` (a shipped set's
-    name) the new set stands for that set's files and its own (see the module docstring).
-    ``provenance`` (JSON-ready: the recipe, seed, selection and figures of the pipeline that
-    made the set) is stored in the manifest as it is.
+    run folder's ``run.json`` gives the training command. ``provenance`` (JSON-ready: the
+    recipe, seed, selection and figures of the pipeline that made the set) is stored in the
+    manifest as it is.
 
     Raises:
         CheckpointError: if a run has no ``best.pt`` (or the file does not exist), two runs
-            (or a run and the extended set) are of one kind other than a goal generator,
-            the extended set does not exist, or the set would exceed ``max_megabytes`` (git
-            keeps every copy: ship small).
+            are of one kind, or the set would exceed ``max_megabytes`` (git keeps every copy:
+            ship small).
 
     """
     out = Path(out)
-    base: set[str] = set()  # the kinds of the set it extends
-    if extends is not None:
-        for path in expand_checkpoints([PREFIX + extends]):  # refuses a set that is not there
-            base.add(load_checkpoint(path).kind)
     sources = []  # (run folder, checkpoint, file name): every run checked before writing
     for source in map(Path, runs):
         checkpoint_file = source.suffix == ".pt" or source.is_file()
         run, path = (source.parent, source) if checkpoint_file else (source, source / "best.pt")
         ckpt = load_checkpoint(path)
-        own = sum(c.kind == ckpt.kind for _, c, _ in sources)  # this set's earlier ones
-        if ckpt.kind not in ENSEMBLE_KINDS and (own or ckpt.kind in base):
-            where = "two runs are of" if own else f"the extended set {extends!r} has a"
+        clash = next((r for r, c, _ in sources if c.kind == ckpt.kind), None)
+        if clash is not None:
             raise CheckpointError(
-                f"{where} kind {ckpt.kind!r}: a set holds one of each (goal generators "
-                "excepted: several are an ensemble)"
+                f"two runs are of kind {ckpt.kind!r} ({clash} and {source}): a set holds one "
+                "model of each kind"
             )
-        sources.append((run, ckpt, f"{ckpt.kind}_{own + 1}" if own else ckpt.kind))
+        sources.append((run, ckpt, ckpt.kind))
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for run, ckpt, name in sources:
@@ -254,8 +235,6 @@ def export_set(
             "train smaller models or ship fewer"
         )
     manifest = {"files": files, "megabytes": round(total / 1e6, 2)}
-    if extends is not None:
-        manifest["extends"] = extends
     if provenance is not None:
         manifest["provenance"] = provenance
     (out / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
@@ -263,7 +242,7 @@ def export_set(
 
 
 def _cmd_export(args) -> int:
-    manifest = export_set(args.runs, args.out, args.max_megabytes, args.extends)
+    manifest = export_set(args.runs, args.out, args.max_megabytes)
     for f in manifest["files"]:
         print(f"{args.out}/{f['file']}: {f['kind']}, {f['bytes'] / 1e6:.1f} MB, {f['sha256'][:12]}")
     print(f"wrote {args.out}/{MANIFEST} ({manifest['megabytes']} MB in all)")
@@ -283,9 +262,4 @@ def add_cli(subparsers) -> None:
     )
     p.add_argument("--out", type=Path, required=True, help="the set's folder")
     p.add_argument("--max-megabytes", type=float, default=25.0)
-    p.add_argument(
-        "--extends",
-        metavar="NAME",
-        help="a shipped set this one adds to (e.g. a second goal generator: an ensemble)",
-    )
     p.set_defaults(func=_cmd_export)
