@@ -10,9 +10,9 @@ mean ``beads_in_target``. Rows:
 * the hierarchy trained on pouring, on pouring, and on placing (the paper's protocol: it
   was trained on pouring only and evaluated on placing): ``--goal-generator`` and
   ``--inverse-model``, or ``--hierarchy`` with checkpoint specs; with neither, the weights
-  the package ships (``shipped:hierarchy-pour-ensemble-cpu``: the paper's method with two
-  goal generators, our departure; ``--hierarchy shipped:hierarchy-pour-cpu`` is the one
-  generator), so the README's first command scores the method with no training;
+  the package ships (``shipped:hierarchy-pour-cpu``: pouring's recipe, the training seed
+  best on val, made by ``benchmarks/paper_tables.py``), so the README's first command scores
+  the method with no training;
 * the hierarchy trained on placing, on placing (``--place-goal-generator``,
   ``--place-inverse-model``), and with ``--place-gripper-cue`` a second row of the same
   hierarchy whose gripper commands come from a gripper cue read from the human video (our
@@ -54,10 +54,9 @@ from baxter_imitate.evaluation.protocol import SPLITS
 from baxter_imitate.evaluation.runner import FLAGS, EvalSettings, evaluate, help_settings
 from baxter_imitate.learning.shipped import expand_checkpoints, shipped_sets
 
-# the pouring weights the package ships (assets/weights/): hierarchy-pour-cpu and a second
-# goal generator, an ensemble (87 of the first 100 test seeds poured with the task's action
-# help; 78 against 73 with one generator, both without the wrist hold)
-SHIPPED_HIERARCHY = "hierarchy-pour-ensemble-cpu"
+# the weights the package ships (assets/weights/, made by benchmarks/paper_tables.py: each
+# task's recipe, the training seed best on val; each set's README gives its test figures)
+SHIPPED_HIERARCHY = "hierarchy-pour-cpu"
 SHIPPED_PLACE_HIERARCHY = "hierarchy-place-cpu"  # placing's: generator, inverse model, cue
 
 PAPER = {  # joint evaluation on the real Baxter: reach, pour (or drop) success

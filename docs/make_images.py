@@ -21,7 +21,7 @@ import argparse
 from pathlib import Path
 
 IMAGES = Path(__file__).resolve().parent / "images"
-FRONT_WEIGHTS = "shipped:hierarchy-pour-ensemble-cpu"
+FRONT_WEIGHTS = "shipped:hierarchy-pour-cpu"
 
 
 def front_picture(out: Path, step: int = 60, seed: int = 0, size: int = 200) -> Path:

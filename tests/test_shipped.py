@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 import torch
@@ -104,61 +105,54 @@ def test_a_set_over_the_size_limit_is_refused_and_leaves_nothing(run, tmp_path):
     assert not (tmp_path / "twice").exists()  # refused before anything is written
 
 
-def test_an_ensemble_set_extends_a_shipped_one_with_more_goal_generators(
-    run, tmp_path, monkeypatch
-):
-    data = json.loads((run / "run.json").read_text())["dataset"]["path"]
-    generators = []
-    for seed in (0, 1):
-        out = tmp_path / f"gg{seed}"
-        args = ["train", "goal-generator", "--data", str(data), "--out", str(out), "--epochs",
-                "1", "--image-size", str(SIZE), "--threads", "1", "--steps-per-epoch", "2",
-                "--no-progress", "--seed", str(seed), "--set", "base_filters=4",
-                "--set", "disc_filters=4", "--set", "loss=l1"]  # fmt: skip
-        assert main(args) == 0
-        generators.append(out)
+def test_a_manifest_that_extends_another_set_is_refused_with_what_to_do(run, tmp_path, monkeypatch):
+    """Sets extending another (an ensemble's extra generators) were removed in 0.8.0."""
     weights = tmp_path / "weights"
     monkeypatch.setattr(shipped, "weights_root", lambda: weights)
-    shipped.export_set([run, generators[0]], weights / "base")
-    manifest = shipped.export_set([generators[1]], weights / "more", extends="base")
-    assert manifest["extends"] == "base" and [f["kind"] for f in manifest["files"]] == [
-        "goal_generator"
-    ]
-    # the extended set's files first, then its own: one inverse model, two generators
-    assert shipped.expand_checkpoints(["shipped:more"]) == [
-        str(weights / "base" / "inverse_model.safetensors"),
-        str(weights / "base" / "goal_generator.safetensors"),
-        str(weights / "more" / "goal_generator.safetensors"),
-    ]
-    # several generators in one set are numbered
-    both = shipped.export_set(generators, tmp_path / "both")["files"]
-    assert [f["file"] for f in both] == [
-        "goal_generator.safetensors",
-        "goal_generator_2.safetensors",
-    ]
-    assert both[0]["sha256"] != both[1]["sha256"]
-    with pytest.raises(CheckpointError, match="the extended set 'base' has a kind 'inverse_model'"):
-        shipped.export_set([run], tmp_path / "clash", extends="base")
-    with pytest.raises(CheckpointError, match="no shipped weights 'nope'"):
-        shipped.export_set([run], tmp_path / "orphan", extends="nope")
-    assert not (tmp_path / "clash").exists() and not (tmp_path / "orphan").exists()
-    # a set written over the one it extends would stand for itself: refused, not a hang
-    manifest_file = weights / "base" / shipped.MANIFEST
-    looped = json.loads(manifest_file.read_text()) | {"extends": "more"}
-    manifest_file.write_text(json.dumps(looped))
-    with pytest.raises(
-        CheckpointError, match="in a loop: more -> base -> more; fix the .extends. of base/"
-    ):
+    shipped.export_set([run], weights / "more")
+    manifest_file = weights / "more" / shipped.MANIFEST
+    manifest_file.write_text(json.dumps(json.loads(manifest_file.read_text()) | {"extends": "a"}))
+    with pytest.raises(CheckpointError, match="extends the set 'a': sets that extend another"):
         shipped.expand_checkpoints(["shipped:more"])
 
 
-SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place",
-                "hierarchy-pour-ensemble-cpu": "pour"}  # fmt: skip
-GENERATORS = {"hierarchy-pour-ensemble-cpu": 2}  # an ensemble's members (else one)
+SHIPPED_SETS = {"hierarchy-pour-cpu": "pour", "hierarchy-place-cpu": "place"}
+UNITS = Path(__file__).resolve().parents[1] / "results" / "comparison" / "units"
 
 
-def test_the_package_ships_the_pour_place_and_pour_ensemble_sets():
+def test_the_package_ships_the_pour_and_place_sets():
     assert shipped.shipped_sets() == sorted(SHIPPED_SETS)
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED_SETS))
+def test_a_shipped_set_is_the_pipelines_seed_best_on_val_with_its_recorded_figures(name):
+    """The manifest names the recipe, seed and command; its figures are the unit's record."""
+    task = SHIPPED_SETS[name]
+    folder = shipped.weights_root() / name
+    provenance = json.loads((folder / shipped.MANIFEST).read_text())["provenance"]
+    assert provenance["command"] == "python benchmarks/paper_tables.py"
+    assert provenance["recipe"] == f"hierarchy-{task}"
+    records = {s: json.loads((UNITS / f"hierarchy-{task}-seed{s}.json").read_text())
+               for s in provenance["recipe_mean_test_rate"]["seeds"]}  # fmt: skip
+    mine = records[provenance["seed"]]
+    assert provenance["selection"] == mine["selection"]  # the record's own choice, on val
+
+    def val_successes(record):
+        chosen = record["selection"]["chosen"]
+        return max(c["val_success"] for c in record["selection"]["candidates"]
+                   if c["checkpoint"] == chosen)  # fmt: skip
+
+    # the best on val of the seeds whose files were on the exporting machine; it says which
+    competed, elsewhere = provenance["competed"], provenance["trained_elsewhere"]
+    assert sorted(competed + elsewhere) == sorted(records) and provenance["seed"] in competed
+    assert val_successes(mine) == max(val_successes(records[s]) for s in competed)
+    test_row = next(r for r in mine["runs"] if (r["trained_on"], r["scored_on"], r["split"],
+                    r["person_set"]) == (task, task, "test", "train"))  # fmt: skip
+    assert provenance["test"]["rates"] == test_row["rates"]
+    card = (folder / "README.md").read_text()
+    flag = "poured" if task == "pour" else "dropped"
+    assert f"this set: {flag} {test_row['rates'][flag]:.0%}" in card
+    assert f"--checkpoint shipped:{name}" in card
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED_SETS))
@@ -180,7 +174,7 @@ def test_the_shipped_hierarchy_is_whole_small_and_runs(name):
     env = gym.make(f"BaxterImitate/{task.capitalize()}-v1", image_size=64)
     policy = make_policy("hierarchy", env, [f"shipped:{name}"])
     assert (policy.gripper_cue is not None) == (task == "place")  # placing's cue ships too
-    assert len(policy.goal_generators) == GENERATORS.get(name, 1)
+    assert policy.goal_generator is not None
     obs, info = env.reset(seed=0)
     policy.reset(info["human_demo"], obs)
     for _ in range(3):
