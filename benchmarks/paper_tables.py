@@ -1285,11 +1285,11 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             )
             continue
         best = max(present, key=val_key)
+        competed = sorted(t["seed"] for t in present)
         if absent:
             log(
                 f"hierarchy-{task}-cpu: seeds {absent} were trained elsewhere (their files are "
-                f"not here), so seed {best['seed']} is the best on val of seeds "
-                f"{sorted(t['seed'] for t in present)} only"
+                f"not here), so seed {best['seed']} is the best on val of seeds {competed} only"
             )
         flag = FLAGS[task][1]
         own = [
@@ -1307,7 +1307,7 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             "selection": best["selection"],
             "chosen_by": "the seed with the most val successes (then reaches, then the lower "
             "seed) of those whose files were here",
-            "competed": sorted(t["seed"] for t in present),
+            "competed": competed,
             "trained_elsewhere": absent,
             "action_help": mine["action_help"],
             "test": {"episodes": mine["episodes"], "rates": mine["rates"]},
@@ -1324,37 +1324,37 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
             None,
         )  # fmt: skip
         trained_with = manifest["files"][0]["versions"]
-        card = shipped_card(name, task, best, mine, novel, own, trained_with, absent)
+        card = shipped_card(name, task, provenance, own, novel, trained_with)
         (out / "README.md").write_text(card)
         log(f"shipped {out} (seed {best['seed']})")
         written.append(out)
     return written
 
 
-def shipped_card(
-    name: str, task: str, best: dict, mine: dict, novel, own: list, versions: dict, elsewhere=()
-) -> str:
+def shipped_card(name: str, task: str, provenance: dict, own: list, novel, versions: dict) -> str:
     """A shipped set's ``README.md``: what it is, how to use it, how it was made, its figures.
 
-    ``best`` is the shipped seed's training (its selection), ``mine`` / ``novel`` its test
-    rows with the normal and the novel demonstrator, ``own`` every seed's normal test row,
-    ``versions`` the package, MuJoCo and torch versions it was trained with, ``elsewhere``
-    the seeds whose files were not here to compete.
+    ``provenance`` is the set's manifest entry of that name (seed, selection, test figures,
+    the recipe's mean, the seeds that could not compete), ``own`` every seed's normal test
+    row, ``novel`` the shipped seed's row with the novel demonstrator (or ``None``),
+    ``versions`` the package, MuJoCo and torch versions it was trained with.
     """
     reached, flag = FLAGS[task][:2]
+    seed, selection, test = provenance["seed"], provenance["selection"], provenance["test"]
+    elsewhere = provenance["trained_elsewhere"]
     seeds = ", ".join(
         f"{r['seed']}: {r['rates'][flag]:.0%}" for r in sorted(own, key=lambda r: r["seed"])
     )
-    mean = sum(r["rates"][flag] for r in own) / len(own)
+    mean = provenance["recipe_mean_test_rate"][flag]
     kinds = {"inverse-model": "inverse model", "gripper-cue": "gripper cue",
              "goal-generator": "goal generator"}  # fmt: skip
+    stages = [Path(c).parent.name for c in selection["checkpoints"]]  # a stage's run folder
     files = "\n".join(
-        f"| {kinds.get(Path(c).parent.name, Path(c).parent.name)} | "
-        f"`{Path(c).parent.name}/{Path(c).name}` of the run |"
-        for c in best["selection"]["checkpoints"]
+        f"| {kinds.get(stage, stage)} | `{stage}/{Path(c).name}` of the run |"
+        for stage, c in zip(stages, selection["checkpoints"], strict=True)
     )
     candidates = ", ".join(
-        f"{Path(c['checkpoint']).stem} {c['val_success']}" for c in best["selection"]["candidates"]
+        f"{Path(c['checkpoint']).stem} {c['val_success']}" for c in selection["candidates"]
     )
     novel_line = (
         f"- with the novel demonstrator (`person_set=\"novel\"`): {flag} "
@@ -1362,9 +1362,9 @@ def shipped_card(
         if novel is not None else ""
     )  # fmt: skip
     return (
-        f"# `{name}-cpu`: the hierarchy's {task} recipe, training seed {best['seed']}\n\n"
+        f"# `{name}-cpu`: the hierarchy's {task} recipe, training seed {seed}\n\n"
         f"The paper's method (goal generator + inverse model"
-        f"{' + gripper cue' if 'gripper-cue' in best['stages'] else ''}) trained on {task} by "
+        f"{' + gripper cue' if 'gripper-cue' in stages else ''}) trained on {task} by "
         f"`python benchmarks/paper_tables.py` with the recipe `{name}` "
         "(`baxter_imitate.learning.recipes.RECIPES`), so that it runs with no training. "
         "Use it wherever a checkpoint is taken:\n\n"
@@ -1376,11 +1376,11 @@ def shipped_card(
         "## How it was chosen\n\n"
         f"Each of the recipe's training seeds kept every goal-generator epoch; each epoch was "
         f"scored on the protocol's {rc.VAL_EPISODES} val episodes and the one with the most "
-        f"successes is that seed's model (seed {best['seed']}, episodes {flag} of "
+        f"successes is that seed's model (seed {seed}, episodes {flag} of "
         f"{rc.VAL_EPISODES}: {candidates}). The set ships the seed whose model had the most val "
         "successes"
         + (
-            f" of those trained on the exporting machine (seeds {list(elsewhere)} were trained "
+            f" of those trained on the exporting machine (seeds {elsewhere} were trained "
             "on another, whose files could not be shipped)"
             if elsewhere
             else ""
@@ -1388,10 +1388,10 @@ def shipped_card(
         + ": no test episode chose anything, so its test figure below is an honest one, and "
         "the recipe's mean over seeds is what a retraining should expect.\n\n"
         "## Figures\n\n"
-        f"On the protocol's {mine['episodes']} test episodes of the novel objects, with the "
-        f"action help `{mine['action_help']}` (`--action-help task`):\n\n"
-        f"- this set: {flag} {mine['rates'][flag]:.0%}, {reached} "
-        f"{mine['rates'][reached]:.0%};\n"
+        f"On the protocol's {test['episodes']} test episodes of the novel objects, with the "
+        f"action help `{provenance['action_help']}` (`--action-help task`):\n\n"
+        f"- this set: {flag} {test['rates'][flag]:.0%}, {reached} "
+        f"{test['rates'][reached]:.0%};\n"
         f"{novel_line}"
         f"- the recipe's mean over seeds ({seeds}): {mean:.0%}.\n\n"
         "`manifest.json` holds every figure, each file's sha256, the data files' sha256, the "
