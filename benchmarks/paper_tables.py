@@ -37,7 +37,10 @@ written with ``"partial"`` saying how far the run got. A later run restores a un
 record rather than redoing it, on this machine or on a fresh one, so a run longer than a
 session goes on where the last session stopped (``results/comparison/units/`` is committed
 for that: each session finishes what units it can and commits their records). A record
-made with another recipe or profile is redone; a damaged one is refused, naming it. A
+made with another recipe or profile is redone (the old record set aside in
+``<out>/replaced/``); a damaged one is refused, naming it. ``--redo UNIT ...`` sets aside
+what ``<out>`` holds of finished units (record, checkpoints, evaluations), so that the next
+run makes them anew on this machine: nothing is deleted. A
 restored unit's checkpoints stay on the machine that trained it: ``--export-shipped`` ships
 each task's hierarchy from the seed best on val among those whose files are here.
 
@@ -58,6 +61,7 @@ worker processes end with the run
     python benchmarks/paper_tables.py                      # hours: see the README
     python benchmarks/paper_tables.py --quick              # a few minutes
     python benchmarks/paper_tables.py --methods hierarchy --tasks pour --seeds 0
+    python benchmarks/paper_tables.py --redo hierarchy-pour-seed1  # retrain it here, next run
     python benchmarks/paper_tables.py --tasks pick --methods expert hold_still hierarchy \
         --seeds 0 --out results/pick                        # a new task: its hierarchy
 
@@ -433,9 +437,13 @@ def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) 
 
     The record carries the speed floor its invocation measured (the last line of
     ``<out>/speed_floor.jsonl``), so that its wall times travel with their machine's speed.
+    A record already there (one made with another recipe or profile) is moved to
+    ``<out>/replaced/`` first, not overwritten.
     """
     path = unit_path(out, name)
     path.parent.mkdir(parents=True, exist_ok=True)
+    if path.exists():
+        set_aside(out, [path])
     floors = speed_floors(out)
     if floors:
         record = {**record, "speed_floor": floors[-1]}
@@ -466,13 +474,75 @@ def load_unit(out: Path, name: str, what: dict, profile: Profile, log, keys=("ru
             record[key]  # noqa: B018
     except (ValueError, KeyError, TypeError) as err:
         raise SystemExit(
-            f"{path} is damaged ({type(err).__name__}: {err}): delete it to redo {name}, or "
-            "restore it from git"
+            f"{path} is damaged ({type(err).__name__}: {err}): restore it from git, or set "
+            f"it aside to redo {name} (paper_tables.py --redo {name})"
         ) from err
     if stored != _unit_key(what, profile):
         log(f"{path} was made with another recipe or profile: {name} is redone")
         return None
     return record
+
+
+REPLACED = "replaced"  # <out>/replaced/<time>/: what --redo set aside, paths kept
+
+
+def set_aside(out: Path, paths) -> Path:
+    """Move ``paths`` (inside ``out``) to ``<out>/replaced/<time>/``, each at its own place."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    folder, n = out / REPLACED / stamp, 1
+    while any((folder / Path(p).relative_to(out)).exists() for p in paths):  # never overwrite
+        n += 1
+        folder = out / REPLACED / f"{stamp}-{n}"
+    for path in paths:
+        target = folder / Path(path).relative_to(out)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        Path(path).rename(target)
+    return folder
+
+
+def unit_paths(out: Path, name: str, profile: Profile, methods, tasks) -> list[Path]:
+    """What ``out`` holds of the unit ``name``: its record, run folder and evaluations.
+
+    Raises:
+        SystemExit: if ``name`` is not one of this run's units (``--status`` lists them).
+
+    """
+    learned = {f"{r.name}-seed{s}": (r, s) for r, s in plan_units(profile, methods, tasks,
+                                                                  lambda _m: None)[1]}  # fmt: skip
+    untrained = {f"{m}-{t}": (m, t) for t in tasks for m in UNTRAINED if m in methods}
+    if name in learned:
+        recipe, seed = learned[name]
+        found = [run_folder(out, recipe, seed)]
+        found += (out / "evals" / "test").glob(f"*/{name}-*")
+        found += (out / "evals" / "val" / recipe.task).glob(f"{recipe.method}-seed{seed}-*")
+    elif name in untrained:
+        method, task = untrained[name]
+        found = [out / "evals" / "test" / task / label
+                 for label in (method, f"{method}-novel-person")]  # fmt: skip
+    else:
+        raise SystemExit(
+            f"--redo {name}: not a unit of this run; its units are "
+            f"{', '.join([*untrained, *learned])} (--methods, --tasks and --seeds choose them, "
+            "--status lists them)"
+        )
+    return [p for p in [unit_path(out, name), *found] if p.exists()]
+
+
+def redo_units(out: Path, names, profile: Profile, methods, tasks, log) -> None:
+    """Set aside what ``out`` holds of each named unit, so that the next run makes it here.
+
+    Its record, its run folder (checkpoints) and its val and test evaluations go to
+    ``<out>/replaced/<time>/``: nothing is deleted, and the next run (the same command
+    without ``--redo``, resumable as ever) trains, selects and scores the unit anew. The
+    way to retrain on this machine a unit recorded on another one.
+    """
+    moved = {name: unit_paths(out, name, profile, methods, tasks) for name in names}
+    for name, paths in moved.items():
+        if not paths:
+            log(f"{name}: nothing of it in {out}; the next run makes it")
+            continue
+        folder = set_aside(out, paths)
+        log(f"{name}: set aside {len(paths)} path(s) in {folder}; the next run makes it anew")
 
 
 def records_speed_floor(records, out: Path) -> list[dict]:
@@ -1280,8 +1350,8 @@ def export_shipped(summary: dict, folder: Path, log=print) -> list[Path]:
         if not present:
             log(
                 f"not shipping hierarchy-{task}-cpu: no seed's checkpoints are here (seeds "
-                f"{absent} were trained elsewhere); rerun a unit here (delete its record in "
-                "units/)"
+                f"{absent} were trained elsewhere); rerun a unit here (paper_tables.py "
+                f"--redo hierarchy-{task}-seed<k>, then the run)"
             )
             continue
         best = max(present, key=val_key)
@@ -1525,6 +1595,14 @@ def main(argv=None) -> int:
         "(assets/weights to replace the package's)",
     )
     parser.add_argument(
+        "--redo",
+        nargs="+",
+        metavar="UNIT",
+        help="only set aside what OUT holds of these units (as --status names them: record, "
+        "checkpoints, evaluations; to OUT/replaced/<time>/), so that the next run makes them "
+        "anew on this machine, and stop",
+    )
+    parser.add_argument(
         "--readme",
         type=Path,
         metavar="README",
@@ -1545,6 +1623,9 @@ def main(argv=None) -> int:
     if args.jobs is not None:
         profile = dataclasses.replace(profile, jobs=args.jobs)
     out = args.out or Path("results/quick" if args.quick else "results/comparison")
+    if args.redo:
+        redo_units(out, args.redo, profile, select_methods(args.methods), args.tasks, print)
+        return 0
     if args.status:
         rows = unit_status(out, profile, select_methods(args.methods), args.tasks)
         for r in rows:

@@ -348,8 +348,55 @@ def test_the_quick_pipeline_trains_selects_on_val_and_reports_every_seed(tmp_pat
         ("daml-pour", 1)}  # fmt: skip
     assert "was made with another recipe or profile: daml-pour-seed0 is redone" in said[0]
     record.write_text("{")
-    with pytest.raises(SystemExit, match="daml-pour-seed0.json is damaged.*delete it to redo"):
+    with pytest.raises(SystemExit, match="daml-pour-seed0.json is damaged.*--redo daml-pour-seed0"):
         pt.load_units(fresh, [(daml, 0)], pt.QUICK, print)
+
+
+def test_redo_sets_a_units_record_checkpoints_and_evaluations_aside(tmp_path, capsys):
+    """``--redo``: a unit recorded elsewhere (or damaged) is made anew here; nothing is lost."""
+    pt = paper_tables()
+    out = tmp_path / "out"
+    theirs = ["units/daml-pour-seed0.json", "runs/daml-pour/seed0/daml/epoch_001.pt",
+              "evals/test/pour/daml-pour-seed0-help-none/eval_info.json",
+              "evals/test/place/daml-pour-seed0-help-task/eval_info.json",
+              "evals/val/pour/daml-seed0-epoch_010/eval_info.json",
+              "units/expert-pour.json", "evals/test/pour/expert/eval_info.json",
+              "evals/test/pour/expert-novel-person/eval_info.json"]  # fmt: skip
+    others = ["units/daml-pour-seed1.json", "runs/daml-pour/seed1/daml/epoch_001.pt",
+              "evals/val/pour/daml-seed1-epoch_010/eval_info.json",
+              "evals/val/pour/hierarchy-seed0-epoch_001/eval_info.json",
+              "evals/test/pour/daml-place-seed0-help-none/eval_info.json",
+              "evals/test/place/expert/eval_info.json", "units/expert-place.json"]  # fmt: skip
+
+    def body(i):  # a record of another recipe (the first one damaged), or any file
+        keys = ("recipe", "profile", "runs", "training", "selection", "tables")
+        return "{" if i == 0 else json.dumps(dict.fromkeys(keys) | {"file": i})
+
+    for i, name in enumerate(theirs + others):
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+        (out / name).write_text(body(i))
+    quick = ["--quick", "--out", str(out)]
+    with pytest.raises(SystemExit, match="--redo daml-pour-seed7: not a unit of this run; "
+                       "its units are expert-pour, .*daml-pour-seed1"):  # fmt: skip
+        pt.main([*quick, "--redo", "daml-pour-seed0", "daml-pour-seed7"])
+    assert all((out / name).exists() for name in theirs)  # a bad name moves nothing
+    assert pt.main([*quick, "--redo", "daml-pour-seed0", "expert-pour", "hold_still-place"]) == 0
+    said = capsys.readouterr().out
+    assert "daml-pour-seed0: set aside 5 path(s)" in said and "the next run makes it anew" in said
+    assert "hold_still-place: nothing of it in" in said
+    (stamp,) = (out / "replaced").iterdir()  # one invocation's folder, the paths kept
+    for i, name in enumerate(theirs):
+        assert not (out / name).exists()
+        assert (stamp / name).read_text() == body(i)
+    assert all((out / name).read_text() == body(len(theirs) + i)
+               for i, name in enumerate(others))  # fmt: skip
+    assert pt.main([*quick, "--status"]) == 0  # the damaged record no longer stops the run
+    assert "to do  daml-pour-seed0" in capsys.readouterr().out
+    # a record of another recipe, redone, goes aside too rather than being overwritten
+    record = pt.save_unit(out, "expert-place", {"method": "expert"}, pt.QUICK, {"runs": []})
+    assert json.loads(record.read_text())["runs"] == []
+    assert [p.read_text() for p in (out / "replaced").glob("*/units/expert-place.json")] == [
+        body(len(theirs) + len(others) - 1)]  # fmt: skip
 
 
 def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):
