@@ -534,12 +534,14 @@ def redo_units(out: Path, names, profile: Profile, methods, tasks, log) -> None:
     Its record, its run folder (checkpoints) and its val and test evaluations go to
     ``<out>/replaced/<time>/``: nothing is deleted, and the next run (the same command
     without ``--redo``, resumable as ever) trains, selects and scores the unit anew. The
-    way to retrain on this machine a unit recorded on another one.
+    way to retrain on this machine a unit recorded on another one. A unit without a record
+    is left as it is (an interrupted one resumes; a running one is not disturbed).
     """
     moved = {name: unit_paths(out, name, profile, methods, tasks) for name in names}
     for name, paths in moved.items():
-        if not paths:
-            log(f"{name}: nothing of it in {out}; the next run makes it")
+        if unit_path(out, name) not in paths:  # unfinished: a run may be making it now
+            log(f"{name}: not finished in {out} (no record in {UNITS}/), so nothing is set "
+                "aside: the next run resumes it")  # fmt: skip
             continue
         folder = set_aside(out, paths)
         log(f"{name}: set aside {len(paths)} path(s) in {folder}; the next run makes it anew")

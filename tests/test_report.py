@@ -366,7 +366,8 @@ def test_redo_sets_a_units_record_checkpoints_and_evaluations_aside(tmp_path, ca
               "evals/val/pour/daml-seed1-epoch_010/eval_info.json",
               "evals/val/pour/hierarchy-seed0-epoch_001/eval_info.json",
               "evals/test/pour/daml-place-seed0-help-none/eval_info.json",
-              "evals/test/place/expert/eval_info.json", "units/expert-place.json"]  # fmt: skip
+              "evals/test/place/expert/eval_info.json", "units/expert-place.json",
+              "runs/end-to-end-pour/seed0/end-to-end/last.pt"]  # fmt: skip
 
     def body(i):  # a record of another recipe (the first one damaged), or any file
         keys = ("recipe", "profile", "runs", "training", "selection", "tables")
@@ -380,10 +381,13 @@ def test_redo_sets_a_units_record_checkpoints_and_evaluations_aside(tmp_path, ca
                        "its units are expert-pour, .*daml-pour-seed1"):  # fmt: skip
         pt.main([*quick, "--redo", "daml-pour-seed0", "daml-pour-seed7"])
     assert all((out / name).exists() for name in theirs)  # a bad name moves nothing
-    assert pt.main([*quick, "--redo", "daml-pour-seed0", "expert-pour", "hold_still-place"]) == 0
+    redo = ["daml-pour-seed0", "expert-pour", "hold_still-place", "end-to-end-pour-seed0"]
+    assert pt.main([*quick, "--redo", *redo]) == 0
     said = capsys.readouterr().out
     assert "daml-pour-seed0: set aside 5 path(s)" in said and "the next run makes it anew" in said
-    assert "hold_still-place: nothing of it in" in said
+    # no record: unfinished (maybe running, maybe resumable), so its training stays put
+    assert "hold_still-place: not finished in" in said
+    assert "end-to-end-pour-seed0: not finished in" in said and "next run resumes it" in said
     (stamp,) = (out / "replaced").iterdir()  # one invocation's folder, the paths kept
     for i, name in enumerate(theirs):
         assert not (out / name).exists()
@@ -396,7 +400,7 @@ def test_redo_sets_a_units_record_checkpoints_and_evaluations_aside(tmp_path, ca
     record = pt.save_unit(out, "expert-place", {"method": "expert"}, pt.QUICK, {"runs": []})
     assert json.loads(record.read_text())["runs"] == []
     assert [p.read_text() for p in (out / "replaced").glob("*/units/expert-place.json")] == [
-        body(len(theirs) + len(others) - 1)]  # fmt: skip
+        body(len(theirs) + len(others) - 2)]  # fmt: skip
 
 
 def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):
