@@ -537,14 +537,16 @@ def redo_units(out: Path, names, profile: Profile, methods, tasks, log) -> None:
     way to retrain on this machine a unit recorded on another one. A unit without a record
     is left as it is (an interrupted one resumes; a running one is not disturbed).
     """
-    moved = {name: unit_paths(out, name, profile, methods, tasks) for name in names}
-    for name, paths in moved.items():
-        if unit_path(out, name) not in paths:  # unfinished: a run may be making it now
+    found = {name: unit_paths(out, name, profile, methods, tasks) for name in names}
+    # unfinished (no record): a run may be making it now, or resume it
+    finished = {name: paths for name, paths in found.items() if unit_path(out, name) in paths}
+    folder = set_aside(out, [p for paths in finished.values() for p in paths])
+    for name, paths in found.items():
+        if name in finished:
+            log(f"{name}: set aside {len(paths)} path(s) in {folder}; the next run makes it anew")
+        else:
             log(f"{name}: not finished in {out} (no record in {UNITS}/), so nothing is set "
                 "aside: the next run resumes it")  # fmt: skip
-            continue
-        folder = set_aside(out, paths)
-        log(f"{name}: set aside {len(paths)} path(s) in {folder}; the next run makes it anew")
 
 
 def records_speed_floor(records, out: Path) -> list[dict]:
