@@ -232,6 +232,48 @@ def test_rerun_with_other_settings_is_refused(small, capsys, change):
     assert "other settings" in err and "another --out or delete the file" in err
 
 
+def _as_written_by(source: Path, copy: Path, release: str) -> Path:
+    """A copy of ``source`` whose settings name ``release`` as files did before data versions."""
+    shutil.copyfile(source, copy)
+    with h5py.File(copy, "r+") as f:
+        settings = json.loads(f.attrs["settings"])
+        del settings["data_version"]
+        f.attrs["settings"] = json.dumps({**settings, "package_version": release}, sort_keys=True)
+    return copy
+
+
+@pytest.mark.parametrize("release", ["0.7.0", "0.8.0"])
+def test_files_of_releases_that_wrote_the_same_data_are_kept(small, tmp_path, capsys, release):
+    # an upgrade that leaves the demos alone must not throw away the data (and every
+    # result trained on it): the file is complete for this release's identical settings
+    old = _as_written_by(small, tmp_path / "old.h5", release)
+    before = old.read_bytes()
+    assert main(["generate", *ARGS, "--out", str(old), "--workers", "1"]) == 0
+    assert "nothing to do" in capsys.readouterr().out
+    assert old.read_bytes() == before
+
+
+def test_files_of_another_data_version_are_refused(small, tmp_path, capsys):
+    old = _as_written_by(small, tmp_path / "old.h5", "0.6.0")
+    assert main(["generate", *ARGS, "--out", str(old), "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "data_version: file 'unknown (release 0.6.0)', asked 1" in err
+    assert "another --out or delete the file" in err
+    with h5py.File(small, "r") as f:
+        assert json.loads(f.attrs["settings"])["data_version"] == dataset.DATA_VERSION
+
+
+def test_an_interrupted_run_of_a_release_with_the_same_data_resumes(tmp_path):
+    out = tmp_path / "x.h5"
+    settings = dataset.GenerateSettings("pour", 1, 0, 0, image_size=SIZE).to_dict()
+    del settings["data_version"]
+    parts = out.with_name("x.h5.parts")
+    parts.mkdir()
+    (parts / "settings.json").write_text(json.dumps({**settings, "package_version": "0.8.0"}))
+    result = dataset.generate("pour", out, 1, 0, 0, image_size=SIZE, workers=1, log=None)
+    assert result["status"] == "generated" and out.exists() and not parts.exists()
+
+
 def _children(pid: int) -> list[int]:
     try:
         text = Path(f"/proc/{pid}/task/{pid}/children").read_text()

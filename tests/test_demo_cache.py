@@ -38,10 +38,15 @@ def test_damaged_or_stale_entries_are_ignored_and_rewritten(tmp_path, monkeypatc
     assert _fresh_reset(tmp_path).tobytes() == recorded.tobytes()
     assert DemoCache(tmp_path).get(_key_of(entry, tmp_path)) is not None  # rewritten whole
 
-    # another package version is another key: the old entry is never served
-    import baxter_imitate.data.demo_cache as dc
+    # another release of the same data version keeps the entry; another data version is
+    # another key, so the old entry is never served
+    import baxter_imitate
+    import baxter_imitate.data.dataset as ds
 
-    monkeypatch.setattr(dc, "_versions", lambda: {"baxter_imitate": "9.9", "mujoco": "9.9"})
+    monkeypatch.setattr(baxter_imitate, "__version__", "9.9")
+    _fresh_reset(tmp_path)
+    assert len(list(tmp_path.glob("*/*.npz"))) == 1
+    monkeypatch.setattr(ds, "DATA_VERSION", ds.DATA_VERSION + 1)
     _fresh_reset(tmp_path)
     assert len(list(tmp_path.glob("*/*.npz"))) == 2
 

@@ -57,6 +57,15 @@ SPLIT_KEYS = {"train": 0, "val": 1, "test": 2}
 DEFAULT_COUNTS = {"train": 230, "val": 29, "test": 30}
 SPLIT_OBJECT_SETS = {"train": "train", "val": "train", "test": "novel"}
 ENV_VERSION = 1  # the environment version the demos are played in
+# The version of the demos' bytes: bump it with any change that alters what `generate`
+# writes for the same settings (the world, a task, an expert, the person, rendering,
+# subsampling). A complete file or a resumed run is refused only across data versions, so
+# a release that leaves the demos alone keeps every file, and every result trained on one.
+DATA_VERSION = 1
+# Files written before the data version was recorded name their release instead; these
+# releases wrote data version 1 (their generating code is the same, and their demos were
+# compared byte for byte with this release's).
+_DATA_VERSION_OF_RELEASE = {"0.7.0": 1, "0.8.0": 1}
 ENV_IDS = {task: latest_env_id(task) for task in TASKS}
 MAX_ATTEMPTS = 20
 MAX_ACTION_NOISE = 20.0  # degrees: beyond it the arm leaves the workspace, not the path
@@ -219,10 +228,24 @@ class GenerateSettings:
             d["action_noise"] = float(self.action_noise)
         d["n_steps"] = N_STEPS
         d["format_version"] = FORMAT_VERSION
-        # a resumed run must not mix demos of another env version or package release
+        # a resumed run must not mix demos of another env version or generator
         d["env_version"] = ENV_VERSION
-        d["package_version"] = _package_version()
+        d["data_version"] = DATA_VERSION
         return d
+
+
+def _comparable_settings(stored: dict) -> dict:
+    """Stored settings as :meth:`GenerateSettings.to_dict` writes them now.
+
+    Settings written before :data:`DATA_VERSION` name the package release instead; a
+    release known to have written the same bytes stands for its data version.
+    """
+    if not isinstance(stored, dict) or "data_version" in stored or "package_version" not in stored:
+        return stored
+    stored = dict(stored)
+    release = stored.pop("package_version")
+    stored["data_version"] = _DATA_VERSION_OF_RELEASE.get(release, f"unknown (release {release})")
+    return stored
 
 
 def demo_seeds(seed: int, split: str, index: int, attempt: int) -> tuple[int, int]:
@@ -557,7 +580,7 @@ def _check_existing(out: Path, settings: GenerateSettings) -> bool:
             f"{out} exists but is not a usable dataset ({err}); delete it or choose another --out"
         ) from err
     with f:
-        stored = json.loads(f.attrs.get("settings", "{}"))
+        stored = _comparable_settings(json.loads(f.attrs.get("settings", "{}")))
     if stored != settings.to_dict():
         diff = {k: (stored.get(k), v) for k, v in settings.to_dict().items() if stored.get(k) != v}
         raise DatasetError(
@@ -572,7 +595,7 @@ def _prepare_parts(parts: Path, settings: GenerateSettings, out: Path) -> None:
     marker = parts / "settings.json"
     if parts.exists():
         try:
-            stored = json.loads(marker.read_text())
+            stored = _comparable_settings(json.loads(marker.read_text()))
         except (OSError, ValueError) as err:
             raise DatasetError(
                 f"{parts} (an interrupted run's demos) has no readable settings.json; "

@@ -6,8 +6,10 @@ again and again, or several policies scored on the same seeds, can keep the vide
 pass ``demo_cache="DIR"`` to ``gym.make`` (or set ``BAXTER_IMITATE_DEMO_CACHE=DIR``).
 
 An entry is keyed by everything that determines the video: the task configuration's JSON,
-the demo seed, the image size, the environment version, and the package and MuJoCo
-versions (so an upgrade never serves a stale video). It is an ``.npz`` file holding the
+the demo seed, the image size, the environment version, the data version
+(:data:`baxter_imitate.data.dataset.DATA_VERSION`, bumped with any change to what the person
+or the renderer draws) and the MuJoCo version, so an upgrade that changes a video never
+serves a stale one, and one that does not keeps the cache. It is an ``.npz`` file holding the
 video and a JSON header that repeats the key and the video's SHA-256; it is written to a
 temporary name and renamed into place (a crash leaves no half entry), and one that fails
 to load, whose header does not match its key, or whose bytes do not match their checksum
@@ -32,9 +34,9 @@ FORMAT = 1
 def _versions() -> dict:
     import mujoco
 
-    import baxter_imitate
+    from baxter_imitate.data.dataset import DATA_VERSION  # (here: dataset imports the envs)
 
-    return {"baxter_imitate": baxter_imitate.__version__, "mujoco": mujoco.__version__}
+    return {"data_version": DATA_VERSION, "mujoco": mujoco.__version__}
 
 
 class DemoCache:
