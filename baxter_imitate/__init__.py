@@ -4,7 +4,7 @@ Importing the package registers its Gymnasium environments (``BaxterImitate/Pour
 ``Pour-v1`` and ``Place-v1``; v1 is the current version).
 """
 
-__version__ = "0.8.0"
+__version__ = "0.8.1"
 
 from baxter_imitate.envs import register_envs as _register_envs  # noqa: E402
 

@@ -9,10 +9,13 @@ import time
 
 
 def versions() -> dict[str, str]:
-    """Versions of Python and of the packages baxter-imitate depends on."""
-    out = {"python": platform.python_version()}
+    """Versions of Python, of the baxter-imitate code that runs and of the packages it uses."""
+    import baxter_imitate
+
+    # the code's own version, not the installed metadata's: an editable checkout that moved
+    # on (or is shadowed on sys.path) keeps the metadata of its last `pip install`
+    out = {"python": platform.python_version(), "baxter-imitate": baxter_imitate.__version__}
     for name in (
-        "baxter-imitate",
         "mujoco",
         "dm-control",
         "gymnasium",

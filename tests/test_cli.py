@@ -26,6 +26,18 @@ def test_doctor_renders_and_reports(capsys):
     assert "mujoco" in out and "sha256" in out and "rendering works" in out
 
 
+def test_recorded_versions_name_the_code_that_ran_not_the_last_install(monkeypatch):
+    """Data and result files record ``versions()``: a checkout moved on since its install."""
+    import importlib.metadata
+
+    import baxter_imitate
+    from baxter_imitate import doctor
+
+    monkeypatch.setattr(importlib.metadata, "version", lambda name: "0.0.1")  # stale metadata
+    found = doctor.versions()
+    assert found["baxter-imitate"] == baxter_imitate.__version__ and found["mujoco"] == "0.0.1"
+
+
 def test_bad_arguments_give_a_clean_error(tmp_path, capsys):
     assert cli.main(["sheet", "--size", "64", "--out", str(tmp_path / "x.jpg2")]) == 2
     assert "error" in capsys.readouterr().err
