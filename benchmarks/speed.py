@@ -23,25 +23,20 @@ printed first; compare ratios across machines.
 
 from __future__ import annotations
 
+import argparse
+import json
 import os
+import platform
+import tempfile
+import time
 
-# mujoco binds its own Renderer's backend at import: give the bare reference loop the
-# backend our Renderer would pick on a headless machine (a MUJOCO_GL you set wins).
-os.environ.setdefault("MUJOCO_GL", "egl")
+import mujoco
+import numpy as np
+from baxter_imitate.envs import LATEST_IDS
 
-import argparse  # noqa: E402
-import json  # noqa: E402
-import platform  # noqa: E402
-import tempfile  # noqa: E402
-import time  # noqa: E402
-
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from baxter_imitate.envs import LATEST_IDS  # noqa: E402
-
-from baxter_imitate.doctor import versions  # noqa: E402
-from baxter_imitate.tasks.registry import TASKS  # noqa: E402
-from baxter_imitate.world.rendering import Renderer, select_backend  # noqa: E402
+from baxter_imitate.doctor import versions
+from baxter_imitate.tasks.registry import TASKS
+from baxter_imitate.world.rendering import Renderer, gl_context_class, select_backend
 
 NEW_TASK_RATIO = 0.5  # issue 24: each new env steps at least half as fast as Pour-v1
 
@@ -112,6 +107,23 @@ def composed_scene():
     return scene, initial_state(scene)
 
 
+def stock_renderer(model, size: int):
+    """MuJoCo's own ``mujoco.Renderer`` on the backend our :class:`Renderer` renders with.
+
+    MuJoCo binds its Renderer's backend when it is first imported: in a process that
+    imported it before a backend was chosen (a test run, a notebook) that is GLFW, which
+    fails without a display, so the reference would not measure what our renderer does.
+    """
+    from mujoco.rendering.classic import gl_context
+
+    bound = gl_context.GLContext
+    gl_context.GLContext = gl_context_class(select_backend())
+    try:
+        return mujoco.Renderer(model, size, size)
+    finally:
+        gl_context.GLContext = bound
+
+
 def env_rates(env_id: str, seconds: float, resets: int, cache_dir: str) -> dict[str, float]:
     """Env steps/s, reset times, and the bare step+render loop on the same model.
 
@@ -153,7 +165,7 @@ def env_rates(env_id: str, seconds: float, resets: int, cache_dir: str) -> dict[
     model.vis.global_.offwidth = model.vis.global_.offheight = 128  # as our fast renderer
     data = mujoco.MjData(model)
     mujoco.mj_copyData(data, model, sim.data)
-    renderer = mujoco.Renderer(model, 128, 128)
+    renderer = stock_renderer(model, 128)
     # the same view as an observation: no shadow or reflection pass, sites hidden
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0

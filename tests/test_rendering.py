@@ -111,3 +111,28 @@ def test_automatic_choice_is_exported(monkeypatch):
     import os
 
     assert os.environ["MUJOCO_GL"] == "osmesa"
+
+
+def test_the_speed_benchmarks_stock_reference_renders_on_our_backend(red_box):
+    """``benchmarks/speed.py``'s bare loop: mujoco's own Renderer, on the backend we chose.
+
+    MuJoCo binds its Renderer's backend at its first import (here, before any was chosen:
+    GLFW, which fails headless); the reference must render in a context of its own.
+    """
+    import warnings
+
+    from benchmark_scripts import load_benchmark
+
+    model, data = red_box
+    speed = load_benchmark("speed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # glfw warns where it cannot open a display
+        renderer = speed.stock_renderer(model, 32)
+        try:
+            assert isinstance(renderer._gl_context, rendering.gl_context_class(
+                rendering.select_backend()))  # fmt: skip
+            renderer.update_scene(data, "top")
+            frame = renderer.render()
+        finally:
+            renderer.close()
+    assert frame.shape == (32, 32, 3) and (frame[..., 0] > 150).any()  # the red box

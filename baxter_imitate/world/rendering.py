@@ -127,7 +127,8 @@ def select_backend() -> str:
     )
 
 
-def _gl_context_class(backend: str):
+def gl_context_class(backend: str):
+    """MuJoCo's ``GLContext`` class of ``backend`` (``egl``, ``osmesa``, ``glfw``)."""
     module = {"egl": "mujoco.egl", "osmesa": "mujoco.osmesa", "glfw": "mujoco.glfw"}.get(
         backend, "mujoco.glfw"
     )
@@ -205,7 +206,7 @@ class Renderer:
             # to worker threads (2.6 vs 3.7 ms at 128x128 here; same pixels). Read when the
             # driver loads; a value the user set wins; GPU drivers ignore it.
             os.environ.setdefault("LP_NUM_THREADS", "0")
-            self._gl = _gl_context_class(backend)(max(self.width, 1), max(self.height, 1))
+            self._gl = gl_context_class(backend)(max(self.width, 1), max(self.height, 1))
         self._gl.make_current()
         if self._mjr_model is not self._model:
             self._build_model_context()
