@@ -73,13 +73,6 @@ the task's first flag (pick's ``grasped``) where pour and place have ``reached``
 
 from __future__ import annotations
 
-import os
-
-# mujoco binds its own Renderer's backend at import, and the speed floor's bare loop uses
-# it: give it the backend our Renderer picks on a headless machine (a MUJOCO_GL you set
-# wins), as benchmarks/speed.py does
-os.environ.setdefault("MUJOCO_GL", "egl")
-
 import argparse
 import concurrent.futures
 import contextlib
@@ -87,6 +80,7 @@ import dataclasses
 import functools
 import json
 import multiprocessing
+import os
 import sys
 import time
 import warnings
@@ -102,6 +96,7 @@ import inverse_model  # noqa: E402
 import speed  # noqa: E402
 
 from baxter_imitate.data import dataset as ds  # noqa: E402
+from baxter_imitate.data.locking import WriterLock  # noqa: E402
 from baxter_imitate.evaluation.runner import (  # noqa: E402
     FLAGS,
     EvalSettings,
@@ -386,12 +381,24 @@ def record_speed_floor(out: Path, log) -> list[dict]:
     return speed_floors(out)
 
 
-def side_by_side(calls: list[tuple], jobs: int, done) -> None:
-    """Run ``(function, *args)`` calls, ``jobs`` at a time, ``done(index, result)`` as each ends.
+def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str]) -> None:
+    """Make units: ``(function, *args)`` calls, ``jobs`` at a time, ``done(index, result)``.
 
-    With ``jobs`` > 1 each call runs in a spawned worker that ends with this process
+    Each call makes the unit of the same index in ``names`` and holds its lock
+    (``<out>/units/<name>.json.lock``) while it runs, so that two runs on one ``out`` never
+    train or score the same unit at once: a run that finds any of its units being made by
+    another is refused before it starts anything. With ``jobs`` > 1 each call runs in a
+    spawned worker that ends with this process
     (:func:`~baxter_imitate.parallel.exit_with_parent`); with 1, here, in order.
     """
+    for name in names:
+        holder = WriterLock(unit_path(out, name)).holder()  # (asks; takes nothing)
+        if holder is not None:
+            raise SystemExit(
+                f"unit {name} is being made by another run: {holder}. Leave it to that run, "
+                "or give this one other --methods, --tasks or --seeds"
+            )
+    calls = [(made_alone, out, name, *call) for name, call in zip(names, calls, strict=True)]
     if jobs <= 1:
         for i, (function, *args) in enumerate(calls):
             done(i, function(*args))
@@ -404,6 +411,19 @@ def side_by_side(calls: list[tuple], jobs: int, done) -> None:
         futures = {pool.submit(function, *args): i for i, (function, *args) in enumerate(calls)}
         for future in concurrent.futures.as_completed(futures):
             done(futures[future], future.result())
+
+
+def unit_lock(out: Path, name: str) -> WriterLock:
+    """The lock a run holds while it makes the unit ``name`` (beside its record's path)."""
+    record = unit_path(out, name)
+    record.parent.mkdir(parents=True, exist_ok=True)
+    return WriterLock(record)
+
+
+def made_alone(out: Path, name: str, function, *args):
+    """``function(*args)``, which makes the unit ``name``, holding that unit's lock."""
+    with unit_lock(out, name):
+        return function(*args)
 
 
 # ---------------------------------------------------------------------------- units
@@ -513,12 +533,12 @@ def unit_paths(out: Path, name: str, profile: Profile, methods, tasks) -> list[P
     if name in learned:
         recipe, seed = learned[name]
         found = [run_folder(out, recipe, seed)]
-        found += (out / "evals" / "test").glob(f"*/{name}-*")
-        found += (out / "evals" / "val" / recipe.task).glob(f"{recipe.method}-seed{seed}-*")
+        found += (out / "evals" / "test").glob(f"*/{row_label(name, '*')}")
+        found += (out / "evals" / "val" / recipe.task).glob(candidate_label(recipe, seed, "*"))
     elif name in untrained:
         method, task = untrained[name]
-        found = [out / "evals" / "test" / task / label
-                 for label in (method, f"{method}-novel-person")]  # fmt: skip
+        found = [out / "evals" / "test" / task / beside_label(method, person_set)
+                 for person_set in TABLE_PERSON_SETS]  # fmt: skip
     else:
         raise SystemExit(
             f"--redo {name}: not a unit of this run; its units are "
@@ -604,6 +624,26 @@ def _unit_log(out: Path, name: str):
     return log
 
 
+# Each evaluation's folder is <out>/evals/<split>/<task scored>/<label>: the labels below,
+# which --redo also finds a unit's evaluations by.
+TABLE_PERSON_SETS = ("train", "novel")  # the demonstrators each table row is scored with
+
+
+def row_label(unit: str, row: str) -> str:
+    """A learned unit's test evaluation of one row (``help-<name>``, ``novel-person``)."""
+    return f"{unit}-{row}"
+
+
+def candidate_label(recipe: rc.Recipe, seed: int, candidate: str) -> str:
+    """A seed's val evaluation of one candidate checkpoint (``epoch_<n>.pt``, or a pattern)."""
+    return f"{recipe.method}-seed{seed}-{Path(candidate).stem}"
+
+
+def beside_label(method: str, person_set: str) -> str:
+    """An untrained row's test evaluation with one demonstrator set."""
+    return method + ("" if person_set == "train" else f"-{person_set}-person")
+
+
 def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Profile,
              workers: int, videos: int) -> dict:  # fmt: skip
     """One learned unit from start to record: train, select on val, test, Tables 1 and 2.
@@ -629,7 +669,7 @@ def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Prof
     for scored, help_name, person_set, suffix in rows:
         settings = settings_for(recipe.policy, scored, choice["checkpoints"], profile, "test",
                                 help_name, person_set, recipe.policy_options)  # fmt: skip
-        result = evaluation(out, f"{name}-{suffix}", settings, workers, log,
+        result = evaluation(out, row_label(name, suffix), settings, workers, log,
                             videos if person_set == "train" else 0)  # fmt: skip
         mine.append(run_record(recipe.method, recipe.task, seed, settings, result, data, wall))
     model = {"method": recipe.method, "task": recipe.task, "seed": seed,
@@ -651,10 +691,9 @@ def run_beside(method: str, task: str, files: dict, out: Path, profile: Profile,
     checkpoints = [files[clean.name]["path"]] if nearest else []
     data = [files[clean.name]["sha256"]] if nearest else []
     log = _unit_log(out, f"{method}-{task}")
-    for person_set in ("train", "novel"):
+    for person_set in TABLE_PERSON_SETS:
         settings = settings_for(method, task, checkpoints, profile, "test", person_set=person_set)
-        label = method + ("" if person_set == "train" else "-novel-person")
-        result = evaluation(out, label, settings, workers, log)
+        result = evaluation(out, beside_label(method, person_set), settings, workers, log)
         mine.append(run_record(method, task if nearest else "-", None, settings, result, data,
                                None))  # fmt: skip
     record = {"runs": mine, "versions": main_versions()}
@@ -733,8 +772,7 @@ def select_on_val(
             recipe.select_help,
             options=recipe.policy_options,
         )
-        label = f"{recipe.method}-seed{seed}-{Path(candidate).stem}"
-        result = evaluation(out, label, settings, workers, log)
+        result = evaluation(out, candidate_label(recipe, seed, candidate), settings, workers, log)
         agg = result["aggregate"]
         key = (agg["is_success"]["count"], agg[FLAGS[recipe.task][0]]["count"], len(scored))
         scored.append({"checkpoint": candidate, "key": key, "val": agg, "out": result["out"]})
@@ -988,9 +1026,10 @@ def plan_units(profile: Profile, methods: list[str], tasks: list[str], log) -> t
 
 
 def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str]) -> list[dict]:
-    """Every unit of a run, in the order it runs, and whether ``<out>/units/`` records it.
+    """Every unit of a run, in order: whether ``<out>/units/`` records it, who makes it now.
 
-    What ``--status`` prints: a long run's progress across sessions, and the data files
+    ``making`` is the holder of the unit's lock (another run's pid, host, start, command),
+    or ``None``. What ``--status`` prints: a long run's progress across sessions, and the data files
     the units still to run will read. Nothing is run or written.
     """
     quiet = lambda _m: None  # noqa: E731
@@ -1008,6 +1047,8 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
             "train_wall_s": record["training"]["train_wall_s"] if record else None,
             "files": [f.name for f in r.files()],
         })  # fmt: skip
+    for row in rows:
+        row["making"] = None if row["done"] else WriterLock(unit_path(out, row["unit"])).holder()
     return rows
 
 
@@ -1247,7 +1288,8 @@ def run_pipeline(
         if finished_count < len(jobs):
             write_outputs(partial=f"{finished_count} of {len(jobs)} units done this run")
 
-    side_by_side([call(job) for job in jobs], profile.jobs, finished)
+    names = [f"{a}-{b}" if kind == "beside" else f"{a.name}-seed{b}" for kind, a, b in jobs]
+    side_by_side([call(job) for job in jobs], profile.jobs, finished, out, names)
     timed("units", tick)
 
     if transfer:  # Table 3, in its own folder: its summary stays readable alone
@@ -1634,7 +1676,9 @@ def main(argv=None) -> int:
         rows = unit_status(out, profile, select_methods(args.methods), args.tasks)
         for r in rows:
             wall = "" if r["train_wall_s"] is None else f" ({r['train_wall_s']:.0f} s training)"
-            print(f"{'done ' if r['done'] else 'to do'}  {r['unit']}{wall}")
+            state = "done " if r["done"] else "to do" if r["making"] is None else "being made"
+            made_by = f" (by {r['making']})" if r["making"] else ""
+            print(f"{state}  {r['unit']}{wall}{made_by}")
         todo = [r for r in rows if not r["done"]]
         files = sorted({f for r in todo for f in r["files"]})
         print(f"{len(rows) - len(todo)} of {len(rows)} units recorded in {out / UNITS}; "

@@ -45,10 +45,6 @@ at tiny widths, two seeds) into ``results/transfer-quick``: a check, not numbers
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault("MUJOCO_GL", "egl")  # the speed floor's bare loop, as paper_tables
-
 import argparse
 import dataclasses
 import json
@@ -337,7 +333,9 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         (records if kind == "table3" else loop_records)[(what.name, seed)] = record
         log(f"finished {what.name} seed {seed}")
 
-    paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done)
+    names = [f"expert-{what}" if kind == "expert" else f"{what.name}-seed{seed}"
+             for kind, what, seed in jobs]  # fmt: skip
+    paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done, out, names)
     wall["units"] = time.perf_counter() - tick
     scores: dict = {}
     floors: dict = {}

@@ -114,7 +114,11 @@ def test_the_lock_file_says_who_holds_it(tmp_path):
         holder = json.loads(lock.path.read_text())
         assert holder["pid"] == os.getpid() and holder["host"] == socket.gethostname()
         assert holder["started"].endswith(" UTC") and holder["command"]
+        # what `paper_tables.py --status` shows of a unit being made; asking takes nothing
+        assert WriterLock(out).holder().startswith(f"pid {os.getpid()} on {socket.gethostname()}")
+        assert lock.path.exists()
     assert not lock.locked and not lock.path.exists()
+    assert WriterLock(out).holder() is None
 
 
 # ---------------------------------------------------------------------------- stale locks
@@ -126,6 +130,7 @@ def test_a_dead_writers_lock_is_stale_and_taken_over(reference, tmp_path):
     holder.wait(timeout=30)
     stale = lock_path(copy)
     assert json.loads(stale.read_text())["pid"] == holder.pid  # left behind, with its JSON
+    assert WriterLock(copy).holder() is None  # but held by no one
     said: list[str] = []
     result = dataset.generate("place", copy, 3, 0, 0, image_size=32, workers=1, log=said.append)
     assert result["status"] == "exists"

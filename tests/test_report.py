@@ -22,6 +22,7 @@ import pytest
 from benchmark_scripts import load_benchmark
 
 from baxter_imitate.data.demo_cache import ENV_VAR as DEMO_CACHE_VAR
+from baxter_imitate.data.locking import LockedError
 from baxter_imitate.evaluation import report
 from baxter_imitate.evaluation.runner import aggregate
 from baxter_imitate.evaluation.video import write_mp4
@@ -207,7 +208,11 @@ def test_the_untrained_rows_of_the_pipeline_and_their_rerun(tmp_path, monkeypatc
         "done": False,
         "train_wall_s": None,
         "files": ["pour64"],
+        "making": None,
     }
+    with pt.unit_lock(tmp_path / "elsewhere", "nearest-pour"):  # another run is making it
+        making = pt.unit_status(tmp_path / "elsewhere", profile, methods, ["pour"])[2]["making"]
+    assert making.startswith(f"pid {os.getpid()} on ")
     # the restored rows' evaluations are still here, so the rerun's page still shows them
     assert 'src="report_files/success.png"' in page.read_text()
     if CHROMIUM is not None:
@@ -401,6 +406,28 @@ def test_redo_sets_a_units_record_checkpoints_and_evaluations_aside(tmp_path, ca
     assert json.loads(record.read_text())["runs"] == []
     assert [p.read_text() for p in (out / "replaced").glob("*/units/expert-place.json")] == [
         body(len(theirs) + len(others) - 2)]  # fmt: skip
+
+
+def test_a_unit_is_made_by_one_run_at_a_time(tmp_path):
+    """Two runs on one OUT never train the same unit at once: the second stops before anything."""
+    pt = paper_tables()
+    out, names, made, done = tmp_path / "out", ["daml-pour-seed0", "daml-pour-seed1"], [], {}
+
+    def make(name):
+        # while a unit is made its lock is held: no other run can take it
+        with pytest.raises(LockedError, match=f"{name}.json is being written by another"):
+            pt.unit_lock(out, name).acquire()
+        made.append(name)
+        return name
+
+    pt.side_by_side([(make, n) for n in names], 1, done.__setitem__, out, names)
+    assert done == {0: names[0], 1: names[1]} and made == names
+    assert not list((out / "units").glob("*.lock"))  # released, and removed
+    with pt.unit_lock(out, names[1]):  # another run is making seed 1
+        with pytest.raises(SystemExit, match=f"unit {names[1]} is being made by another run: "
+                           r".*pid \d+.*give this one other --methods"):  # fmt: skip
+            pt.side_by_side([(make, n) for n in names], 1, done.__setitem__, out, names)
+    assert made == names  # the refused run started neither unit
 
 
 def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):

@@ -136,6 +136,26 @@ class WriterLock:
             os.close(fd)  # the holder we raced with unlinked the file: we locked a dead inode
         raise RuntimeError(f"could not lock {self.path}: it keeps being removed and recreated")
 
+    def holder(self) -> str | None:
+        """Who holds the lock now (pid, host, start, command), or ``None``; changes nothing.
+
+        A lock file left by a run that ended is not held: ``None``.
+        """
+        if fcntl is None:  # pragma: no cover - not POSIX
+            return None
+        try:
+            fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_CLOEXEC", 0))
+        except FileNotFoundError:
+            return None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = self._wait_for_holder(fd)
+            return _describe(holder) if holder else "a run whose details are unreadable"
+        finally:
+            os.close(fd)  # (releases the shared lock, if taken)
+        return None
+
     def _lock_inode(self, fd: int) -> bool:
         """Flock ``fd``; True if the path still names its inode, raise if another holds it."""
         try:
