@@ -444,6 +444,11 @@ def _unit_key(what: dict, profile: Profile) -> dict:
     return _plain({"recipe": what, "profile": profile_fields})
 
 
+def unit_name(recipe_name: str, seed: int) -> str:
+    """A learned unit's name, ``<recipe>-seed<k>``: its record's file stem and its label."""
+    return f"{recipe_name}-seed{seed}"
+
+
 def unit_path(out: Path, name: str) -> Path:
     """Where a finished unit is recorded: ``<out>/units/<name>.json``.
 
@@ -527,7 +532,7 @@ def unit_paths(out: Path, name: str, profile: Profile, methods, tasks) -> list[P
         SystemExit: if ``name`` is not one of this run's units (``--status`` lists them).
 
     """
-    learned = {f"{r.name}-seed{s}": (r, s) for r, s in plan_units(profile, methods, tasks,
+    learned = {unit_name(r.name, s): (r, s) for r, s in plan_units(profile, methods, tasks,
                                                                   lambda _m: None)[1]}  # fmt: skip
     untrained = {f"{m}-{t}": (m, t) for t in tasks for m in UNTRAINED if m in methods}
     if name in learned:
@@ -587,7 +592,7 @@ def load_units(out: Path, units, profile: Profile, log) -> dict:
     """
     restored = {}
     for recipe, seed in units:
-        record = load_unit(out, f"{recipe.name}-seed{seed}", dataclasses.asdict(recipe),
+        record = load_unit(out, unit_name(recipe.name, seed), dataclasses.asdict(recipe),
                            profile, log, ("training", "selection", "runs", "tables"))  # fmt: skip
         if record is not None:
             restored[(recipe.name, seed)] = record
@@ -654,7 +659,7 @@ def run_unit(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Prof
     also scored on place, the paper's protocol, whatever ``--tasks`` says), so its record
     serves every later run.
     """
-    name = f"{recipe.name}-seed{seed}"
+    name = unit_name(recipe.name, seed)
     log = _unit_log(out, name)
     trained = train_recipe(recipe, seed, files, out, profile)
     choice = select_on_val(recipe, seed, trained, out, profile, workers, log)
@@ -1043,7 +1048,7 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
     for r, seed in units:
         record = restored.get((r.name, seed))
         rows.append({
-            "unit": f"{r.name}-seed{seed}", "done": record is not None,
+            "unit": unit_name(r.name, seed), "done": record is not None,
             "train_wall_s": record["training"]["train_wall_s"] if record else None,
             "files": [f.name for f in r.files()],
         })  # fmt: skip
@@ -1134,7 +1139,7 @@ def run_pipeline(
     else:
         speed_floor = records_speed_floor([*restored.values(), *beside.values()], out)
         to_do = [f"{m}-{t}" for (m, t), record in beside.items() if record is None]
-        to_do += [f"{r.name}-seed{s}" for r, s in fresh]
+        to_do += [unit_name(r.name, s) for r, s in fresh]
         fresh, beside = [], {key: r for key, r in beside.items() if r is not None}
 
     # 1. data: every file an unfinished unit reads (and the file nearest-neighbour replays)
@@ -1215,7 +1220,7 @@ def run_pipeline(
                 for r, s in units
                 if (r.name, s) in selected
             ],
-            "restored_units": sorted(f"{name}-seed{s}" for name, s in restored),
+            "restored_units": sorted(unit_name(name, s) for name, s in restored),
             "runs": runs,
             "tables": {str(k): v for k, v in sorted(tables.items())},
             "stage_wall_s": dict(stage_wall),
@@ -1288,7 +1293,7 @@ def run_pipeline(
         if finished_count < len(jobs):
             write_outputs(partial=f"{finished_count} of {len(jobs)} units done this run")
 
-    names = [f"{a}-{b}" if kind == "beside" else f"{a.name}-seed{b}" for kind, a, b in jobs]
+    names = [f"{a}-{b}" if kind == "beside" else unit_name(a.name, b) for kind, a, b in jobs]
     side_by_side([call(job) for job in jobs], profile.jobs, finished, out, names)
     timed("units", tick)
 

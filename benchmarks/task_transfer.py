@@ -176,8 +176,8 @@ def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dic
     record = {"training": trained, "scores": score(best, tests), "horizon": k,
               "floors": floor_scores(tests, k),
               "versions": paper_tables.main_versions()}  # fmt: skip
-    paper_tables.save_unit(out, f"{recipe.name}-seed{seed}", dataclasses.asdict(recipe),
-                           profile, record)  # fmt: skip
+    name = paper_tables.unit_name(recipe.name, seed)
+    paper_tables.save_unit(out, name, dataclasses.asdict(recipe), profile, record)
     return record
 
 
@@ -193,7 +193,7 @@ def closed_loop_unit(recipe, seed: int, files: dict, out: Path, profile, workers
     """
     import closed_loop
 
-    name = f"{recipe.name}-seed{seed}"
+    name = paper_tables.unit_name(recipe.name, seed)
     log = paper_tables._unit_log(out, name)
     trained = paper_tables.train_recipe(recipe, seed, files, out, profile)
     best = {s.trainable: trained["stages"][s.name]["best"] for s in recipe.stages}
@@ -276,8 +276,10 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
     recipes = [rc.TRANSFER_RECIPES[m] for m in methods]
     units = [(r, s) for s in profile.seeds for r in recipes]
     records = {
-        (r.name, s): paper_tables.load_unit(out, f"{r.name}-seed{s}", dataclasses.asdict(r),
-                                            profile, log, ("training", "scores", "floors"))
+        (r.name, s): paper_tables.load_unit(
+            out, paper_tables.unit_name(r.name, s), dataclasses.asdict(r), profile, log,
+            ("training", "scores", "floors"),
+        )
         for r, s in units
     }  # fmt: skip
     fresh = [(r, s) for r, s in units if records[(r.name, s)] is None]
@@ -289,7 +291,7 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
     experts = paper_tables.load_beside(out, profile, ["expert"], looped, log)
     loop_records = {
         (r.name, s): paper_tables.load_unit(
-            out, f"{r.name}-seed{s}", dataclasses.asdict(r), profile, log,
+            out, paper_tables.unit_name(r.name, s), dataclasses.asdict(r), profile, log,
             ("training", "runs") + (("perfect_goals",) if r is rc.TRANSFER_HIERARCHY else ()),
         )
         for r, s in multi + ceilings
@@ -333,7 +335,7 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         (records if kind == "table3" else loop_records)[(what.name, seed)] = record
         log(f"finished {what.name} seed {seed}")
 
-    names = [f"expert-{what}" if kind == "expert" else f"{what.name}-seed{seed}"
+    names = [f"expert-{what}" if kind == "expert" else paper_tables.unit_name(what.name, seed)
              for kind, what, seed in jobs]  # fmt: skip
     paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done, out, names)
     wall["units"] = time.perf_counter() - tick
@@ -385,8 +387,14 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         "data": files,
         "recipes": {r.name: dataclasses.asdict(r) for r in recipes},
         "trainings": [records[(r.name, s)]["training"] for r, s in units],
-        "restored_units": [f"{r.name}-seed{s}" for r, s in units if (r, s) not in fresh]
-        + [f"{r.name}-seed{s}" for r, s in multi + ceilings if (r, s) not in loop_fresh]
+        "restored_units": [
+            paper_tables.unit_name(r.name, s) for r, s in units if (r, s) not in fresh
+        ]
+        + [
+            paper_tables.unit_name(r.name, s)
+            for r, s in multi + ceilings
+            if (r, s) not in loop_fresh
+        ]
         + [f"expert-{t}" for (_, t), _ in experts.items() if ("expert", t, None) not in jobs],
         "scores": scores,
         "rows": rows,
