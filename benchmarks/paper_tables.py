@@ -392,7 +392,7 @@ def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str
     (:func:`~baxter_imitate.parallel.exit_with_parent`); with 1, here, in order.
     """
     for name in names:
-        holder = WriterLock(unit_path(out, name)).holder()  # (asks; takes nothing)
+        holder = unit_holder(out, name)
         if holder is not None:
             raise SystemExit(
                 f"unit {name} is being made by another run: {holder}. Leave it to that run, "
@@ -418,6 +418,14 @@ def unit_lock(out: Path, name: str) -> WriterLock:
     record = unit_path(out, name)
     record.parent.mkdir(parents=True, exist_ok=True)
     return WriterLock(record)
+
+
+def unit_holder(out: Path, name: str) -> str | None:
+    """Who is making the unit ``name`` now (the live holder of its lock), or None.
+
+    Only asks: the lock is neither taken nor created.
+    """
+    return WriterLock(unit_path(out, name)).holder()
 
 
 def made_alone(out: Path, name: str, function, *args):
@@ -447,6 +455,11 @@ def _unit_key(what: dict, profile: Profile) -> dict:
 def unit_name(recipe_name: str, seed: int) -> str:
     """A learned unit's name, ``<recipe>-seed<k>``: its record's file stem and its label."""
     return f"{recipe_name}-seed{seed}"
+
+
+def beside_name(method: str, task: str) -> str:
+    """An untrained row's unit name, ``<method>-<task>`` (``expert-pour``): as :func:`unit_name`."""
+    return f"{method}-{task}"
 
 
 def unit_path(out: Path, name: str) -> Path:
@@ -534,7 +547,7 @@ def unit_paths(out: Path, name: str, profile: Profile, methods, tasks) -> list[P
     """
     learned = {unit_name(r.name, s): (r, s) for r, s in plan_units(profile, methods, tasks,
                                                                   lambda _m: None)[1]}  # fmt: skip
-    untrained = {f"{m}-{t}": (m, t) for t in tasks for m in UNTRAINED if m in methods}
+    untrained = {beside_name(m, t): (m, t) for t in tasks for m in UNTRAINED if m in methods}
     if name in learned:
         recipe, seed = learned[name]
         found = [run_folder(out, recipe, seed)]
@@ -612,7 +625,7 @@ def untrained_what(method: str, task: str) -> dict:
 def load_beside(out: Path, profile: Profile, methods, tasks, log) -> dict:
     """The untrained rows of ``methods`` on ``tasks``: ``(method, task)`` -> record or None."""
     return {
-        (m, t): load_unit(out, f"{m}-{t}", untrained_what(m, t), profile, log)
+        (m, t): load_unit(out, beside_name(m, t), untrained_what(m, t), profile, log)
         for t in tasks
         for m in UNTRAINED
         if m in methods
@@ -695,14 +708,14 @@ def run_beside(method: str, task: str, files: dict, out: Path, profile: Profile,
     clean = rc.DATA[task][0]
     checkpoints = [files[clean.name]["path"]] if nearest else []
     data = [files[clean.name]["sha256"]] if nearest else []
-    log = _unit_log(out, f"{method}-{task}")
+    log = _unit_log(out, beside_name(method, task))
     for person_set in TABLE_PERSON_SETS:
         settings = settings_for(method, task, checkpoints, profile, "test", person_set=person_set)
         result = evaluation(out, beside_label(method, person_set), settings, workers, log)
         mine.append(run_record(method, task if nearest else "-", None, settings, result, data,
                                None))  # fmt: skip
     record = {"runs": mine, "versions": main_versions()}
-    save_unit(out, f"{method}-{task}", untrained_what(method, task), profile, record)
+    save_unit(out, beside_name(method, task), untrained_what(method, task), profile, record)
     return record
 
 
@@ -1041,7 +1054,7 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
     rows = []
     for (m, t), record in load_beside(out, profile, methods, tasks, quiet).items():
         files = [rc.DATA[t][0].name] if m == "nearest" else []
-        rows.append({"unit": f"{m}-{t}", "done": record is not None, "train_wall_s": None,
+        rows.append({"unit": beside_name(m, t), "done": record is not None, "train_wall_s": None,
                      "files": files})  # fmt: skip
     _, units = plan_units(profile, methods, tasks, quiet)
     restored = load_units(out, units, profile, quiet)
@@ -1053,7 +1066,7 @@ def unit_status(out: Path, profile: Profile, methods: list[str], tasks: list[str
             "files": [f.name for f in r.files()],
         })  # fmt: skip
     for row in rows:
-        row["making"] = None if row["done"] else WriterLock(unit_path(out, row["unit"])).holder()
+        row["making"] = None if row["done"] else unit_holder(out, row["unit"])
     return rows
 
 
@@ -1138,7 +1151,7 @@ def run_pipeline(
         speed_floor = record_speed_floor(out, say)
     else:
         speed_floor = records_speed_floor([*restored.values(), *beside.values()], out)
-        to_do = [f"{m}-{t}" for (m, t), record in beside.items() if record is None]
+        to_do = [beside_name(m, t) for (m, t), record in beside.items() if record is None]
         to_do += [unit_name(r.name, s) for r, s in fresh]
         fresh, beside = [], {key: r for key, r in beside.items() if r is not None}
 

@@ -335,7 +335,8 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         (records if kind == "table3" else loop_records)[(what.name, seed)] = record
         log(f"finished {what.name} seed {seed}")
 
-    names = [f"expert-{what}" if kind == "expert" else paper_tables.unit_name(what.name, seed)
+    names = [paper_tables.beside_name("expert", what) if kind == "expert"
+             else paper_tables.unit_name(what.name, seed)
              for kind, what, seed in jobs]  # fmt: skip
     paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done, out, names)
     wall["units"] = time.perf_counter() - tick
@@ -395,7 +396,11 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
             for r, s in multi + ceilings
             if (r, s) not in loop_fresh
         ]
-        + [f"expert-{t}" for (_, t), _ in experts.items() if ("expert", t, None) not in jobs],
+        + [
+            paper_tables.beside_name("expert", t)
+            for (_, t), _ in experts.items()
+            if ("expert", t, None) not in jobs
+        ],
         "scores": scores,
         "rows": rows,
         "markdown": markdown,
