@@ -1306,7 +1306,7 @@ def run_pipeline(
         if finished_count < len(jobs):
             write_outputs(partial=f"{finished_count} of {len(jobs)} units done this run")
 
-    names = [f"{a}-{b}" if kind == "beside" else unit_name(a.name, b) for kind, a, b in jobs]
+    names = [beside_name(a, b) if kind == "beside" else unit_name(a.name, b) for kind, a, b in jobs]
     side_by_side([call(job) for job in jobs], profile.jobs, finished, out, names)
     timed("units", tick)
 

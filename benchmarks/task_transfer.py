@@ -38,6 +38,7 @@ which says whether the goals or the low level fail. Every one of them is a unit 
     python benchmarks/task_transfer.py --seeds 0 --methods inverse-model
     python benchmarks/task_transfer.py --closed-loop --methods --seeds 0   # the loop only
     python benchmarks/task_transfer.py --quick                # minutes: a check it runs
+    python benchmarks/task_transfer.py --from-records --closed-loop   # where a run stands
 
 ``--quick`` runs the same steps at toy size (4 demos a file at 32 px, one epoch of two steps
 at tiny widths, two seeds) into ``results/transfer-quick``: a check, not numbers to compare.
@@ -225,9 +226,11 @@ def closed_loop_unit(recipe, seed: int, files: dict, out: Path, profile, workers
 def perfect_goals_rows(records: dict, held_out: tuple) -> list[dict]:
     """Per held-out task: the multi-task low level given perfect goals, each seed and pooled.
 
-    ``records`` are :func:`closed_loop_unit`'s, by seed.
+    ``records`` are :func:`closed_loop_unit`'s, by seed (none recorded: no rows).
     """
     rows = []
+    if not records:
+        return rows
     for task in held_out:
         seeds = sorted(records)
         counts = [records[s]["perfect_goals"][task] for s in seeds]
@@ -259,20 +262,22 @@ def perfect_goals_markdown(rows: list[dict]) -> str:
 
 @paper_tables.keeps_demos
 def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None, log=print,
-        closed: bool = False):  # fmt: skip
+        closed: bool = False, from_records: bool = False):  # fmt: skip
     """Data, training, scores and tables of task transfer; the summary (see the module doc).
 
     Each (method, seed) is a unit recorded when done and restored by a later run, as in
     ``paper_tables.py``; data is made only for units not yet recorded. With ``closed``, the
     closed loop on the held-out tasks too: the multi-task hierarchy's units, and on each
-    held-out task the expert's and the single-task hierarchy's (the ceiling).
+    held-out task the expert's and the single-task hierarchy's (the ceiling). With
+    ``from_records``, nothing runs: the tables and summary of the units ``<out>/units/``
+    records (``"partial"`` names the rest; ``data`` is empty, each record keeps its files'
+    sha256), as ``paper_tables.py --from-records`` does for Table 4.
     """
     started = time.perf_counter()
     workers = profile.workers if workers is None else workers
     train, held_out = split_tasks("train"), split_tasks("held_out")
     out.mkdir(parents=True, exist_ok=True)
     paper_tables._check_profile(out, profile)
-    speed_floor = paper_tables.record_speed_floor(out, log)
     recipes = [rc.TRANSFER_RECIPES[m] for m in methods]
     units = [(r, s) for s in profile.seeds for r in recipes]
     records = {
@@ -297,6 +302,21 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         for r, s in multi + ceilings
     }  # fmt: skip
     loop_fresh = [(r, s) for r, s in multi + ceilings if loop_records[(r.name, s)] is None]
+    to_do = []  # with from_records, the units not recorded yet
+    if not from_records:
+        speed_floor = paper_tables.record_speed_floor(out, log)
+    else:
+        found = [*records.values(), *loop_records.values(), *experts.values()]
+        speed_floor = paper_tables.records_speed_floor(found, out)
+        to_do = [paper_tables.unit_name(r.name, s) for r, s in fresh + loop_fresh]
+        to_do += [paper_tables.beside_name("expert", t)
+                  for (_, t), record in experts.items() if record is None]  # fmt: skip
+        units = [(r, s) for r, s in units if (r, s) not in fresh]
+        multi = [(r, s) for r, s in multi if (r, s) not in loop_fresh]
+        ceilings = [(r, s) for r, s in ceilings if (r, s) not in loop_fresh]
+        experts = {key: record for key, record in experts.items() if record is not None}
+        loop_records = {key: record for key, record in loop_records.items() if record is not None}
+        fresh, loop_fresh = [], []
 
     tick = time.perf_counter()
     # every task's clean file, then the off-path files of the ceilings to train
@@ -365,9 +385,14 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
             "perfect_goals": perfect,
             "perfect_goals_markdown": perfect_goals_markdown(perfect),
         }  # fmt: skip
+    recorded = len(units) + len(multi) + len(ceilings) + len(experts)
+    partial = (f"{recorded} of {recorded + len(to_do)} units recorded; to do: "
+               f"{', '.join(to_do)}" if to_do else None)  # fmt: skip
     (out / "table3.md").write_text(
         f"# Table 3: task transfer ({profile.name} run)\n\nTrained on {', '.join(train)}; "
-        f"held out: {', '.join(held_out)}. Joint RMSE per demo, degrees.\n\n{markdown}\n\n"
+        f"held out: {', '.join(held_out)}. Joint RMSE per demo, degrees."
+        + (f" Partial: {partial}." if partial else "")
+        + f"\n\n{markdown}\n\n"
         f"## Per task\n\n{per_task}\n"
         + ("" if loop is None else
            "\n## Closed loop on the held-out tasks\n\nTest episodes, novel objects: the "
@@ -407,6 +432,10 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         "per_task_markdown": per_task,
         "closed_loop": loop,
         "stage_wall_s": wall,
+        "partial": partial,
+        "from_records": from_records,
+        # written from records: how many units they hold and which are still to do
+        **({"units": {"recorded": recorded, "to_do": to_do}} if from_records else {}),
         "wall_s": time.perf_counter() - started,
     }
     tmp = out / "summary.json.tmp"
@@ -438,6 +467,12 @@ def main(argv=None) -> int:
         "tasks, beside each one's own hierarchy and the expert",
     )
     parser.add_argument("--seeds", nargs="+", type=int, default=None, help="training seeds")
+    parser.add_argument(
+        "--from-records",
+        action="store_true",
+        help="run nothing: the tables and summary of the units recorded so far, the rest "
+        "named as still to do (where a long run stands)",
+    )
     parser.add_argument("--workers", type=int, default=None, help="generation processes")
     parser.add_argument("--jobs", type=int, default=None, help="trainings side by side (2)")
     args = parser.parse_args(argv)
@@ -448,12 +483,14 @@ def main(argv=None) -> int:
         profile = dataclasses.replace(profile, jobs=args.jobs)
     out = args.out or (QUICK_OUT if args.quick else FULL_OUT)
     summary = run(profile, out, args.methods, args.data_dir or out / "data", args.workers,
-                  closed=args.closed_loop)  # fmt: skip
+                  closed=args.closed_loop, from_records=args.from_records)  # fmt: skip
     print(summary["markdown"])
     print(f"\n{summary['per_task_markdown']}")
     if summary["closed_loop"] is not None:
         loop = summary["closed_loop"]
         print(f"\n{loop['markdown']}\n\n{loop['perfect_goals_markdown']}")
+    if summary["partial"]:
+        print(f"\npartial: {summary['partial']}")
     print(f"\nwrote {out / 'table3.md'} and {out / 'summary.json'} in {summary['wall_s']:.0f} s")
     return 0
 

@@ -120,6 +120,16 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
     assert again["data"] == {} and not (fresh / "runs").exists()
     assert len(again["restored_units"]) == 2 * len(transfer.METHODS)
     assert again["markdown"] == summary["markdown"]
+    assert again["partial"] is None and not again["from_records"]
+    # where a long run stands: the records alone, one unit not made yet; nothing runs
+    (fresh / "units" / "daml-transfer-seed1.json").unlink()
+    assert transfer.main(["--quick", "--out", str(fresh), "--from-records"]) == 0
+    standing = json.loads((fresh / "summary.json").read_text())
+    assert standing["from_records"] and not (fresh / "runs").exists()
+    assert standing["units"] == {"recorded": 5, "to_do": ["daml-transfer-seed1"]}
+    assert standing["partial"] == "5 of 6 units recorded; to do: daml-transfer-seed1"
+    assert {r["method"]: r["seeds"] for r in standing["rows"]}["daml"] == [0]
+    assert "Partial: 5 of 6 units recorded" in (fresh / "table3.md").read_text()
 
 
 def test_quick_closed_loop_runs_the_multi_task_hierarchy_on_tasks_it_never_saw(
