@@ -81,6 +81,7 @@ import functools
 import json
 import multiprocessing
 import os
+import shutil
 import sys
 import time
 import warnings
@@ -279,10 +280,47 @@ def run_folder(out: Path, recipe: rc.Recipe, seed: int) -> Path:
     return out / "runs" / recipe.name / f"seed{seed}"
 
 
+def stage_files(recipe: rc.Recipe, stage: rc.Stage) -> tuple[str, ...]:
+    """The names of the data files a stage trains on (its own, else its task's)."""
+    return stage.data or tuple(f.name for f in rc.DATA.get(recipe.task, ()))
+
+
+def twin_run(out: Path, recipe: rc.Recipe, seed: int, stage: rc.Stage, epochs: int,
+             keep_epochs: bool) -> Path | None:  # fmt: skip
+    """A finished run of the same model that another recipe trained in ``out`` for ``seed``.
+
+    The same stage (model, fields, epochs, steps, data files, task sampling), reading no
+    earlier stage, with the same seed and profile (``out`` holds one): the same training,
+    so a copy of it stands for training it again. The multi-task hierarchy's inverse model
+    is Table 3's (about 40 min a seed on one core). ``None`` when there is none, it has not
+    finished its ``epochs``, or it did not keep the epoch checkpoints this stage keeps.
+    """
+    from baxter_imitate.learning.checkpoint import load_checkpoint
+
+    if stage.reads:
+        return None
+    recipes = [*rc.RECIPES.values(), *rc.TRANSFER_RECIPES.values(), rc.TRANSFER_HIERARCHY]
+    for other in recipes:
+        if other.name == recipe.name:
+            continue
+        for twin in other.stages:
+            if twin != stage or stage_files(other, twin) != stage_files(recipe, stage):
+                continue
+            run = run_folder(out, other, seed) / twin.name
+            if not (run / "last.pt").exists() or load_checkpoint(run / "last.pt").epoch != epochs:
+                continue
+            if keep_epochs and len(list(run.glob("epoch_*.pt"))) != epochs:
+                continue
+            return run
+    return None
+
+
 def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: Profile) -> dict:
     """Train (or resume, or confirm) every stage of one seed of a recipe; what it made.
 
-    Runs in a worker process when trainings run side by side (``--jobs``).
+    A stage that another recipe has trained the same way in ``out`` (:func:`twin_run`) is
+    copied from it, not trained again; its record names the run it was copied from. Runs
+    in a worker process when trainings run side by side (``--jobs``).
     """
     from baxter_imitate.learning.trainer import TrainOptions, train
 
@@ -296,8 +334,20 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
         for i, stage in enumerate(recipe.stages):
             reads = {field: stages[name]["best"] for field, name in stage.reads}
             model_class, config = stage_config(stage, profile, reads)
-            names = stage.data or [f.name for f in rc.DATA[recipe.task]]
+            names = stage_files(recipe, stage)
             last = i == len(recipe.stages) - 1
+            run = folder / stage.name
+            twin = None
+            if not (run / "last.pt").exists():
+                twin = twin_run(out, recipe, seed, stage, config.epochs, keep_epochs=last)
+            if twin is not None:  # copied whole, then renamed: never a half-copied run
+                copying = run.with_name(run.name + ".copying")
+                shutil.rmtree(copying, ignore_errors=True)
+                skip = None if last else shutil.ignore_patterns("epoch_*.pt")
+                shutil.copytree(twin, copying, ignore=skip)
+                shutil.rmtree(run, ignore_errors=True)  # begun, no epoch finished
+                copying.rename(run)
+                log(f"{stage.name}: the same training as {twin}, copied, not trained again")
             options = TrainOptions(
                 data=[Path(files[n]["path"]) for n in names],
                 out=folder / stage.name,
@@ -313,13 +363,13 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
             summary = train(model_class, config, options)
             seconds = sum(row.get("seconds", 0.0) for row in summary["history"])
             wall += seconds
-            run = folder / stage.name
             kept = sorted(str(p) for p in run.glob("epoch_*.pt")) if last else []
             stages[stage.name] = {
                 "out": str(run),
                 "best": str(run / "best.pt"),
                 "kept": kept,
                 "train_wall_s": seconds,
+                "copied_from": None if twin is None else str(twin),
                 "config": dataclasses.asdict(config),
             }
     return {

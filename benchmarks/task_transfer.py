@@ -25,7 +25,8 @@ that the inverse model is task-agnostic. Here, with the protocol's published tas
 
 **Beyond the paper, the closed loop on unseen tasks** (``--closed-loop``): the whole
 hierarchy trained on the train tasks only
-(:data:`~baxter_imitate.learning.recipes.TRANSFER_HIERARCHY`: Table 3's inverse model, a
+(:data:`~baxter_imitate.learning.recipes.TRANSFER_HIERARCHY`: Table 3's inverse model,
+copied from Table 3's run of the seed when ``<out>`` has it rather than trained twice, a
 gripper cue and a goal generator, each stage's ``best.pt``), run on each held-out task's
 100 test episodes (novel objects, no action help), beside that task's expert and its own
 hierarchy (``RECIPES[("hierarchy", task)]``, pick's recipe on the task's files, chosen on

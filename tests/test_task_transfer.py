@@ -112,6 +112,16 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
             assert (seed["seen"]["demos"], seed["unseen"]["demos"]) == (len(train), len(held_out))
         assert np.isfinite([rows[method]["seen_deg"], rows[method]["unseen_deg"]]).all()
     assert "push_two_hands (held out)" in (out / "table3.md").read_text()
+    # the multi-task hierarchy's inverse model is this table's: copied, not trained again
+    tables = transfer.paper_tables
+    trained = tables.train_recipe(rc.TRANSFER_HIERARCHY, 0, summary["data"], out, tables.QUICK)
+    table3_run = out / "runs" / "inverse-model-transfer" / "seed0" / "inverse-model"
+    inverse = trained["stages"]["inverse-model"]
+    assert inverse["copied_from"] == str(table3_run)
+    assert Path(inverse["best"]).read_bytes() == (table3_run / "best.pt").read_bytes()
+    assert not list(Path(inverse["out"]).glob("epoch_*.pt"))  # not the last stage: none kept
+    assert trained["stages"]["goal-generator"]["copied_from"] is None
+    assert "copied, not trained again" in (out / "train.log").read_text()
     # a fresh machine with the unit records: nothing trained or generated, the same table
     fresh = tmp_path / "fresh"
     shutil.copytree(out / "units", fresh / "units")
