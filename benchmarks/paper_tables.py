@@ -431,7 +431,8 @@ def record_speed_floor(out: Path, log) -> list[dict]:
     return speed_floors(out)
 
 
-def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str]) -> None:
+def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str],
+                 floor: dict | None = None) -> None:  # fmt: skip
     """Make units: ``(function, *args)`` calls, ``jobs`` at a time, ``done(index, result)``.
 
     Each call makes the unit of the same index in ``names`` and holds its lock
@@ -439,7 +440,9 @@ def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str
     train or score the same unit at once: a run that finds any of its units being made by
     another is refused before it starts anything. With ``jobs`` > 1 each call runs in a
     spawned worker that ends with this process
-    (:func:`~baxter_imitate.parallel.exit_with_parent`); with 1, here, in order.
+    (:func:`~baxter_imitate.parallel.exit_with_parent`); with 1, here, in order. ``floor``
+    is the speed floor this invocation measured, which the units' records carry
+    (:func:`save_unit`).
     """
     for name in names:
         holder = unit_holder(out, name)
@@ -448,7 +451,7 @@ def side_by_side(calls: list[tuple], jobs: int, done, out: Path, names: list[str
                 f"unit {name} is being made by another run: {holder}. Leave it to that run, "
                 "or give this one other --methods, --tasks or --seeds"
             )
-    calls = [(made_alone, out, name, *call) for name, call in zip(names, calls, strict=True)]
+    calls = [(made_alone, out, name, floor, *call) for name, call in zip(names, calls, strict=True)]
     if jobs <= 1:
         for i, (function, *args) in enumerate(calls):
             done(i, function(*args))
@@ -478,10 +481,24 @@ def unit_holder(out: Path, name: str) -> str | None:
     return WriterLock(unit_path(out, name)).holder()
 
 
-def made_alone(out: Path, name: str, function, *args):
-    """``function(*args)``, which makes the unit ``name``, holding that unit's lock."""
-    with unit_lock(out, name):
-        return function(*args)
+# the speed floor of the invocation whose unit this process is making (made_alone sets it):
+# two invocations on one out (other --methods) each append a floor to its journal, whose
+# last line is then not always the floor of the run that made a unit
+_UNIT_FLOOR: dict | None = None
+
+
+def made_alone(out: Path, name: str, floor: dict | None, function, *args):
+    """``function(*args)``, which makes the unit ``name``, holding that unit's lock.
+
+    Its record carries ``floor``, the speed floor of the invocation that made it.
+    """
+    global _UNIT_FLOOR
+    before, _UNIT_FLOOR = _UNIT_FLOOR, floor
+    try:
+        with unit_lock(out, name):
+            return function(*args)
+    finally:
+        _UNIT_FLOOR = before
 
 
 # ---------------------------------------------------------------------------- units
@@ -523,8 +540,9 @@ def unit_path(out: Path, name: str) -> Path:
 def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) -> Path:
     """Write one finished unit's record atomically, what made it (``what``, the profile) beside.
 
-    The record carries the speed floor its invocation measured (the last line of
-    ``<out>/speed_floor.jsonl``), so that its wall times travel with their machine's speed.
+    The record carries the speed floor its invocation measured (:func:`made_alone`'s;
+    outside it, the last line of ``<out>/speed_floor.jsonl``), so that its wall times travel
+    with their machine's speed.
     A record already there (one made with another recipe or profile) is moved to
     ``<out>/replaced/`` first, not overwritten.
     """
@@ -533,8 +551,9 @@ def save_unit(out: Path, name: str, what: dict, profile: Profile, record: dict) 
     if path.exists():
         set_aside(out, [path])
     floors = speed_floors(out)
-    if floors:
-        record = {**record, "speed_floor": floors[-1]}
+    floor = _UNIT_FLOOR or (floors[-1] if floors else None)
+    if floor is not None:
+        record = {**record, "speed_floor": floor}
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps({**_unit_key(what, profile), **_plain(record)}, indent=1))
     tmp.replace(path)
@@ -1357,7 +1376,8 @@ def run_pipeline(
             write_outputs(partial=f"{finished_count} of {len(jobs)} units done this run")
 
     names = [beside_name(a, b) if kind == "beside" else unit_name(a.name, b) for kind, a, b in jobs]
-    side_by_side([call(job) for job in jobs], profile.jobs, finished, out, names)
+    measured = speed_floor[-1] if speed_floor and not from_records else None  # this run's
+    side_by_side([call(job) for job in jobs], profile.jobs, finished, out, names, measured)
     timed("units", tick)
 
     if transfer:  # Table 3, in its own folder: its summary stays readable alone

@@ -359,7 +359,8 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
     names = [paper_tables.beside_name("expert", what) if kind == "expert"
              else paper_tables.unit_name(what.name, seed)
              for kind, what, seed in jobs]  # fmt: skip
-    paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done, out, names)
+    measured = speed_floor[-1] if speed_floor and not from_records else None  # this run's
+    paper_tables.side_by_side([call(job) for job in jobs], profile.jobs, done, out, names, measured)
     wall["units"] = time.perf_counter() - tick
     scores: dict = {}
     floors: dict = {}

@@ -428,6 +428,18 @@ def test_a_unit_is_made_by_one_run_at_a_time(tmp_path):
                            r".*pid \d+.*give this one other --methods"):  # fmt: skip
             pt.side_by_side([(make, n) for n in names], 1, done.__setitem__, out, names)
     assert made == names  # the refused run started neither unit
+    # a record carries the speed floor of the invocation that made it, not the journal's
+    # last line (another invocation's, started later on the same OUT)
+    mine, theirs = ({"time": t, "pour_v1_env_steps_per_s": v} for t, v in (("a", 9), ("b", 5)))
+    (out / "speed_floor.jsonl").write_text(f"{json.dumps(mine)}\n{json.dumps(theirs)}\n")
+
+    def record(name):
+        return pt.save_unit(out, name, {"method": "expert"}, pt.QUICK, {"runs": []})
+
+    pt.side_by_side([(record, "expert-pour")], 1, done.__setitem__, out, ["expert-pour"], mine)
+    assert json.loads(done[0].read_text())["speed_floor"] == mine
+    assert pt._UNIT_FLOOR is None  # outside a unit: the journal's last line, as before
+    assert json.loads(record("expert-place").read_text())["speed_floor"] == theirs
 
 
 def test_a_new_tasks_hierarchy_runs_pourings_recipe_with_a_gripper_cue(tmp_path):
