@@ -165,6 +165,19 @@ def per_task_markdown(rows: list[dict], train: tuple, held_out: tuple) -> str:
     return "\n".join(lines)
 
 
+def data_differences(records: dict) -> dict[str, dict[str, list[str]]]:
+    """Data files that Table 3's units hold different bytes of: file -> sha256 -> units.
+
+    ``records`` are :func:`transfer_unit`'s by unit name; records made before units kept
+    ``data_sha256`` hold none and are left out. Empty: every unit saw the same bytes.
+    """
+    seen: dict[str, dict[str, list[str]]] = {}
+    for name, record in sorted(records.items()):
+        for file, sha in (record.get("data_sha256") or {}).items():
+            seen.setdefault(file, {}).setdefault(sha, []).append(name)
+    return {file: shas for file, shas in seen.items() if len(shas) > 1}
+
+
 def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dict) -> dict:
     """One (method, seed): train it, score it and its floor on every task, record it.
 
@@ -175,8 +188,11 @@ def transfer_unit(recipe, seed: int, files: dict, out: Path, profile, tests: dic
     trained = paper_tables.train_recipe(recipe, seed, files, out, profile)
     best = trained["stages"][recipe.stages[-1].name]["best"]
     k = inverse_model._horizon(best)
+    # the bytes it was trained and scored on: units made on other machines may differ
+    used = [f.name for f in recipe.files()] + [rc.task_file(t).name for t in tests]
     record = {"training": trained, "scores": score(best, tests), "horizon": k,
               "floors": floor_scores(tests, k),
+              "data_sha256": {n: files[n]["sha256"] for n in sorted(set(used))},
               "versions": paper_tables.main_versions()}  # fmt: skip
     name = paper_tables.unit_name(recipe.name, seed)
     paper_tables.save_unit(out, name, dataclasses.asdict(recipe), profile, record)
@@ -369,6 +385,8 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         scores.setdefault(r.method, {})[seed] = record["scores"]
         floors.setdefault(record["horizon"], record["floors"])
     rows = table3_rows(scores, floors, train, held_out)
+    by_name = {paper_tables.unit_name(r.name, s): records[(r.name, s)] for r, s in units}
+    differs = data_differences(by_name)
 
     markdown = table3_markdown(rows)
     per_task = per_task_markdown(rows, train, held_out)
@@ -394,6 +412,9 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
         f"# Table 3: task transfer ({profile.name} run)\n\nTrained on {', '.join(train)}; "
         f"held out: {', '.join(held_out)}. Joint RMSE per demo, degrees."
         + (f" Partial: {partial}." if partial else "")
+        + (" Units trained on different bytes of " + ", ".join(
+            f"{file} ({' / '.join('; '.join(u) for u in shas.values())})"
+            for file, shas in differs.items()) + "." if differs else "")
         + f"\n\n{markdown}\n\n"
         f"## Per task\n\n{per_task}\n"
         + ("" if loop is None else
@@ -429,6 +450,9 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
             if ("expert", t, None) not in jobs
         ],
         "scores": scores,
+        # each unit's data files (sha256) and the files some units hold other bytes of
+        "data_sha256_by_unit": {n: rec.get("data_sha256") for n, rec in by_name.items()},
+        "data_differences": differs,
         "rows": rows,
         "markdown": markdown,
         "per_task_markdown": per_task,

@@ -112,6 +112,11 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
             assert (seed["seen"]["demos"], seed["unseen"]["demos"]) == (len(train), len(held_out))
         assert np.isfinite([rows[method]["seen_deg"], rows[method]["unseen_deg"]]).all()
     assert "push_two_hands (held out)" in (out / "table3.md").read_text()
+    # every unit names the bytes it trained and was scored on: every task's file here
+    shas = {name: f["sha256"] for name, f in summary["data"].items()}
+    for unit in summary["data_sha256_by_unit"].values():
+        assert unit == {rc.task_file(t).name: shas[rc.task_file(t).name] for t in TASKS}
+    assert summary["data_differences"] == {}
     # the multi-task hierarchy's inverse model is this table's: copied, not trained again
     tables = transfer.paper_tables
     trained = tables.train_recipe(rc.TRANSFER_HIERARCHY, 0, summary["data"], out, tables.QUICK)
@@ -140,6 +145,15 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
     assert standing["partial"] == "5 of 6 units recorded; to do: daml-transfer-seed1"
     assert {r["method"]: r["seeds"] for r in standing["rows"]}["daml"] == [0]
     assert "Partial: 5 of 6 units recorded" in (fresh / "table3.md").read_text()
+    # a unit made on another machine, from other bytes of pick's file, is named as such
+    other = fresh / "units" / "daml-transfer-seed0.json"
+    record = json.loads(other.read_text())
+    record["data_sha256"]["pick64"] = "0" * 64
+    other.write_text(json.dumps(record))
+    assert transfer.main(["--quick", "--out", str(fresh), "--from-records"]) == 0
+    differs = json.loads((fresh / "summary.json").read_text())["data_differences"]
+    assert list(differs) == ["pick64"] and differs["pick64"]["0" * 64] == ["daml-transfer-seed0"]
+    assert "different bytes of pick64" in (fresh / "table3.md").read_text()
 
 
 def test_quick_closed_loop_runs_the_multi_task_hierarchy_on_tasks_it_never_saw(
