@@ -180,6 +180,28 @@ def test_resume_refuses_another_configuration_or_kind(data, tmp_path):
         train(Other, ToyConfig(epochs=1), _options(data, tmp_path / "run"))
 
 
+def test_resume_refuses_another_seed_or_epoch_size_and_says_another_thread_count(data, tmp_path):
+    train(Toy, ToyConfig(epochs=1), _options(data, tmp_path / "run", seed=3))
+    with pytest.raises(
+        CheckpointError, match="started with --seed 3; this command asks for --seed 4"
+    ):
+        train(Toy, ToyConfig(epochs=2), _options(data, tmp_path / "run", seed=4))
+    options = dataclasses.replace(_options(data, tmp_path / "run", seed=3), steps_per_epoch=2)
+    with pytest.raises(CheckpointError, match="--steps-per-epoch 4; this command asks for "
+                       "--steps-per-epoch 2"):  # fmt: skip
+        train(Toy, ToyConfig(epochs=2), options)
+    assert load_checkpoint(tmp_path / "run" / "last.pt").epoch == 1  # nothing trained
+    messages = []
+    options = dataclasses.replace(
+        _options(data, tmp_path / "run", seed=3), threads=2, log=messages.append
+    )
+    try:
+        assert train(Toy, ToyConfig(epochs=2), options)["epochs"] == 2
+    finally:
+        torch.set_num_threads(1)
+    assert any("resuming with 2 threads where the run trained with 1" in m for m in messages)
+
+
 class _Tagged(torch.utils.data.Dataset):
     """A file's samples, each tagged with the file's task (which file a draw came from)."""
 

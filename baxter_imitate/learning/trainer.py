@@ -5,7 +5,9 @@ losses; this loop owns the rest:
 
 * **Checks before any work**: the dataset file exists, is complete and readable, has
   samples in the train and val splits, and its image size is the model's; a resumed run's
-  checkpoint is of the same kind, configuration, task and image size.
+  checkpoint is of the same kind, configuration, task and image size, and the run resumes
+  with the seed and epoch size (``steps_per_epoch``, ``val_batches``) its ``run.json``
+  records.
 * **Several files** (``data`` a list; ``--data`` repeated): each split is the
   concatenation of the files' splits (the paper's "all tasks" models); the files must
   have one image size, and the run's task is their tasks joined by ``+`` (``pour+place``).
@@ -326,6 +328,48 @@ def _check_resume(ckpt, model, dataset: dict) -> None:
             )
 
 
+# the options that decide what a resumed epoch trains and validates on (seed: its draws)
+_RESUME_OPTIONS = ("seed", "steps_per_epoch", "val_batches")
+
+
+def _check_resume_options(run_file: Path, options: TrainOptions, say) -> None:
+    """Refuse to resume a run with another seed or epoch size than its ``run.json`` records.
+
+    Its remaining epochs would draw other samples, or other counts of them, than the run's
+    first ones did: the result would be neither run. Another thread count is allowed (the
+    weights then differ from an uninterrupted run's in the last bits) and said. A run
+    folder from before ``run.json`` recorded an option is not checked for it.
+    """
+    if not run_file.exists():
+        return
+    try:
+        before = json.loads(run_file.read_text())
+    except (OSError, ValueError) as err:
+        raise CheckpointError(
+            f"{run_file} is unreadable ({err}): it records how the run in {run_file.parent} "
+            "was started; restore it, or choose another --out"
+        ) from None
+    asked = {"seed": int(options.seed), "steps_per_epoch": options.steps_per_epoch,
+             "val_batches": options.val_batches}  # fmt: skip
+    diff = {
+        k: (before[k], asked[k]) for k in _RESUME_OPTIONS if k in before and before[k] != asked[k]
+    }
+    if diff:
+        flags = {"seed": "--seed", "steps_per_epoch": "--steps-per-epoch",
+                 "val_batches": "--val-batches"}  # fmt: skip
+        raise CheckpointError(
+            f"{run_file.parent} was started with "
+            + ", ".join(f"{flags[k]} {a}" for k, (a, _) in diff.items())
+            + "; this command asks for "
+            + ", ".join(f"{flags[k]} {b}" for k, (_, b) in diff.items())
+            + ": resume with the run's options, or choose another --out"
+        )
+    if before.get("threads") not in (None, torch.get_num_threads()):
+        say(f"resuming with {torch.get_num_threads()} threads where the run trained with "
+            f"{before['threads']}: its weights will differ from an uninterrupted run's "
+            "in the last bits")  # fmt: skip
+
+
 def _check_extension(ckpt, asked: dict) -> None:
     """Allow a run to be resumed for another number of epochs when its past is unchanged.
 
@@ -435,6 +479,7 @@ def train(model_class, config, options: TrainOptions) -> dict:
     if last.exists():
         ckpt = load_checkpoint(last)
         _check_resume(ckpt, model, dataset)
+        _check_resume_options(out / RUN_FILE, options, say)
         model.load_state_dict(ckpt.model)
         for name, opt in optimizers.items():
             opt.load_state_dict(ckpt.optimizers[name])
