@@ -76,6 +76,8 @@ LABELS = {
     "end-to-end": "end-to-end (MIME's baseline)",
     "daml": "DAML (Yu et al. 2018)",
 }
+# what table3.md says in place of a table whose units are all still to do (see "Partial")
+NO_UNIT_YET = "No unit of this table is recorded yet."
 # the full run's folder is paper_tables --transfer's, whose units/ is committed
 QUICK_OUT, FULL_OUT = Path("results/transfer-quick"), Path("results/comparison/transfer")
 
@@ -421,8 +423,9 @@ def run(profile, out: Path, methods, data_dir: Path, workers: int | None = None,
            "\n## Closed loop on the held-out tasks\n\nTest episodes, novel objects: the "
            "hierarchy trained on the train tasks (trained on `transfer`), each task's own "
            "hierarchy (the ceiling) and the expert.\n\n"
-           f"{loop['markdown']}\n\nThe multi-task inverse model and cue given perfect goals "
-           f"(each held-out task's test demos):\n\n{loop['perfect_goals_markdown']}\n")
+           f"{loop['markdown'] if loop['rows'] else NO_UNIT_YET}\n\nThe multi-task inverse "
+           "model and cue given perfect goals (each held-out task's test demos):\n\n"
+           f"{loop['perfect_goals_markdown'] if loop['perfect_goals'] else NO_UNIT_YET}\n")
     )  # fmt: skip
     summary = {
         **paper_tables.run_header(profile),

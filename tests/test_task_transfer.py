@@ -145,6 +145,11 @@ def test_quick_trains_every_method_on_the_train_tasks_and_scores_the_held_out(
     assert standing["partial"] == "5 of 6 units recorded; to do: daml-transfer-seed1"
     assert {r["method"]: r["seeds"] for r in standing["rows"]}["daml"] == [0]
     assert "Partial: 5 of 6 units recorded" in (fresh / "table3.md").read_text()
+    # the closed loop asked for with none of its units recorded: said, not an empty table
+    assert transfer.main(["--quick", "--out", str(fresh), "--from-records", "--closed-loop"]) == 0
+    table = (fresh / "table3.md").read_text()
+    loop = table[table.index("## Closed loop on the held-out tasks") :]
+    assert loop.count(transfer.NO_UNIT_YET) == 2 and "| task |" not in loop
     # a unit made on another machine, from other bytes of pick's file, is named as such
     other = fresh / "units" / "daml-transfer-seed0.json"
     record = json.loads(other.read_text())
