@@ -350,7 +350,7 @@ def train_recipe(recipe: rc.Recipe, seed: int, files: dict, out: Path, profile: 
                 log(f"{stage.name}: the same training as {twin}, copied, not trained again")
             options = TrainOptions(
                 data=[Path(files[n]["path"]) for n in names],
-                out=folder / stage.name,
+                out=run,
                 seed=seed,
                 threads=rc.THREADS,
                 steps_per_epoch=profile.steps_per_epoch or stage.steps_per_epoch,
