@@ -117,8 +117,8 @@ def checkpoint_row(data, split: str, path, paper=None) -> dict:
 def _end_to_end_row(data, split: str, ckpt, paper=None) -> dict:
     model = ckpt.build(EndToEnd)
     cfg = model.config
-    samples = EndToEndDataset(
-        data, split, human_context=cfg.human_context, crop=cfg.crop, augment=False
+    samples = EndToEndDataset(  # its targets k steps ahead, as it was trained
+        data, split, human_context=cfg.human_context, crop=cfg.crop, k=cfg.k, augment=False
     )
     rmse, grip = per_demo_rmse(
         samples, lambda b: model.predict(b["human"], b["robot_t"], b["agent_pos_t"])
@@ -127,7 +127,7 @@ def _end_to_end_row(data, split: str, ckpt, paper=None) -> dict:
     trained = f"all: {task}" if "+" in task else f"single task: {task}"
     if paper is None:
         paper = PAPER["end-to-end, all tasks" if "+" in task else "end-to-end, single task"]
-    name = f"end-to-end ({trained}, state={cfg.use_state}, delta={cfg.predict_delta})"
+    name = f"end-to-end ({trained}, k={cfg.k}, state={cfg.use_state}, delta={cfg.predict_delta})"
     return row(name, rmse, grip, {"checkpoint": str(ckpt.path), "paper": paper})
 
 
@@ -156,9 +156,8 @@ def _daml_row(data, split: str, ckpt, paper=None) -> dict:
 
 
 def _horizon(path) -> int:
-    """The target horizon ``k`` of a checkpoint's samples (1 for the end-to-end model's)."""
-    ckpt = load_checkpoint(path)
-    return int(ckpt.config["k"]) if ckpt.kind in (InverseModel.kind, DAML.kind) else 1
+    """The target horizon ``k`` of a checkpoint's samples (every model's config holds one)."""
+    return int(load_checkpoint(path).config.get("k", 1))
 
 
 def horizon_floor_rows(data, split: str, checkpoints) -> list[dict]:

@@ -1083,12 +1083,28 @@ def build_tables(model_rows: list[dict], evals_rows: list[dict]) -> dict:
         if floors:
             rows = list(floors.values()) + rows
             tables[number] = {"rows": rows, "markdown": markdown(rows)}
+        if number == 2 and any(_next_step_scored(r["method"]) for r in rows):
+            notes[2].append(NEXT_STEP_SCORED)
     if evals_rows:
         tables[4] = {"rows": evals_rows, "markdown": table4_markdown(evals_rows)}
     for number, table in tables.items():
         table["title"] = TABLE_TITLES[number]
         table["notes"] = notes[number]
     return tables
+
+
+# Records made before 0.8.2 scored end-to-end checkpoints against the next step's targets
+# although the recipes' model predicts k = 10 steps ahead; their rows' names carry no "k=".
+NEXT_STEP_SCORED = (
+    "end-to-end rows without k= in their name come from records made before 0.8.2: they were "
+    "scored against the next step's targets although the model predicts k steps ahead, so "
+    "their RMSE is not comparable with the other rows (rescoring them needs their checkpoints)"
+)
+
+
+def _next_step_scored(method: str) -> bool:
+    """Whether a Table 2 row is an end-to-end one scored with the pre-0.8.2 horizon."""
+    return method.startswith("end-to-end (") and ", k=" not in method
 
 
 def _try_row(rows: list, notes: list, what: str, build) -> None:

@@ -215,7 +215,7 @@ def test_table2_rows_of_end_to_end_checkpoints(pour, place, tmp_path):
     for task in ("pour", "pour+place"):
         save_checkpoint(tmp_path / f"{task}.pt", model, {}, 1, 0.0, [], {"task": task})
         rows.append(table2.checkpoint_row(pour, "test", tmp_path / f"{task}.pt"))
-    assert rows[0]["method"] == "end-to-end (single task: pour, state=True, delta=False)"
+    assert rows[0]["method"] == "end-to-end (single task: pour, k=1, state=True, delta=False)"
     assert rows[1]["method"].startswith("end-to-end (all: pour+place")
     assert rows[0]["paper"] == (8.9, 1.7) and rows[1]["paper"] == (14.7, 2.3)
     # the row is the model's joint RMSE on the test demo's samples, in radians and degrees
@@ -225,6 +225,27 @@ def test_table2_rows_of_end_to_end_checkpoints(pour, place, tmp_path):
     rmse = float(((pred[:, :14] - batch["target"][:, :14]) ** 2).mean().sqrt())
     assert rows[0]["rmse_rad"] == pytest.approx(rmse, rel=1e-5) and rows[0]["demos"] == 1
     assert rows[0]["rmse_deg"] == pytest.approx(math.degrees(rmse), rel=1e-5)
+
+
+def test_a_checkpoint_predicting_k_steps_ahead_is_scored_on_the_targets_k_steps_ahead(
+    pour, tmp_path
+):
+    # scored against the next step's targets, a k = 10 model looked 2.6 degrees off where
+    # repeating the joints is 0.4: Table 3's end-to-end row compared it with the wrong targets
+    table2 = load_benchmark("inverse_model")
+    model = EndToEnd(tiny(use_state=True, k=3))
+    model.make_dataset(pour, "train")
+    save_checkpoint(tmp_path / "k3.pt", model, {}, 1, 0.0, [], {"task": "pour"})
+    assert table2._horizon(tmp_path / "k3.pt") == 3
+    row = table2.checkpoint_row(pour, "test", tmp_path / "k3.pt")
+    errors = {}
+    for k in (1, 3):
+        samples = EndToEndDataset(pour, "test", k=k, augment=False)
+        batch = torch.utils.data.default_collate([samples[i] for i in range(len(samples))])
+        pred = model.predict(batch["human"], batch["robot_t"], batch["agent_pos_t"])
+        errors[k] = float(((pred[:, :14] - batch["target"][:, :14]) ** 2).mean().sqrt())
+    assert errors[1] != pytest.approx(errors[3], rel=1e-3)  # the two horizons tell apart
+    assert row["rmse_rad"] == pytest.approx(errors[3], rel=1e-5)
 
 
 # ---------------------------------------------------------------------------- policy

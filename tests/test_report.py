@@ -563,3 +563,20 @@ def test_the_readmes_results_block_is_the_committed_summarys(tmp_path):
     copy.write_text("no markers")
     with pytest.raises(SystemExit, match="has no results block"):
         pt.write_readme(copy, fake)
+
+
+def test_table2_flags_end_to_end_rows_scored_with_the_next_steps_targets():
+    pt = paper_tables()
+    row = {"rmse_deg": 3.3, "stderr_deg": 0.1, "rmse_rad": 0.06, "stderr_rad": 0.002,
+           "gripper_mae": 0.0, "demos": 30, "paper": None}  # fmt: skip
+    floor = {**row, "method": "repeat the current joints (floor, k=10)"}
+
+    def tables(method: str) -> dict:
+        model = {"seed": 0, "rows": {"1": [], "2": [{**row, "method": method}]},
+                 "floors": {"1": [], "2": [floor]}, "notes": {"1": [], "2": []}}  # fmt: skip
+        return pt.build_tables([model], [])[2]
+
+    legacy = tables("end-to-end (single task: pour, state=True, delta=True)")
+    assert legacy["notes"] == [pt.NEXT_STEP_SCORED]
+    assert tables("end-to-end (single task: pour, k=10, state=True, delta=True)")["notes"] == []
+    assert tables("DAML (k=10, adapted on the demo's human video)")["notes"] == []
