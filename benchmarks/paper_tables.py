@@ -909,8 +909,9 @@ def run_record(
 def rliable_estimates(rates_by_row: dict[str, list[list[float]]], seed: int = 0) -> dict:
     """Rliable's IQM and mean with stratified-bootstrap 95% intervals per row.
 
-    ``rates_by_row`` maps a row to its ``(seeds, tasks)`` success rates. The bootstrap is
-    seeded, so the same rates give the same intervals.
+    ``rates_by_row`` maps a row to its ``(seeds, tasks)`` success rates. Each row's bootstrap
+    is seeded with ``seed`` on its own, so a row's intervals depend on its rates alone: the
+    same on every run, whatever rows come before it.
     """
     import numpy as np
     from rliable import library as rly
@@ -921,11 +922,23 @@ def rliable_estimates(rates_by_row: dict[str, list[list[float]]], seed: int = 0)
     def aggregate_func(x):
         return np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)])
 
-    with warnings.catch_warnings():  # arch 7 deprecates the RandomState rliable 1.2 passes
-        warnings.simplefilter("ignore", FutureWarning)
-        points, intervals = rly.get_interval_estimates(
-            scores, aggregate_func, reps=2000, random_state=np.random.RandomState(seed)
-        )
+    points, intervals = {}, {}
+    caller_state = np.random.get_state()
+    try:
+        for key, rates in scores.items():
+            # rliable 1.2's StratifiedBootstrap draws its resamples from numpy's global
+            # generator (np.random.choice), not from the random_state it is given: unseeded,
+            # one interval changed between two runs on the same records
+            np.random.seed(seed)
+            with warnings.catch_warnings():  # arch 7 deprecates the RandomState rliable passes
+                warnings.simplefilter("ignore", FutureWarning)
+                point, interval = rly.get_interval_estimates(
+                    {key: rates}, aggregate_func, reps=2000,
+                    random_state=np.random.RandomState(seed),
+                )  # fmt: skip
+            points[key], intervals[key] = point[key], interval[key]
+    finally:
+        np.random.set_state(caller_state)  # the caller's global draws are left as they were
     return {
         k: {
             "iqm": float(points[k][0]),
@@ -1093,17 +1106,18 @@ def build_tables(model_rows: list[dict], evals_rows: list[dict]) -> dict:
     return tables
 
 
-# Records made before 0.8.2 scored end-to-end checkpoints against the next step's targets
-# although the recipes' model predicts k = 10 steps ahead; their rows' names carry no "k=".
+# Records made before 50fdb86 (12-25) scored end-to-end checkpoints against the next step's
+# targets although the recipes' model predicts k = 10 steps ahead; those rows' names carry
+# no "k=", the rows scored since do.
 NEXT_STEP_SCORED = (
-    "end-to-end rows without k= in their name come from records made before 0.8.2: they were "
-    "scored against the next step's targets although the model predicts k steps ahead, so "
-    "their RMSE is not comparable with the other rows (rescoring them needs their checkpoints)"
+    "end-to-end rows without k= in their name come from older records: they were scored "
+    "against the next step's targets although the model predicts k steps ahead, so their "
+    "RMSE is not comparable with the other rows (rescoring them needs their checkpoints)"
 )
 
 
 def _next_step_scored(method: str) -> bool:
-    """Whether a Table 2 row is an end-to-end one scored with the pre-0.8.2 horizon."""
+    """Whether a Table 2 row is an end-to-end one scored on the next step's targets."""
     return method.startswith("end-to-end (") and ", k=" not in method
 
 

@@ -580,3 +580,18 @@ def test_table2_flags_end_to_end_rows_scored_with_the_next_steps_targets():
     assert legacy["notes"] == [pt.NEXT_STEP_SCORED]
     assert tables("end-to-end (single task: pour, k=10, state=True, delta=True)")["notes"] == []
     assert tables("DAML (k=10, adapted on the demo's human video)")["notes"] == []
+
+
+def test_a_rows_bootstrap_interval_is_the_same_on_every_call_and_alone_or_among_rows():
+    # rliable 1.2 resamples from numpy's global generator, not the random_state it is given
+    pt = paper_tables()
+    rates = [[0.11], [0.37], [0.52], [0.29], [0.83]]  # five seeds: intervals move with draws
+    np.random.seed(123)
+    expected_draw = np.random.random()
+    np.random.seed(123)
+    alone = pt.rliable_estimates({"b": rates})["b"]
+    assert np.random.random() == expected_draw  # the caller's global draws are untouched
+    assert pt.rliable_estimates({"b": rates})["b"] == alone
+    others = {f"r{i}": [[0.1 * i], [0.05 * i], [0.02 * i]] for i in range(1, 6)}
+    assert pt.rliable_estimates({**others, "b": rates})["b"] == alone
+    assert alone["iqm_ci95"][0] <= alone["iqm"] <= alone["iqm_ci95"][1]
