@@ -84,7 +84,6 @@ import os
 import shutil
 import sys
 import time
-import warnings
 from pathlib import Path
 
 _HERE = Path(__file__).resolve().parent
@@ -927,15 +926,10 @@ def rliable_estimates(rates_by_row: dict[str, list[list[float]]], seed: int = 0)
     try:
         for key, rates in scores.items():
             # rliable 1.2's StratifiedBootstrap draws its resamples from numpy's global
-            # generator (np.random.choice), not from the random_state it is given: unseeded,
-            # one interval changed between two runs on the same records
+            # generator (np.random.choice) and ignores a random_state: unseeded, one
+            # interval changed between two runs on the same records
             np.random.seed(seed)
-            with warnings.catch_warnings():  # arch 7 deprecates the RandomState rliable passes
-                warnings.simplefilter("ignore", FutureWarning)
-                point, interval = rly.get_interval_estimates(
-                    {key: rates}, aggregate_func, reps=2000,
-                    random_state=np.random.RandomState(seed),
-                )  # fmt: skip
+            point, interval = rly.get_interval_estimates({key: rates}, aggregate_func, reps=2000)
             points[key], intervals[key] = point[key], interval[key]
     finally:
         np.random.set_state(caller_state)  # the caller's global draws are left as they were
